@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(concord VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CONCORD_BUILD_TESTS "Build the Boost.Test suites" ON)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 CONFIG REQUIRED
+  COMPONENTS cvodes nvecserial sunlinsoldense sunlinsolklu sunlinsolspgmr sunnonlinsolfixedpoint)
+find_package(NLopt CONFIG REQUIRED HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(Boost 1.74 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Dependencies run one way: solvers <- lib <- synthesis <- studies <- cli.
+add_subdirectory(solvers)
+add_subdirectory(lib)
+add_subdirectory(synthesis)
+add_subdirectory(studies)
+add_subdirectory(bench)
+
+if(CONCORD_BUILD_TESTS)
+  enable_testing()
+  find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
+  add_subdirectory(tests)
+endif()

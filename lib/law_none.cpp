@@ -1,0 +1,33 @@
+// No adaptation (the paper's Fig. 5): u_i = K_i eta_i.
+#include "lib/laws.h"
+
+namespace concord {
+
+namespace {
+
+class NoAdaptationLaw final : public ControlLaw {
+ public:
+  explicit NoAdaptationLaw(const LawOptions& o) : o_(o) {}
+  std::string name() const override { return "none"; }
+  std::vector<std::string> AdaptiveNames() const override { return {}; }
+  void InitialAdaptive(int, double*) const override {}
+  void Evaluate(const RobotContext& ctx, const double*, double* u_out, double*) override {
+    Eigen::Map<const Eigen::VectorXd> eta(ctx.eta, ctx.agent->n());
+    Eigen::Map<Eigen::VectorXd> u(u_out, ctx.agent->m());
+    u.noalias() = ctx.gains->K * eta;
+  }
+  std::vector<std::pair<std::string, std::string>> Readings() const override {
+    return {{"law.gains_from", o_.gains_from}};
+  }
+
+ private:
+  LawOptions o_;
+};
+
+}  // namespace
+
+std::unique_ptr<ControlLaw> MakeNoAdaptationLaw(const LawOptions& options, int, int) {
+  return std::make_unique<NoAdaptationLaw>(options);
+}
+
+}  // namespace concord

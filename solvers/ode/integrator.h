@@ -1,0 +1,104 @@
+// One Integrator interface, one implementation per backend. Nothing here knows what a robot is.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace concord::ode {
+
+// y' = f(t, y) with optional quadratures q' = g(t, y), q(t0) = 0. f and g are smooth between the
+// breakpoints the system lists; integrators never step across one.
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+
+  virtual int StateSize() const = 0;
+  virtual int QuadratureSize() const { return 0; }
+
+  // Sorted, unique times strictly inside (t0, t1) where f or g is discontinuous.
+  virtual std::vector<double> Breakpoints(double t0, double t1) const { return {}; }
+
+  // Called before integrating over [ta, tb], which holds no breakpoint inside. Until the next
+  // call, f and g must evaluate the piece active on the open interval (ta, tb), at the ends too:
+  // the system never decides a piece from t alone (no floor(t / T) at a boundary).
+  virtual void BeginSegment(double ta, double tb) {}
+
+  // Called at each breakpoint t before the integrator restarts; the system may reset y in place.
+  virtual void AtBreakpoint(double t, double* y) {}
+
+  // Return false when the evaluation is not finite (the integrator then stops with kNonFinite).
+  virtual bool Rhs(double t, const double* y, double* ydot) = 0;
+  virtual bool QuadratureRhs(double t, const double* y, double* qdot) { return true; }
+
+  // Optional analytic Jacobian df/dy in compressed sparse column form (for sparse direct solvers).
+  virtual bool HasJacobian() const { return false; }
+  virtual void JacobianPattern(std::vector<int>& colptr, std::vector<int>& rowind) const {}
+  // values[k] is the entry of the pattern's k-th nonzero.
+  virtual bool Jacobian(double t, const double* y, double* values) { return false; }
+
+  // Called after every accepted internal step with the state at its end (peaks over steps).
+  virtual void OnStep(double t, const double* y) {}
+};
+
+struct IntegratorOptions {
+  std::string name = "cvode-bdf";  // cvode-bdf | cvode-adams | dopri5 | euler | rk4
+  double rtol = 1e-8;
+  double atol = 1e-10;
+  double step = 1e-3;       // fixed-step methods (euler, rk4)
+  double output_dt = 0.01;  // uniform output grid, independent of internal steps
+  long max_steps = 5'000'000;  // over the whole run
+  std::string linear_solver = "dense";  // cvode-bdf: dense | klu | spgmr
+  bool quadrature_error_control = false;  // CVODES: quadratures in the error test or not
+  double max_step = 0.0;                  // 0: no limit
+};
+
+enum class IntegratorStatus {
+  kOk,
+  kTooMuchWork,
+  kErrorTestFailures,
+  kConvergenceFailures,
+  kNonFinite,
+  kFailed,
+};
+std::string ToString(IntegratorStatus s);
+
+struct IntegratorStats {
+  long steps = 0;
+  long rhs_evals = 0;  // evaluations of f (quadrature evaluations not counted)
+  long jac_evals = 0;
+  long linear_setups = 0;
+  long error_test_failures = 0;
+  long nonlinear_conv_failures = 0;
+  long restarts = 0;  // re-initialisations at breakpoints
+  double wall_time_s = 0.0;
+};
+
+struct IntegrationResult {
+  IntegratorStatus status = IntegratorStatus::kOk;
+  std::string message;  // empty when kOk
+  double t_reached = 0.0;
+  IntegratorStats stats;
+  IntegratorOptions options;
+  bool ok() const { return status == IntegratorStatus::kOk; }
+};
+
+// Called at each output time t0, t0 + dt, ..., t1 (t0 + k*dt, never accumulated; t1 always
+// included) with the state and quadratures there.
+using OutputFn = std::function<void(double t, const double* y, const double* q)>;
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  virtual std::string Name() const = 0;
+  // Never throws on numerical failure: the status says what happened and where.
+  virtual IntegrationResult Integrate(OdeSystem& system, double t0, double t1,
+                                      const std::vector<double>& y0, const OutputFn& output) = 0;
+};
+
+// Throws std::invalid_argument for an unknown name or an option out of range.
+std::unique_ptr<Integrator> MakeIntegrator(const IntegratorOptions& options);
+const std::vector<std::string>& IntegratorNames();
+
+}  // namespace concord::ode

@@ -1,0 +1,12 @@
+# concord::studies — experiments, outputs, reports; cli/ holds the thin executable.
+file(GLOB CONCORD_STUDIES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(concord_studies STATIC ${CONCORD_STUDIES_SOURCES})
+add_library(concord::studies ALIAS concord_studies)
+target_include_directories(concord_studies PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(concord_studies PUBLIC concord::synthesis nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(concord_studies PRIVATE CONCORD_VERSION="${PROJECT_VERSION}"
+  CONCORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(concord cli/main.cpp)
+target_link_libraries(concord PRIVATE concord::studies CLI11::CLI11)
+set_target_properties(concord PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,33 @@
+// One Run function per subcommand; the CLI only fills these structs. Each returns the exit code
+// (DESIGN.md: 0 done, 1 ran but could not give what was asked); InputError means exit 2.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace concord {
+
+struct SimulateOptions {
+  std::string scenario;
+  std::string out;
+  std::vector<std::string> sets;  // KEY=VALUE, applied in order (--law etc. become sets)
+  std::string gains;              // replaces the scenario's gains file
+  bool force = false;
+  bool plots = true;
+  bool quiet = false;
+};
+int RunSimulate(const SimulateOptions& o);
+
+struct ReproduceOptions {
+  std::string what = "table2";  // table2 (more in later versions)
+  std::string scenario;         // default: data/paper/scenario.yaml
+  std::string out;
+  std::vector<std::string> sets;
+  bool force = false;
+  bool plots = true;
+};
+int RunReproduce(const ReproduceOptions& o);
+
+std::string VersionText();
+
+}  // namespace concord

@@ -1,0 +1,71 @@
+#include "studies/plots.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "studies/output_dir.h"
+
+namespace concord {
+
+namespace fs = std::filesystem;
+
+bool GnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+namespace {
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+void WritePlot(const fs::path& dir, const PlotSpec& spec) {
+  fs::create_directories(dir);
+  std::string data = "# x";
+  for (const auto& s : spec.series) data += "\t" + s;
+  data += "\n";
+  for (std::size_t k = 0; k < spec.x.size(); ++k) {
+    data += fmt::format("{}", spec.x[k]);
+    for (const auto& col : spec.y) data += fmt::format("\t{}", col[k]);
+    data += "\n";
+  }
+  WriteText(dir / (spec.name + ".dat"), data);
+
+  std::string gp;
+  gp += "# concord plot: edit and run `gnuplot " + spec.name + ".gp` in this folder.\n";
+  gp += "set terminal svg size 960,540 dynamic enhanced font 'sans,13' background rgb 'white'\n";
+  gp += "set output " + Quote(spec.name + ".svg") + "\n";
+  gp += "set title " + Quote(spec.title) + " noenhanced\n";
+  gp += "set xlabel " + Quote(spec.xlabel) + " noenhanced\n";
+  gp += "set ylabel " + Quote(spec.ylabel) + " noenhanced\n";
+  gp += "set grid lc rgb '#dddddd'\nset key outside right top noenhanced\n";
+  if (spec.logy) gp += "set logscale y\n";
+  int obj = 1;
+  for (const auto& [a, b] : spec.shaded)
+    gp += fmt::format("set object {} rect from {}, graph 0 to {}, graph 1 behind fc rgb '#f3e0c8' fs solid 0.6 noborder\n",
+                      obj++, a, b);
+  gp += "plot ";
+  for (std::size_t s = 0; s < spec.series.size(); ++s) {
+    if (s) gp += ", \\\n     ";
+    gp += fmt::format("{} using 1:{} with lines lw 1.5 title {}", Quote(spec.name + ".dat"), s + 2,
+                      Quote(spec.series[s]));
+  }
+  gp += "\n";
+  WriteText(dir / (spec.name + ".gp"), gp);
+
+  const std::string cmd = fmt::format("cd {} && gnuplot {} 2>{}", Quote(dir.string()),
+                                      Quote(spec.name + ".gp"), Quote(spec.name + ".gnuplot.log"));
+  if (std::system(cmd.c_str()) != 0) {
+    std::ifstream log(dir / (spec.name + ".gnuplot.log"));
+    std::string msg((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    throw std::runtime_error("gnuplot failed on " + (dir / (spec.name + ".gp")).string() + ": " + msg);
+  }
+  fs::remove(dir / (spec.name + ".gnuplot.log"));
+}
+
+}  // namespace concord

@@ -1,0 +1,50 @@
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "lib/errors.h"
+#include "lib/simulation.h"
+#include "solvers/versions.h"
+#include "studies/commands.h"
+#include "studies/common.h"
+#include "studies/output_dir.h"
+#include "studies/plots.h"
+#include "studies/simulate_outputs.h"
+
+namespace concord {
+
+std::string VersionText() {
+  const SolverVersions v = GetSolverVersions();
+  return fmt::format("concord {}\nSUNDIALS {}\nIpopt {}\nNLopt {}\nEigen {}\n", ConcordVersion(),
+                     v.sundials, v.ipopt, v.nlopt, v.eigen);
+}
+
+int RunSimulate(const SimulateOptions& o) {
+  // Validate everything the user gave before any output exists.
+  const Scenario s = LoadScenario(o.scenario, o.sets, o.gains);
+  if (o.plots && !GnuplotAvailable())
+    throw InputError("--plots", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox); pass --no-plots to skip plots");
+  OutputDir out(o.out, o.force);
+  for (const auto& w : s.warnings) std::cerr << "concord: warning: " << w << "\n";
+  const SimulationResult r = Simulate(s);
+  WriteSimulationOutputs(out.path(), s, r, o.plots);
+  out.Commit();
+  if (!o.quiet) {
+    std::cout << fmt::format("simulate: law {}, integrator {}: {} at t = {} ({} steps, {} RHS evaluations, {:.3f} s)\n",
+                             s.law.name, s.integrator.name, ode::ToString(r.integration.status),
+                             r.integration.t_reached, r.integration.stats.steps,
+                             r.integration.stats.rhs_evals, r.integration.stats.wall_time_s);
+    std::cout << fmt::format("{:>6} {:>14} {:>14} {:>14} {:>12}\n", "robot", "ISE", "IAE", "energy", "peak |u|");
+    for (const auto& m : r.robots)
+      std::cout << fmt::format("{:>6} {:>14.6g} {:>14.6g} {:>14.6g} {:>12.6g}\n", m.id, m.ise, m.iae,
+                               m.energy, m.peak_u);
+    std::cout << "outputs: " << out.final_path().string() << "\n";
+  }
+  if (!r.ok()) {
+    std::cerr << "concord: simulation stopped early: " << r.integration.message << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace concord
