@@ -63,7 +63,7 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment, YamlSource& 
     parts.push_back(p);
   }
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  // yaml-cpp nodes are handles: walk with copies so operator[] never rebinds a parent.
+  // yaml-cpp nodes are handles: operator= writes through them, reset() rebinds them.
   std::vector<YAML::Node> chain{root};
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
     YAML::Node parent = chain.back();
@@ -73,10 +73,10 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment, YamlSource& 
       YAML::Node m(YAML::NodeType::Map);
       m["all"] = YAML::Clone(child);
       parent[parts[k]] = m;
-      child = parent[parts[k]];
+      child.reset(parent[parts[k]]);  // rebind: operator= would copy into the old node
     } else if (!child.IsDefined() || child.IsNull()) {
       parent[parts[k]] = YAML::Node(YAML::NodeType::Map);
-      child = parent[parts[k]];
+      child.reset(parent[parts[k]]);  // rebind: operator= would copy into the old node
     } else if (!child.IsMap()) {
       throw InputError("--set " + assignment, key,
                        fmt::format("'{}' is {}, not a map", parts[k], Describe(child)));

@@ -28,8 +28,14 @@ struct PaperValue {
 // table2.yaml: laws.<law>.<severity>.<robot> = [ise, iae]
 PaperValue PaperTable2(const YAML::Node& t, const std::string& law, const std::string& sev, int robot) {
   PaperValue v;
-  const YAML::Node row = t["laws"][law][sev][std::to_string(robot)];
-  if (row.IsDefined() && row.IsSequence() && row.size() == 2) {
+  // Step by step: yaml-cpp throws on a lookup through a missing key (Lv has no "high" column).
+  YAML::Node row;
+  row.reset(t);
+  for (const std::string& key : {std::string("laws"), law, sev, std::to_string(robot)}) {
+    if (!row.IsMap() || !row[key]) return v;
+    row.reset(row[key]);  // rebind the handle; operator= would overwrite the table
+  }
+  if (row.IsSequence() && row.size() == 2) {
     v.present = true;
     v.ise = row[0].as<double>();
     v.iae = row[1].as<double>();

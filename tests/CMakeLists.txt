@@ -25,5 +25,8 @@ foreach(part solvers lib studies)
   foreach(src ${sources})
     get_filename_component(stem ${src} NAME_WE)
     concord_test(${part}_${stem} ${src} LIBS ${libs} LABELS ${part})
+    if(part STREQUAL "studies")
+      add_dependencies(${part}_${stem} concord)  # end-to-end tests run the executable
+    endif()
   endforeach()
 endforeach()

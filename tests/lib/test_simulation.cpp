@@ -1,0 +1,224 @@
+#define BOOST_TEST_MODULE simulation
+#include <boost/test/unit_test.hpp>
+#include <boost/test/data/test_case.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "lib/network.h"
+#include "lib/scenario.h"
+#include "lib/simulation.h"
+
+using namespace concord;
+namespace fs = std::filesystem;
+namespace bdata = boost::unit_test::data;
+
+namespace {
+
+const std::string kPaper = std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml";
+
+double Rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+// The fixed-gain linear closed loop (no adaptation, no faults) as y' = M y + b: exact because the
+// right-hand side is affine, so its columns are differences of evaluations.
+struct Affine {
+  Eigen::MatrixXd M;
+  Eigen::VectorXd b;
+};
+Affine Linearise(PlatoonSystem& sys) {
+  const int n = sys.StateSize();
+  Affine a;
+  a.M.resize(n, n);
+  a.b.resize(n);
+  std::vector<double> y(n, 0.0), f(n);
+  sys.BeginSegment(0.0, 1.0);
+  sys.Rhs(0.0, y.data(), f.data());
+  a.b = Eigen::Map<Eigen::VectorXd>(f.data(), n);
+  for (int k = 0; k < n; ++k) {
+    std::fill(y.begin(), y.end(), 0.0);
+    y[k] = 1.0;
+    sys.Rhs(0.0, y.data(), f.data());
+    a.M.col(k) = Eigen::Map<Eigen::VectorXd>(f.data(), n) - a.b;
+  }
+  return a;
+}
+
+// exp of the augmented [M b; 0 0] applied to [y0; 1].
+Eigen::VectorXd Exact(const Affine& a, const Eigen::VectorXd& y0, double t) {
+  const int n = static_cast<int>(y0.size());
+  Eigen::MatrixXd Ab = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  Ab.topLeftCorner(n, n) = a.M;
+  Ab.topRightCorner(n, 1) = a.b;
+  Eigen::VectorXd z(n + 1);
+  z << y0, 1.0;
+  return ((Ab * t).exp() * z).head(n);
+}
+
+// Van Loan: integral over [0, T] of (c^T y)^2 for the affine system, exactly.
+double ExactIse(const Affine& a, const Eigen::VectorXd& y0, const Eigen::VectorXd& c, double T) {
+  const int n = static_cast<int>(y0.size()) + 1;
+  Eigen::MatrixXd Ab = Eigen::MatrixXd::Zero(n, n);
+  Ab.topLeftCorner(n - 1, n - 1) = a.M;
+  Ab.topRightCorner(n - 1, 1) = a.b;
+  Eigen::VectorXd cz = Eigen::VectorXd::Zero(n);
+  cz.head(n - 1) = c;
+  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  V.topLeftCorner(n, n) = -Ab.transpose();
+  V.topRightCorner(n, n) = cz * cz.transpose();
+  V.bottomRightCorner(n, n) = Ab;
+  const Eigen::MatrixXd F = (V * T).exp();
+  const Eigen::MatrixXd W = F.bottomRightCorner(n, n).transpose() * F.topRightCorner(n, n);
+  Eigen::VectorXd z(n);
+  z << y0, 1.0;
+  return z.dot(W * z);
+}
+
+Scenario LinearScenario(const std::string& integrator, double horizon) {
+  return LoadScenario(kPaper, {"law.name=none", "faults.enabled=false", "horizon=" + std::to_string(horizon),
+                               "integrator.name=" + integrator, "output.dt=0.5"});
+}
+
+}  // namespace
+
+BOOST_DATA_TEST_CASE(linear_closed_loop_matches_the_matrix_exponential,
+                     bdata::make(std::vector<std::string>{"cvode-bdf", "cvode-adams", "dopri5", "rk4"}), name) {
+  Scenario s = LinearScenario(name, 10.0);
+  s.integrator.rtol = 1e-10;
+  s.integrator.atol = 1e-12;
+  const Platoon p = BuildPlatoon(s);
+  auto law = MakeLaw(s.law, 4, 2);
+  PlatoonSystem sys(p, *law);
+  const Affine a = Linearise(sys);
+  const std::vector<double> y0v = sys.InitialState();
+  const Eigen::VectorXd y0 = Eigen::Map<const Eigen::VectorXd>(y0v.data(), y0v.size());
+  const SimulationResult r = Simulate(s);
+  BOOST_REQUIRE(r.ok());
+  const double tol = name == "dopri5" ? 1e-7 : (name == "rk4" ? 1e-9 : 1e-8);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < r.trajectory.size(); k += 4) {
+    const Eigen::VectorXd ex = Exact(a, y0, r.trajectory.t[k]);
+    const Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(&r.trajectory.y[k * ex.size()], ex.size());
+    worst = std::max(worst, (y - ex).norm() / ex.norm());
+  }
+  BOOST_TEST(worst < tol, name << ": relative error " << worst);
+  // ISE of robot 3 against Van Loan's exact integral
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(y0.size());
+  c(4 * 3 + 2) = 1.0;
+  c(2) = -1.0;
+  const double ise = ExactIse(a, y0, c, 10.0);
+  BOOST_TEST(Rel(r.robots[2].ise, ise) < 100 * tol, name << ": ISE " << r.robots[2].ise << " exact " << ise);
+}
+
+BOOST_AUTO_TEST_CASE(euler_converges_at_first_order) {
+  std::vector<double> err;
+  Eigen::VectorXd ex;
+  for (double h : {4e-3, 2e-3, 1e-3}) {
+    Scenario s = LinearScenario("euler", 5.0);
+    s.integrator.step = h;
+    const SimulationResult r = Simulate(s);
+    BOOST_REQUIRE(r.ok());
+    if (ex.size() == 0) {
+      const Platoon p = BuildPlatoon(s);
+      auto law = MakeLaw(s.law, 4, 2);
+      PlatoonSystem sys(p, *law);
+      const auto y0v = sys.InitialState();
+      ex = Exact(Linearise(sys), Eigen::Map<const Eigen::VectorXd>(y0v.data(), y0v.size()), 5.0);
+    }
+    const std::size_t K = r.trajectory.size() - 1;
+    const Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(&r.trajectory.y[K * ex.size()], ex.size());
+    err.push_back((y - ex).norm());
+  }
+  const double order1 = std::log2(err[0] / err[1]), order2 = std::log2(err[1] / err[2]);
+  BOOST_TEST(std::abs(order1 - 1.0) < 0.1, "observed order " << order1);
+  BOOST_TEST(std::abs(order2 - 1.0) < 0.1, "observed order " << order2);
+}
+
+BOOST_AUTO_TEST_CASE(metrics_match_closed_form_integrals) {
+  // One free follower (A = B = 0, P = 0) and a still leader; a constant fault on v_x from t = 0
+  // drives v_x = -1 + t, so e = t - 1 changes sign at t = 1: on [0, 3]
+  // ISE = integral (t - 1)^2 = ((3 - 1)^3 + 1) / 3 = 3, IAE = 1/2 + (3 - 1)^2 / 2 = 2.5;
+  // position error p = -1 t + t^2 / 2 (from 0): ISE_p = integral (t^2/2 - t)^2 = t^5/20 - t^4/4 + t^3/3 at 3.
+  const fs::path dir = fs::temp_directory_path() / "concord_test_simulation";
+  fs::create_directories(dir);
+  std::ofstream(dir / "zero_gains.yaml") << "robots:\n  1: {P: [[0,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,0]]}\n";
+  const std::string z4 = "[[0,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,0]]", z42 = "[[0,0],[0,0],[0,0],[0,0]]";
+  std::ofstream(dir / "free.yaml")
+      << "horizon: 3\nleader: {A: " << z4 << ", B: " << z42 << ", u: [0, 0]}\n"
+      << "robots:\n  1: {A: " << z4 << ", B: " << z42 << ", x0: [0, 0, -1, 0], offset: [0, 0, 0, 0]}\n"
+      << "gains: zero_gains.yaml\nlaw: {name: none}\n"
+      << "faults: {signals: [{robot: 1, component: vx, window: [0, .inf], constant: 1}]}\n";
+  for (const std::string name : {"cvode-bdf", "cvode-adams", "dopri5", "rk4"}) {
+    const Scenario s = LoadScenario((dir / "free.yaml").string(), {"integrator.name=" + name,
+                                                                   "integrator.rtol=1e-10", "integrator.atol=1e-12"});
+    const SimulationResult r = Simulate(s);
+    BOOST_REQUIRE(r.ok());
+    const auto& m = r.robots[0];
+    BOOST_TEST(Rel(m.ise, 3.0) < 1e-8, name << " ISE " << m.ise);
+    BOOST_TEST(Rel(m.iae, 2.5) < 1e-6, name << " IAE " << m.iae);  // |e| has a kink at t = 1
+    const double T = 3.0;
+    const double ise_p = std::pow(T, 5) / 20 - std::pow(T, 4) / 4 + std::pow(T, 3) / 3;
+    BOOST_TEST(Rel(m.ise_p, ise_p) < 1e-8, name << " ISE_p " << m.ise_p << " vs " << ise_p);
+    BOOST_TEST(m.energy == 0.0);
+    // |e| <= 0.01 from t = 0.99 to 1.01 only, then grows: not converged by the end.
+    BOOST_TEST(!m.convergence[0].time.has_value());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(convergence_time_per_phase) {
+  // e = exp(-t) on [0, 10] with a band of 0.01 enters for good at ln(100).
+  std::vector<double> t, e;
+  for (int k = 0; k <= 1000; ++k) {
+    t.push_back(0.01 * k);
+    e.push_back(std::exp(-0.01 * k) * (0.01 * k < 5 || 0.01 * k > 6 ? 1.0 : 100.0));
+  }
+  const auto c = ConvergenceTimes(t, e, 0.01, {0.0, 6.0}, {5.0, 10.0});
+  BOOST_REQUIRE(c.size() == 2u);
+  BOOST_TEST(std::abs(*c[0].time - std::log(100.0)) < 1e-3);
+  // after t = 6 the error exp(-t) is already inside: converged at once
+  BOOST_TEST(*c[1].time == 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(paper_scenario_tolerance_convergence) {
+  // Full paper scenario (proposed law, all faults, noise on): ISE converges as rtol shrinks.
+  std::vector<std::vector<double>> ise;
+  for (double rtol : {1e-5, 1e-7, 1e-9, 1e-11}) {
+    const Scenario s = LoadScenario(kPaper, {"integrator.rtol=" + std::to_string(rtol),
+                                             "integrator.atol=" + std::to_string(rtol * 1e-2)});
+    const SimulationResult r = Simulate(s);
+    BOOST_REQUIRE_MESSAGE(r.ok(), r.integration.message);
+    std::vector<double> v;
+    for (const auto& m : r.robots) v.push_back(m.ise);
+    ise.push_back(v);
+  }
+  for (int i = 0; i < 5; ++i) {
+    const double ref = ise[3][i];
+    const double e5 = Rel(ise[0][i], ref), e7 = Rel(ise[1][i], ref), e9 = Rel(ise[2][i], ref);
+    BOOST_TEST(e9 < 1e-6, "robot " << i + 1 << " ISE error at rtol 1e-9: " << e9);
+    BOOST_TEST(e9 <= e7 * 1.0001 + 1e-12, "robot " << i + 1 << ": " << e9 << " vs " << e7);
+    BOOST_TEST(e7 <= e5 * 1.0001 + 1e-12, "robot " << i + 1 << ": " << e7 << " vs " << e5);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(backends_agree_on_the_paper_scenario) {
+  // Every backend on the full paper scenario (proposed law, faults and noise) against CVODE BDF at
+  // rtol 1e-11; the bound each must meet follows from its tolerance or step.
+  const auto ref_s = LoadScenario(kPaper, {"integrator.rtol=1e-11", "integrator.atol=1e-13"});
+  const SimulationResult ref = Simulate(ref_s);
+  BOOST_REQUIRE(ref.ok());
+  const std::vector<std::pair<std::vector<std::string>, double>> runs = {
+      {{"integrator.name=cvode-bdf", "integrator.rtol=1e-9", "integrator.atol=1e-11"}, 1e-6},
+      {{"integrator.name=cvode-adams", "integrator.rtol=1e-9", "integrator.atol=1e-11"}, 1e-6},
+      {{"integrator.name=dopri5", "integrator.rtol=1e-9", "integrator.atol=1e-11"}, 1e-6},
+      {{"integrator.name=rk4", "integrator.step=0.001"}, 1e-6},
+      {{"integrator.name=euler", "integrator.step=0.0001"}, 2e-2},  // first order
+  };
+  for (const auto& [sets, tol] : runs) {
+    const SimulationResult r = Simulate(LoadScenario(kPaper, sets));
+    BOOST_REQUIRE_MESSAGE(r.ok(), sets[0] << ": " << r.integration.message);
+    for (int i = 0; i < 5; ++i)
+      BOOST_TEST(Rel(r.robots[i].ise, ref.robots[i].ise) < tol,
+                 sets[0] << " robot " << i + 1 << ": " << r.robots[i].ise << " vs " << ref.robots[i].ise);
+  }
+}
