@@ -50,7 +50,9 @@ struct IntegratorOptions {
   double output_dt = 0.01;  // uniform output grid, independent of internal steps
   long max_steps = 5'000'000;  // over the whole run
   std::string linear_solver = "dense";  // cvode-bdf: dense | klu | spgmr
-  bool quadrature_error_control = false;  // CVODES: quadratures in the error test or not
+  // CVODES: quadratures in the error test. On by default: off, the metrics are integrated with
+  // steps chosen for the state alone, which can be far too long for them.
+  bool quadrature_error_control = true;
   double max_step = 0.0;                  // 0: no limit
 };
 
