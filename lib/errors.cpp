@@ -9,7 +9,10 @@ namespace {
 // "<source>: <field>: <what_is_wrong>", leaving out empty parts and their separators.
 std::string Compose(const std::string& source, const std::string& field, const std::string& what) {
   std::string out;
-  for (const std::string* part : {&source, &field, &what}) {
+  // "--set law.r" already names the field.
+  const std::string none;
+  const std::string& f = source == "--set " + field ? none : field;
+  for (const std::string* part : {&source, &f, &what}) {
     if (part->empty()) continue;
     if (!out.empty()) out += ": ";
     out += *part;

@@ -356,7 +356,7 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file,
   s.integrator.max_steps = integ.Integer("max_steps", 5'000'000);
   if (s.integrator.max_steps < 1) integ.Fail("max_steps", "expected an integer >= 1");
   s.integrator.linear_solver = integ.Choice("linear_solver", "dense", {"dense", "klu", "spgmr"});
-  s.integrator.quadrature_error_control = integ.Bool("quadrature_error_control", false);
+  s.integrator.quadrature_error_control = integ.Bool("quadrature_error_control", true);
   s.integrator.max_step = integ.Number("max_step", 0.0);
   if (s.integrator.max_step < 0) integ.Fail("max_step", "expected a number >= 0 (0: no limit)");
   if (s.integrator.step > s.horizon) integ.Fail("step", "the step is longer than the horizon");
@@ -412,16 +412,18 @@ FaultModel BuildFaults(const Scenario& s) {
         t.b = f.ramp->second;
         sig.terms.push_back(t);
       }
-      if (f.noise) {
+      // A zero noise term has no value and no discontinuities: leave it out.
+      const double sigma = f.noise_sigma.value_or(s.faults.noise_sigma);
+      if (f.noise && (sigma > 0.0 || f.noise_mean != 0.0)) {
         FaultTerm t;
         t.kind = FaultTerm::Kind::kNoise;
-        t.sigma = f.noise_sigma.value_or(s.faults.noise_sigma);
+        t.sigma = sigma;
         t.mean = f.noise_mean;
         // Default: an independent stream per robot and component.
         t.stream = f.stream.value_or(1000u * static_cast<std::uint64_t>(f.robot) + f.component_index);
         sig.terms.push_back(t);
       }
-      signals.push_back(std::move(sig));
+      if (!sig.terms.empty()) signals.push_back(std::move(sig));
     }
   }
   return FaultModel(std::move(signals), s.faults.seed, s.faults.sample_period);

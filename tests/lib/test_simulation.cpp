@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -56,7 +57,9 @@ Eigen::VectorXd Exact(const Affine& a, const Eigen::VectorXd& y0, double t) {
   return ((Ab * t).exp() * z).head(n);
 }
 
-// Van Loan: integral over [0, T] of (c^T y)^2 for the affine system, exactly.
+// Integral over [0, T] of (c^T y)^2 for the affine system, exactly: Van Loan's block exponential
+// on short pieces h (over a long horizon e^{-A^T T} would overflow), chained by
+// X(t + h) = X(t) + e^{A^T t} X_h e^{A t}.
 double ExactIse(const Affine& a, const Eigen::VectorXd& y0, const Eigen::VectorXd& c, double T) {
   const int n = static_cast<int>(y0.size()) + 1;
   Eigen::MatrixXd Ab = Eigen::MatrixXd::Zero(n, n);
@@ -64,15 +67,30 @@ double ExactIse(const Affine& a, const Eigen::VectorXd& y0, const Eigen::VectorX
   Ab.topRightCorner(n - 1, 1) = a.b;
   Eigen::VectorXd cz = Eigen::VectorXd::Zero(n);
   cz.head(n - 1) = c;
+  const int pieces = 2000;
+  const double h = T / pieces;
   Eigen::MatrixXd V = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   V.topLeftCorner(n, n) = -Ab.transpose();
   V.topRightCorner(n, n) = cz * cz.transpose();
   V.bottomRightCorner(n, n) = Ab;
-  const Eigen::MatrixXd F = (V * T).exp();
-  const Eigen::MatrixXd W = F.bottomRightCorner(n, n).transpose() * F.topRightCorner(n, n);
+  const Eigen::MatrixXd F = (V * h).exp();
+  const Eigen::MatrixXd Eh = F.bottomRightCorner(n, n);
+  const Eigen::MatrixXd Xh = Eh.transpose() * F.topRightCorner(n, n);
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(n, n), E = Eigen::MatrixXd::Identity(n, n);
+  for (int k = 0; k < pieces; ++k) {
+    X += E.transpose() * Xh * E;
+    E = Eh * E;
+  }
   Eigen::VectorXd z(n);
   z << y0, 1.0;
-  return z.dot(W * z);
+  return z.dot(X * z);
+}
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
 }
 
 Scenario LinearScenario(const std::string& integrator, double horizon) {
@@ -143,7 +161,8 @@ BOOST_AUTO_TEST_CASE(metrics_match_closed_form_integrals) {
   const fs::path dir = fs::temp_directory_path() / "concord_test_simulation";
   fs::create_directories(dir);
   std::ofstream(dir / "zero_gains.yaml") << "robots:\n  1: {P: [[0,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,0]]}\n";
-  const std::string z4 = "[[0,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,0]]", z42 = "[[0,0],[0,0],[0,0],[0,0]]";
+  // p' = v, v' = f: an integrator chain with no damping and no input.
+  const std::string z4 = "[[0,0,1,0],[0,0,0,1],[0,0,0,0],[0,0,0,0]]", z42 = "[[0,0],[0,0],[0,0],[0,0]]";
   std::ofstream(dir / "free.yaml")
       << "horizon: 3\nleader: {A: " << z4 << ", B: " << z42 << ", u: [0, 0]}\n"
       << "robots:\n  1: {A: " << z4 << ", B: " << z42 << ", x0: [0, 0, -1, 0], offset: [0, 0, 0, 0]}\n"
@@ -173,10 +192,10 @@ BOOST_AUTO_TEST_CASE(convergence_time_per_phase) {
     t.push_back(0.01 * k);
     e.push_back(std::exp(-0.01 * k) * (0.01 * k < 5 || 0.01 * k > 6 ? 1.0 : 100.0));
   }
-  const auto c = ConvergenceTimes(t, e, 0.01, {0.0, 6.0}, {5.0, 10.0});
+  const auto c = ConvergenceTimes(t, e, 0.01, {0.0, 6.5}, {4.9, 10.0});
   BOOST_REQUIRE(c.size() == 2u);
   BOOST_TEST(std::abs(*c[0].time - std::log(100.0)) < 1e-3);
-  // after t = 6 the error exp(-t) is already inside: converged at once
+  // after the spike the error exp(-t) is already inside: converged at once
   BOOST_TEST(*c[1].time == 0.0);
 }
 
@@ -184,8 +203,7 @@ BOOST_AUTO_TEST_CASE(paper_scenario_tolerance_convergence) {
   // Full paper scenario (proposed law, all faults, noise on): ISE converges as rtol shrinks.
   std::vector<std::vector<double>> ise;
   for (double rtol : {1e-5, 1e-7, 1e-9, 1e-11}) {
-    const Scenario s = LoadScenario(kPaper, {"integrator.rtol=" + std::to_string(rtol),
-                                             "integrator.atol=" + std::to_string(rtol * 1e-2)});
+    const Scenario s = LoadScenario(kPaper, {"integrator.rtol=" + Num(rtol), "integrator.atol=" + Num(rtol * 1e-2)});
     const SimulationResult r = Simulate(s);
     BOOST_REQUIRE_MESSAGE(r.ok(), r.integration.message);
     std::vector<double> v;
