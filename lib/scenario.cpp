@@ -349,7 +349,7 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file,
   lyap.Finish();
 
   YamlReader integ = top.Map("integrator");
-  s.integrator.name = integ.Choice("name", "cvode-bdf", ode::IntegratorNames());
+  s.integrator.name = integ.Choice("name", "dopri5", ode::IntegratorNames());
   s.integrator.rtol = integ.Positive("rtol", 1e-8);
   s.integrator.atol = integ.Positive("atol", 1e-10);
   s.integrator.step = integ.Positive("step", 1e-3);

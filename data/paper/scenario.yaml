@@ -43,7 +43,7 @@ lyapunov:
   gamma1: 1                  # gamma_i1 of (9) (not given by the paper)
   gamma2: 1                  # gamma_i2 of (9) (not given by the paper)
 integrator:
-  name: cvode-bdf
+  name: dopri5               # fastest at every accuracy here (README, "Integrators")
   rtol: 1.0e-8
   atol: 1.0e-10
   step: 0.001                # fixed-step methods: the paper's T

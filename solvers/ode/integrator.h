@@ -43,7 +43,7 @@ class OdeSystem {
 };
 
 struct IntegratorOptions {
-  std::string name = "cvode-bdf";  // cvode-bdf | cvode-adams | dopri5 | euler | rk4
+  std::string name = "dopri5";  // cvode-bdf | cvode-adams | dopri5 | euler | rk4
   double rtol = 1e-8;
   double atol = 1e-10;
   double step = 1e-3;       // fixed-step methods (euler, rk4)

@@ -64,7 +64,7 @@ BOOST_AUTO_TEST_CASE(paper_scenario_defaults) {
   BOOST_TEST(s.graph.g(1) == 1.0);
   BOOST_TEST(s.graph.a(3, 2) == 1.0);
   BOOST_TEST(s.graph.a(3, 1) == 0.0);
-  BOOST_TEST(s.integrator.name == "cvode-bdf");
+  BOOST_TEST(s.integrator.name == "dopri5");
   BOOST_TEST(s.warnings.empty());
 }
 

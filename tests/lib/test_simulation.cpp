@@ -199,11 +199,13 @@ BOOST_AUTO_TEST_CASE(convergence_time_per_phase) {
   BOOST_TEST(*c[1].time == 0.0);
 }
 
-BOOST_AUTO_TEST_CASE(paper_scenario_tolerance_convergence) {
+BOOST_DATA_TEST_CASE(paper_scenario_tolerance_convergence,
+                     bdata::make(std::vector<std::string>{"dopri5", "cvode-bdf"}), name) {
   // Full paper scenario (proposed law, all faults, noise on): ISE converges as rtol shrinks.
   std::vector<std::vector<double>> ise;
   for (double rtol : {1e-5, 1e-7, 1e-9, 1e-11}) {
-    const Scenario s = LoadScenario(kPaper, {"integrator.rtol=" + Num(rtol), "integrator.atol=" + Num(rtol * 1e-2)});
+    const Scenario s = LoadScenario(kPaper, {"integrator.name=" + name, "integrator.rtol=" + Num(rtol),
+                                             "integrator.atol=" + Num(rtol * 1e-2)});
     const SimulationResult r = Simulate(s);
     BOOST_REQUIRE_MESSAGE(r.ok(), r.integration.message);
     std::vector<double> v;
@@ -213,16 +215,16 @@ BOOST_AUTO_TEST_CASE(paper_scenario_tolerance_convergence) {
   for (int i = 0; i < 5; ++i) {
     const double ref = ise[3][i];
     const double e5 = Rel(ise[0][i], ref), e7 = Rel(ise[1][i], ref), e9 = Rel(ise[2][i], ref);
-    BOOST_TEST(e9 < 1e-6, "robot " << i + 1 << " ISE error at rtol 1e-9: " << e9);
-    BOOST_TEST(e9 <= e7 * 1.0001 + 1e-12, "robot " << i + 1 << ": " << e9 << " vs " << e7);
-    BOOST_TEST(e7 <= e5 * 1.0001 + 1e-12, "robot " << i + 1 << ": " << e7 << " vs " << e5);
+    BOOST_TEST(e9 < 1e-6, name << " robot " << i + 1 << " ISE error at rtol 1e-9: " << e9);
+    BOOST_TEST(e9 <= e7 * 1.0001 + 1e-12, name << " robot " << i + 1 << ": " << e9 << " vs " << e7);
+    BOOST_TEST(e7 <= e5 * 1.0001 + 1e-12, name << " robot " << i + 1 << ": " << e7 << " vs " << e5);
   }
 }
 
 BOOST_AUTO_TEST_CASE(backends_agree_on_the_paper_scenario) {
   // Every backend on the full paper scenario (proposed law, faults and noise) against CVODE BDF at
   // rtol 1e-11; the bound each must meet follows from its tolerance or step.
-  const auto ref_s = LoadScenario(kPaper, {"integrator.rtol=1e-11", "integrator.atol=1e-13"});
+  const auto ref_s = LoadScenario(kPaper, {"integrator.name=cvode-bdf", "integrator.rtol=1e-11", "integrator.atol=1e-13"});
   const SimulationResult ref = Simulate(ref_s);
   BOOST_REQUIRE(ref.ok());
   const std::vector<std::pair<std::vector<std::string>, double>> runs = {
@@ -239,4 +241,34 @@ BOOST_AUTO_TEST_CASE(backends_agree_on_the_paper_scenario) {
       BOOST_TEST(Rel(r.robots[i].ise, ref.robots[i].ise) < tol,
                  sets[0] << " robot " << i + 1 << ": " << r.robots[i].ise << " vs " << ref.robots[i].ise);
   }
+}
+
+BOOST_AUTO_TEST_CASE(noise_is_the_same_whatever_the_integrator) {
+  // A free follower (p' = v, v' = f) driven only by held white noise on [0.2, 0.7]: v(1) is exactly
+  // T * (sum of the held samples), which every integrator must reproduce, since each steps onto
+  // every sample boundary and the noise is a function of (seed, stream, k) alone.
+  const fs::path dir = fs::temp_directory_path() / "concord_test_simulation";
+  fs::create_directories(dir);
+  std::ofstream(dir / "zero_gains.yaml") << "robots:\n  1: {P: [[0,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,0]]}\n";
+  const std::string a4 = "[[0,0,1,0],[0,0,0,1],[0,0,0,0],[0,0,0,0]]", z42 = "[[0,0],[0,0],[0,0],[0,0]]";
+  std::ofstream(dir / "noise.yaml")
+      << "horizon: 1\nleader: {A: " << a4 << ", B: " << z42 << ", u: [0, 0]}\n"
+      << "robots:\n  1: {A: " << a4 << ", B: " << z42 << ", offset: [0, 0, 0, 0]}\n"
+      << "gains: zero_gains.yaml\nlaw: {name: none}\n"
+      << "faults: {seed: 7, noise_sigma: 0.5, signals: [{robot: 1, component: vx, window: [0.2, 0.7], noise: true}]}\n";
+  const Scenario base = LoadScenario((dir / "noise.yaml").string());
+  const FaultModel f = BuildFaults(base);
+  double exact = 0.0;
+  for (int k = 200; k < 700; ++k) exact += 1e-3 * f.Value(0, (k + 0.5) * 1e-3);
+  BOOST_TEST(std::abs(exact) > 1e-3);  // a real signal
+  for (const std::string name : {"cvode-bdf", "cvode-adams", "dopri5", "rk4", "euler"}) {
+    const SimulationResult r = Simulate(LoadScenario((dir / "noise.yaml").string(), {"integrator.name=" + name}));
+    BOOST_REQUIRE(r.ok());
+    const double v = r.trajectory.Y(r.trajectory.size() - 1, 4 + 2);
+    BOOST_TEST(std::abs(v - exact) < 1e-9, name << ": v(1) = " << v << ", exact " << exact);
+    BOOST_TEST(r.integration.stats.restarts >= 500, name);
+  }
+  // another seed gives another signal
+  const Scenario other = LoadScenario((dir / "noise.yaml").string(), {"faults.seed=8"});
+  BOOST_TEST(BuildFaults(other).Value(0, 0.3005) != f.Value(0, 0.3005));
 }

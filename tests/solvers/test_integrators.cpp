@@ -411,6 +411,7 @@ BOOST_AUTO_TEST_CASE(make_integrator_rejects_bad_options) {
   o.name = "cvode";
   rejects(o, "name");
   o = {};
+  o.name = "cvode-bdf";
   o.linear_solver = "lapack";
   rejects(o, "linear_solver");
   o = {};

@@ -79,7 +79,7 @@ BOOST_AUTO_TEST_CASE(simulate_writes_every_output) {
   BOOST_TEST(m["robots"][1]["id"] == 2);
   BOOST_TEST(m["robots"][1]["ise"].get<double>() > 0.0);
   BOOST_TEST(m["integrator"]["statistics"]["steps"].get<long>() > 0);
-  BOOST_TEST(m["integrator"]["options"]["name"] == "cvode-bdf");
+  BOOST_TEST(m["integrator"]["options"]["name"] == "dopri5");
   BOOST_TEST(m["seed"] == 1);
   BOOST_TEST(m["readings"]["law.sum_form"] == "eta");
   BOOST_TEST(m["versions"]["sundials"].get<std::string>().rfind("6.", 0) == 0);
