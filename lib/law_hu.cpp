@@ -41,6 +41,29 @@ class HuLaw final : public ControlLaw {
     zdot[0] = eta.dot(tn_);
   }
 
+  // du/dx = k_ff B^+ (A_0 - A_i), du/deta = c K, du/dc = K eta; dcdot/deta = eta^T (Gamma + Gamma^T).
+  bool HasJacobian() const override { return true; }
+  void JacobianStructure(const RobotContext& ctx, LawJacobian& mask) const override {
+    const Eigen::MatrixXd SK = Structure(ctx.gains->K);
+    const Eigen::MatrixXd& G = ctx.gains->Gamma;
+    if (o_.hu_feedforward != 0.0) mask.du_dx = Structure(fx_[ctx.i]);
+    mask.du_deta = SK;
+    mask.du_dz.col(0) = SK.rowwise().sum();
+    mask.dzdot_deta.row(0) = Structure(G + G.transpose()).colwise().sum();
+  }
+  void Jacobian(const RobotContext& ctx, const double* z, LawJacobian& J) override {
+    const int n = ctx.agent->n();
+    Eigen::Map<const Eigen::VectorXd> eta(ctx.eta, n);
+    const Eigen::MatrixXd& K = ctx.gains->K;
+    const Eigen::MatrixXd& G = ctx.gains->Gamma;
+    J.du_dx = o_.hu_feedforward * fx_[ctx.i];
+    J.du_deta = z[0] * K;
+    J.du_dz.col(0).noalias() = K * eta;
+    tn_.noalias() = G * eta;
+    tn_.noalias() += G.transpose() * eta;
+    J.dzdot_deta.row(0) = tn_.transpose();
+  }
+
   std::vector<std::pair<std::string, std::string>> Readings() const override {
     return {{"law.c0", fmt::format("{}", c0_.all)},
             {"law.hu_feedforward", fmt::format("{}", o_.hu_feedforward)},

@@ -25,6 +25,30 @@ class LvLaw final : public ControlLaw {
     zdot[0] = -o_.phi.at(ctx.i) * (c - 1.0) + eta.dot(tn_);
   }
 
+  // du/deta = c K, du/dc = K eta; dcdot/deta = eta^T (Gamma + Gamma^T) (Gamma is not symmetric
+  // in general), dcdot/dc = -phi.
+  bool HasJacobian() const override { return true; }
+  void JacobianStructure(const RobotContext& ctx, LawJacobian& mask) const override {
+    const Eigen::MatrixXd SK = Structure(ctx.gains->K);
+    const Eigen::MatrixXd& G = ctx.gains->Gamma;
+    mask.du_deta = SK;
+    mask.du_dz.col(0) = SK.rowwise().sum();
+    mask.dzdot_deta.row(0) = Structure(G + G.transpose()).colwise().sum();
+    mask.dzdot_dz(0, 0) = o_.phi.at(ctx.i) != 0.0;
+  }
+  void Jacobian(const RobotContext& ctx, const double* z, LawJacobian& J) override {
+    const int n = ctx.agent->n();
+    Eigen::Map<const Eigen::VectorXd> eta(ctx.eta, n);
+    const Eigen::MatrixXd& K = ctx.gains->K;
+    const Eigen::MatrixXd& G = ctx.gains->Gamma;
+    J.du_deta = z[0] * K;
+    J.du_dz.col(0).noalias() = K * eta;
+    tn_.noalias() = G * eta;
+    tn_.noalias() += G.transpose() * eta;
+    J.dzdot_deta.row(0) = tn_.transpose();
+    J.dzdot_dz(0, 0) = -o_.phi.at(ctx.i);
+  }
+
   std::vector<std::pair<std::string, std::string>> Readings() const override {
     return {{"law.phi", fmt::format("{}", o_.phi.all)},
             {"law.c0", fmt::format("{}", c0_.all)},

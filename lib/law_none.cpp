@@ -16,6 +16,14 @@ class NoAdaptationLaw final : public ControlLaw {
     Eigen::Map<Eigen::VectorXd> u(u_out, ctx.agent->m());
     u.noalias() = ctx.gains->K * eta;
   }
+  // u = K eta: du/deta = K, constant.
+  bool HasJacobian() const override { return true; }
+  void JacobianStructure(const RobotContext& ctx, LawJacobian& mask) const override {
+    mask.du_deta = Structure(ctx.gains->K);
+  }
+  void Jacobian(const RobotContext& ctx, const double*, LawJacobian& J) override {
+    J.du_deta = ctx.gains->K;
+  }
   std::vector<std::pair<std::string, std::string>> Readings() const override {
     return {{"law.gains_from", o_.gains_from}};
   }

@@ -22,6 +22,23 @@ const std::vector<std::pair<std::string, Factory>>& Registry() {
 
 }  // namespace
 
+void LawJacobian::Resize(int n, int m, int na, int neighbours) {
+  for (auto* M : {&du_dx, &du_dxi, &du_deta}) M->resize(m, n);
+  du_dz.resize(m, na);
+  for (auto* M : {&dzdot_dx, &dzdot_dxi, &dzdot_deta}) M->resize(na, n);
+  dzdot_dz.resize(na, na);
+  dzdot_drel.assign(neighbours, Eigen::MatrixXd(na, n));
+  SetZero();
+}
+
+void LawJacobian::SetZero() {
+  for (auto* M : {&du_dx, &du_dxi, &du_deta, &du_dz, &dzdot_dx, &dzdot_dxi, &dzdot_deta, &dzdot_dz})
+    M->setZero();
+  for (auto& M : dzdot_drel) M.setZero();
+}
+
+Eigen::MatrixXd Structure(const Eigen::MatrixXd& M) { return (M.array() != 0.0).cast<double>(); }
+
 const std::vector<std::string>& LawNames() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;

@@ -43,6 +43,26 @@ struct RobotContext {
   const double* u0 = nullptr;      // leader input
 };
 
+// Partial derivatives of robot i's law outputs, u_i (m entries) and zdot_i (na entries), each with
+// respect to one input while the others are held: x_i, xi_i, eta_i, z_i and, for laws that use
+// neighbours' errors one by one, the relative errors rel_ij = xi_i - xi_j of the in-neighbours
+// (dzdot_drel[k]: the k-th of Graph::InNeighbours(i)). Any function of the xi_j can be written in
+// xi_i and the rel_ij; rel_ij is what robot i measures and never involves the leader, so a law's
+// pattern does not pick up the leader where only differences enter. The network applies the
+// chain rule. Sized once by the network; laws fill it in place.
+struct LawJacobian {
+  Eigen::MatrixXd du_dx, du_dxi, du_deta;              // m x n
+  Eigen::MatrixXd du_dz;                               // m x na
+  Eigen::MatrixXd dzdot_dx, dzdot_dxi, dzdot_deta;     // na x n
+  Eigen::MatrixXd dzdot_dz;                            // na x na
+  std::vector<Eigen::MatrixXd> dzdot_drel;             // na x n per in-neighbour
+  void Resize(int n, int m, int na, int neighbours);
+  void SetZero();
+};
+
+// 1 where M is nonzero, 0 elsewhere: for JacobianStructure.
+Eigen::MatrixXd Structure(const Eigen::MatrixXd& M);
+
 class ControlLaw {
  public:
   virtual ~ControlLaw() = default;
@@ -54,6 +74,16 @@ class ControlLaw {
   virtual void InitialAdaptive(int i, double* z) const = 0;
   // u (m entries) and zdot (AdaptiveNames().size() entries). Must not allocate.
   virtual void Evaluate(const RobotContext& ctx, const double* z, double* u, double* zdot) = 0;
+  // Analytic partial derivatives (for implicit integrators with sparse linear solvers). Optional:
+  // a law without them leaves the network without an analytic Jacobian.
+  virtual bool HasJacobian() const { return false; }
+  // Marks (nonzero) every entry of mask that can be nonzero at some state for robot ctx.i. mask
+  // arrives sized and zeroed; ctx holds i, followers, agent, gains and graph, but no state: the
+  // structure follows from the law's form, readings, parameters and gains only.
+  virtual void JacobianStructure(const RobotContext& ctx, LawJacobian& mask) const {}
+  // The partials at (ctx, z). J arrives sized and zeroed; write only the nonzero blocks. Must not
+  // allocate.
+  virtual void Jacobian(const RobotContext& ctx, const double* z, LawJacobian& J) {}
   // (key, value) of every reading and parameter this law applies, for the outputs.
   virtual std::vector<std::pair<std::string, std::string>> Readings() const = 0;
 };

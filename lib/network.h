@@ -25,7 +25,8 @@ struct Platoon {
 enum Metric : int { kIseV = 0, kIaeV, kIseP, kIaeP, kEnergy, kMetricCount };
 
 // y = [x_0, x_1, ..., x_N, z_1, ..., z_N]; q = [metrics of robot 1, ..., robot N].
-// Work per evaluation is O(N + edges) and allocation-free.
+// Work per evaluation (right-hand side or Jacobian) is O(N + edges) and allocation-free. The
+// platoon, its graph included, must not change while the system refers to it.
 class PlatoonSystem final : public ode::OdeSystem {
  public:
   PlatoonSystem(const Platoon& platoon, ControlLaw& law);
@@ -37,6 +38,13 @@ class PlatoonSystem final : public ode::OdeSystem {
   bool Rhs(double t, const double* y, double* ydot) override;
   bool QuadratureRhs(double t, const double* y, double* qdot) override;
   void OnStep(double t, const double* y) override;
+
+  // Analytic df/dy (when the law has one), for sparse direct solvers. The pattern follows the
+  // graph at construction: O(N + edges) blocks, each holding the entries that can be nonzero.
+  bool HasJacobian() const override { return law_.HasJacobian(); }
+  void JacobianPattern(std::vector<int>& colptr, std::vector<int>& rowind) const override;
+  // Allocation-free; false when a value is not finite.
+  bool Jacobian(double t, const double* y, double* values) override;
 
   std::vector<double> InitialState() const;
   int followers() const { return N_; }
@@ -53,6 +61,15 @@ class PlatoonSystem final : public ode::OdeSystem {
 
  private:
   void Evaluate(double t, const double* y);
+  RobotContext Context(int i, const double* y) const;
+  // Robot i's strip of df/dy: rows [x_i; z_i], column groups [x_0 | x_i | in-neighbours x_j | z_i],
+  // column-major at out, by the chain rule through xi and eta. minus is the sign of the chain
+  // rule's negative terms: -1 for values; +1 with the law's mask, |A_i| and |B_i| gives the
+  // structure (a sum of nonnegative terms is > 0 exactly where some term can be nonzero).
+  void AssembleStrip(int i, const LawJacobian& J, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                     double minus, double* out);
+  int StripWidth(int i) const;
+  void BuildJacobian();
   const Platoon& p_;
   ControlLaw& law_;
   FaultModel faults_;  // own copy: it holds the current segment's piece
@@ -62,6 +79,14 @@ class PlatoonSystem final : public ode::OdeSystem {
   double last_t_ = 0.0;
   bool cached_ = false;
   std::vector<double> peak_u_;
+
+  // Jacobian: per-robot law partials, the strips (leader's d x_0'/d x_0 = A_0 first, written
+  // once), and the pattern, whose k-th nonzero is strips_[source_[k]].
+  std::vector<LawJacobian> law_jac_;
+  std::vector<int> strip_offset_;  // [i]: robot i's strip; [0]: the leader's
+  std::vector<double> strips_;
+  std::vector<int> colptr_, rowind_, source_;
+  Eigen::MatrixXd tu_, tz_;  // chain-rule scratch: m x n, na x n
 };
 
 }  // namespace concord

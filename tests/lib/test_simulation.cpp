@@ -101,8 +101,12 @@ Scenario LinearScenario(const std::string& integrator, double horizon) {
 }  // namespace
 
 BOOST_DATA_TEST_CASE(linear_closed_loop_matches_the_matrix_exponential,
-                     bdata::make(std::vector<std::string>{"cvode-bdf", "cvode-adams", "dopri5", "rk4"}), name) {
+                     bdata::make(std::vector<std::string>{"cvode-bdf", "cvode-bdf/klu", "cvode-bdf/spgmr",
+                                                          "cvode-adams", "dopri5", "rk4"}),
+                     spec) {
+  const std::string name = spec.substr(0, spec.find('/'));
   Scenario s = LinearScenario(name, 10.0);
+  if (spec.find('/') != std::string::npos) s.integrator.linear_solver = spec.substr(spec.find('/') + 1);
   s.integrator.rtol = 1e-10;
   s.integrator.atol = 1e-12;
   const Platoon p = BuildPlatoon(s);
