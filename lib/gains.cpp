@@ -1,5 +1,7 @@
 #include "lib/gains.h"
 
+#include <sstream>
+
 #include <fmt/format.h>
 
 #include "lib/errors.h"
@@ -48,9 +50,10 @@ GainSet LoadGains(const std::string& path) {
     g.P = r.Matrix("P", -1, -1);
     if (g.P.rows() != g.P.cols())
       r.Fail("P", fmt::format("expected a square matrix, found {}x{}", g.P.rows(), g.P.cols()));
-    if (r.Has("K")) g.K_file = r.Matrix("K", -1, static_cast<int>(g.P.rows()));
-    if (r.Has("Gamma")) g.Gamma_file = r.Matrix("Gamma", static_cast<int>(g.P.rows()), static_cast<int>(g.P.rows()));
-    if (r.Has("Q")) g.Q = r.Matrix("Q", static_cast<int>(g.P.rows()), static_cast<int>(g.P.rows()));
+    // Sizes against the robot are checked by CompleteGains, P first.
+    if (r.Has("K")) g.K_file = r.Matrix("K", -1, -1);
+    if (r.Has("Gamma")) g.Gamma_file = r.Matrix("Gamma", -1, -1);
+    if (r.Has("Q")) g.Q = r.Matrix("Q", -1, -1);
     r.Finish();
     set.robots[id] = std::move(g);
   }
@@ -73,6 +76,15 @@ void CompleteGains(GainSet& gains, const std::map<int, Agent>& agents, const std
       throw InputError(file, fmt::format("robots.{}.P", id),
                        fmt::format("robot {} has {} states: expected a {}x{} P, found {}x{}", id, n, n,
                                    n, g.P.rows(), g.P.cols()));
+    auto check = [&](const Eigen::MatrixXd& M, const char* name, int rows, int cols) {
+      if (M.size() && (M.rows() != rows || M.cols() != cols))
+        throw InputError(file, fmt::format("robots.{}.{}", id, name),
+                         fmt::format("robot {} has {} states and {} inputs: expected a {}x{} {}, found {}x{}", id, n, m,
+                                     rows, cols, name, M.rows(), M.cols()));
+    };
+    check(g.K_file, "K", m, n);
+    check(g.Gamma_file, "Gamma", n, n);
+    check(g.Q, "Q", n, n);
     if (gains.convention == "inverse" && std::abs(g.P.determinant()) < 1e-300)
       throw InputError(file, fmt::format("robots.{}.P", id), "singular P with the inverse convention");
     if (from == "file") {
@@ -94,6 +106,44 @@ void CompleteGains(GainSet& gains, const std::map<int, Agent>& agents, const std
       throw InputError(file, fmt::format("robots.{}", id),
                        fmt::format("gains for robot {}, but the scenario has robots 1..{}", id,
                                    agents.empty() ? 0 : agents.rbegin()->first));
+}
+
+}  // namespace concord
+
+namespace concord {
+
+namespace {
+
+std::string MatrixText(const Eigen::MatrixXd& M, int indent) {
+  std::string out = "[";
+  for (int i = 0; i < M.rows(); ++i) {
+    if (i) out += ",\n" + std::string(indent + 1, ' ');
+    out += "[";
+    for (int j = 0; j < M.cols(); ++j) out += fmt::format("{}{}", j ? ", " : "", M(i, j) + 0.0);  // no -0
+    out += "]";
+  }
+  return out + "]";
+}
+
+}  // namespace
+
+std::string GainsToYaml(const GainSet& gains, const std::string& header, const std::map<int, std::string>& notes) {
+  std::string out;
+  std::istringstream lines(header);
+  for (std::string line; std::getline(lines, line);) out += "# " + line + "\n";
+  out += "schema: concord.gains/1\n";
+  out += fmt::format("convention: {}\n", gains.convention);
+  out += "robots:\n";
+  for (const auto& [id, g] : gains.robots) {
+    auto it = notes.find(id);
+    if (it != notes.end()) out += "  # " + it->second + "\n";
+    out += fmt::format("  {}:\n", id);
+    out += "    P: " + MatrixText(g.P, 7) + "\n";
+    if (g.K.size()) out += "    K: " + MatrixText(g.K, 7) + "\n";
+    if (g.Gamma.size()) out += "    Gamma: " + MatrixText(g.Gamma, 11) + "\n";
+    if (g.Q.size()) out += "    Q: " + MatrixText(g.Q, 7) + "\n";
+  }
+  return out;
 }
 
 }  // namespace concord

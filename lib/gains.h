@@ -32,6 +32,11 @@ GainSet LoadGains(const std::string& path);
 // Checks sizes against the agents; throws InputError.
 void CompleteGains(GainSet& gains, const std::map<int, Agent>& agents, const std::string& from);
 
+// The gains file text (format of data/paper/published_gains.yaml); header lines become comments.
+// notes[i] (if present) is written as a comment above robot i.
+std::string GainsToYaml(const GainSet& gains, const std::string& header,
+                        const std::map<int, std::string>& notes = {});
+
 Eigen::MatrixXd GainK(const Eigen::MatrixXd& P, const Eigen::MatrixXd& B, const std::string& convention);
 Eigen::MatrixXd GainGamma(const Eigen::MatrixXd& P, const Eigen::MatrixXd& B,
                           const std::string& convention);

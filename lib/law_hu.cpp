@@ -65,7 +65,7 @@ class HuLaw final : public ControlLaw {
   }
 
   std::vector<std::pair<std::string, std::string>> Readings() const override {
-    return {{"law.c0", fmt::format("{}", c0_.all)},
+    return {{"law.c0", ToString(c0_)},
             {"law.hu_feedforward", fmt::format("{}", o_.hu_feedforward)},
             {"law.gains_from", o_.gains_from},
             {"interpretation",

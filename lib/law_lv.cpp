@@ -50,8 +50,8 @@ class LvLaw final : public ControlLaw {
   }
 
   std::vector<std::pair<std::string, std::string>> Readings() const override {
-    return {{"law.phi", fmt::format("{}", o_.phi.all)},
-            {"law.c0", fmt::format("{}", c0_.all)},
+    return {{"law.phi", ToString(o_.phi)},
+            {"law.c0", ToString(c0_)},
             {"law.gains_from", o_.gains_from},
             {"interpretation", "u = c K eta, c' = -phi (c - 1) + eta^T Gamma eta"}};
   }

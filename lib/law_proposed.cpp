@@ -7,11 +7,6 @@ namespace concord {
 
 namespace {
 
-std::string Str(const PerRobot& p) {
-  std::string s = fmt::format("{}", p.all);
-  for (const auto& [i, v] : p.by_robot) s += fmt::format(", robot {}: {}", i, v);
-  return s;
-}
 
 class ProposedLaw final : public ControlLaw {
  public:
@@ -173,10 +168,10 @@ class ProposedLaw final : public ControlLaw {
   }
 
   std::vector<std::pair<std::string, std::string>> Readings() const override {
-    return {{"law.r", Str(o_.r)},
-            {"law.phi", Str(o_.phi)},
-            {"law.c0", Str(c0_)},
-            {"law.beta0", Str(o_.beta0)},
+    return {{"law.r", ToString(o_.r)},
+            {"law.phi", ToString(o_.phi)},
+            {"law.c0", ToString(c0_)},
+            {"law.beta0", ToString(o_.beta0)},
             {"law.sum_form", o_.sum_form},
             {"law.w_source", o_.w_source},
             {"law.leakage", o_.leakage},

@@ -1,6 +1,7 @@
 #include "lib/laws.h"
 
 #include <functional>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -38,6 +39,22 @@ void LawJacobian::SetZero() {
 }
 
 Eigen::MatrixXd Structure(const Eigen::MatrixXd& M) { return (M.array() != 0.0).cast<double>(); }
+
+std::string ToString(const PerRobot& p) {
+  std::ostringstream s;
+  s.precision(17);
+  s << p.all;
+  if (!p.by_robot.empty()) {
+    s << " (";
+    bool first = true;
+    for (const auto& [i, v] : p.by_robot) {
+      s << (first ? "" : ", ") << "robot " << i << ": " << v;
+      first = false;
+    }
+    s << ")";
+  }
+  return s.str();
+}
 
 const std::vector<std::string>& LawNames() {
   static const std::vector<std::string> names = [] {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <map>
+#include <string>
 
 namespace concord {
 
@@ -15,5 +16,8 @@ struct PerRobot {
     return it == by_robot.end() ? all : it->second;
   }
 };
+
+// "1" or "1 (robot 3: 0.5)": for the readings written into outputs.
+std::string ToString(const PerRobot& p);
 
 }  // namespace concord

@@ -202,9 +202,9 @@ FaultSpec ReadFaultSignal(const YAML::Node& node, std::shared_ptr<const YamlSour
       nr.Finish();
     }
   }
+  r.Finish();  // an unknown key first: it may be a misspelt term
   if (!f.constant && !f.ramp && !f.noise)
     r.Fail("constant", "a signal needs at least one term: constant, ramp [a, b] or noise");
-  r.Finish();
   return f;
 }
 
@@ -271,10 +271,22 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file,
   s.leader.offset = Eigen::VectorXd::Zero(n);
   leader.Finish();
 
+  // Which state components are p_x and v_x (metrics, plots): the paper's [px, py, vx, vy] by default.
+  YamlReader layout = top.Map("state");
+  const long px = layout.Integer("px_index", 0), vx = layout.Integer("vx_index", 2);
+  if (px < 0 || px >= n) layout.Fail("px_index", fmt::format("expected an index 0..{} of the {} states", n - 1, n));
+  if (vx < 0 || vx >= n || vx == px)
+    layout.Fail("vx_index", fmt::format("expected an index 0..{} of the {} states, other than px_index", n - 1, n));
+  layout.Finish();
+  s.leader.px_index = static_cast<int>(px);
+  s.leader.vx_index = static_cast<int>(vx);
+
   for (int i = 1; i <= N; ++i) {
     YamlReader r = robots.Map(std::to_string(i));
     Agent a;
     a.id = i;
+    a.px_index = s.leader.px_index;
+    a.vx_index = s.leader.vx_index;
     ReadAgentDynamics(r, a, n, m, false);
     Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
     d(0) = -20.0 * i;  // robot i stands 20 m behind robot i - 1
@@ -293,9 +305,15 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file,
   s.law.name = law.Choice("name", "proposed", LawNames());
   s.law.r = ReadPerRobot(law, "r", 5.0, N, true);
   s.law.phi = ReadPerRobot(law, "phi", 1.0, N, false);
-  if (law.Has("c0")) s.law.c0 = ReadPerRobot(law, "c0", 1.0, N, false);
-  if (!s.law.c0) s.law.c0 = PerRobot(s.law.name == "proposed" ? 2.0 : 1.0);
+  for (const auto& [i, a] : s.robots)
+    if (s.law.phi.at(i) < 0) law.Fail("phi", fmt::format("phi_{} = {}: the leakage rate is >= 0", i, s.law.phi.at(i)));
+  const double c0_default = s.law.name == "proposed" ? 2.0 : 1.0;  // Section IV; lv, hu: not given
+  s.law.c0 = ReadPerRobot(law, "c0", c0_default, N, false);
   s.law.beta0 = ReadPerRobot(law, "beta0", 1.0, N, false);
+  for (const auto& [i, a] : s.robots)
+    if (s.law.c0->at(i) < 1 || s.law.beta0.at(i) < 1)
+      s.warnings.push_back(fmt::format("law: robot {} starts with c0 = {}, beta0 = {}; the paper asks c_i(0), beta_i(0) >= 1",
+                                       i, s.law.c0->at(i), s.law.beta0.at(i)));
   s.law.sum_form = law.Choice("sum_form", "eta", {"eta", "printed"});
   s.law.w_source = law.Choice("w_source", "xi", {"xi", "eta"});
   s.law.leakage = law.Choice("leakage", "quadratic", {"quadratic", "linear"});
@@ -312,7 +330,11 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file,
     if (g.empty()) top.Fail("gains", "required: a gains file (e.g. data/paper/published_gains.yaml)");
     const fs::path base = file.empty() ? fs::current_path() : fs::path(file).parent_path();
     const fs::path gp = fs::path(g).is_absolute() ? fs::path(g) : base / g;
-    s.gains_file = gp.lexically_normal().string();
+    s.gains_file = fs::absolute(gp).lexically_normal().string();
+  }
+  if (!std::filesystem::exists(s.gains_file)) {
+    if (!gains_override.empty()) throw InputError("--gains " + gains_override, "", "no such file");
+    top.Fail("gains", "no such file: " + s.gains_file + " (relative paths are relative to the scenario file)");
   }
   s.gains = LoadGains(s.gains_file);
   CompleteGains(s.gains, s.robots, s.law.gains_from);
@@ -331,15 +353,22 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file,
   rs.Finish();
   s.faults.noise_sigma = faults.Number("noise_sigma", 0.1);
   if (s.faults.noise_sigma < 0) faults.Fail("noise_sigma", "a standard deviation is >= 0");
-  const long seed = faults.Integer("seed", 1);
-  if (seed < 0) faults.Fail("seed", "expected an integer >= 0");
-  s.faults.seed = static_cast<std::uint64_t>(seed);
+  s.faults.seed = faults.Unsigned("seed", 1);
   s.faults.sample_period = faults.Positive("sample_period", 1e-3);
   const YAML::Node sigs = faults.Node("signals");
   if (sigs.IsDefined() && !sigs.IsNull()) {
     if (!sigs.IsSequence()) faults.Fail("signals", "expected a list of fault signals");
     for (std::size_t k = 0; k < sigs.size(); ++k)
       s.faults.signals.push_back(ReadFaultSignal(sigs[k], src, k, N, n));
+  }
+  for (std::size_t k = 0; k < s.faults.signals.size(); ++k) {
+    const FaultSpec& f = s.faults.signals[k];
+    if (!f.noise) continue;
+    const double span = std::min(f.t_off, s.horizon) - std::max(f.t_on, 0.0);
+    const double samples = span / s.faults.sample_period;
+    if (samples > 1e8)
+      faults.Fail("sample_period", fmt::format("noise of faults.signals[{}] would be sampled {:.3g} times over the "
+                                               "horizon (a restart each); at most 1e8", k + 1, samples));
   }
   faults.Finish();
 
@@ -364,6 +393,8 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file,
 
   YamlReader out = top.Map("output");
   s.integrator.output_dt = out.Positive("dt", 0.01);
+  if (s.integrator.output_dt > s.horizon)
+    out.Fail("dt", fmt::format("the output step {} is longer than the horizon {}", s.integrator.output_dt, s.horizon));
   out.Finish();
 
   YamlReader met = top.Map("metrics");
@@ -453,6 +484,10 @@ YAML::Node ToYaml(const Scenario& s) {
   leader["u"] = VectorYaml(s.leader_u);
   leader["x0"] = VectorYaml(s.leader.x0);
   n["leader"] = leader;
+  YAML::Node layout(YAML::NodeType::Map);
+  layout["px_index"] = s.leader.px_index;
+  layout["vx_index"] = s.leader.vx_index;
+  n["state"] = layout;
   YAML::Node robots(YAML::NodeType::Map);
   for (const auto& [id, a] : s.robots) {
     YAML::Node r(YAML::NodeType::Map);
@@ -489,7 +524,7 @@ YAML::Node ToYaml(const Scenario& s) {
     if (!s.graph.HasSpanningTreeFromLeader()) t["allow_no_spanning_tree"] = true;
     n["topology"] = t;
   }
-  n["gains"] = s.gains_file;
+  n["gains"] = std::filesystem::absolute(s.gains_file).lexically_normal().string();  // loads from anywhere
   YAML::Node law(YAML::NodeType::Map);
   law["name"] = s.law.name;
   law["r"] = PerRobotYaml(s.law.r);

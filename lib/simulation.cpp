@@ -67,9 +67,9 @@ SimulationResult Simulate(const Scenario& s) {
 
   auto integrator = ode::MakeIntegrator(s.integrator);
   const std::vector<double> y0 = system.InitialState();
-  // The observer evaluates the controls on its own copy so it never disturbs the integrator's.
+  // The observer evaluates the controls on its own copy so it never disturbs the integrator's
+  // (controls do not depend on the faults, so it needs no segment).
   PlatoonSystem observer(platoon, *law);
-  observer.BeginSegment(0.0, s.horizon);
   r.integration = integrator->Integrate(
       system, 0.0, s.horizon, y0, [&](double t, const double* y, const double* q) {
         tr.t.push_back(t);

@@ -126,7 +126,7 @@ std::string YamlReader::Field(const std::string& key) const {
 std::string YamlReader::Where(const std::string& key) const {
   const std::string field = Field(key);
   for (const auto& o : source_->overridden) {
-    if (field == o || field.rfind(o + ".", 0) == 0 || o.rfind(field + ".", 0) == 0)
+    if (field == o || field.rfind(o + ".", 0) == 0 || field.rfind(o + "[", 0) == 0 || o.rfind(field + ".", 0) == 0)
       return "--set " + o;
   }
   YAML::Node n = node_.IsMap() ? At(key) : YAML::Node();
@@ -191,6 +191,23 @@ long YamlReader::Integer(const std::string& key, long fallback) {
   return static_cast<long>(v);
 }
 
+std::uint64_t YamlReader::Unsigned(const std::string& key, std::uint64_t fallback) {
+  if (!Has(key)) return fallback;
+  const YAML::Node n = At(key);
+  const std::string text = n.IsScalar() ? n.Scalar() : std::string();
+  std::size_t used = 0;
+  std::uint64_t v = 0;
+  try {
+    if (text.empty() || text[0] == '-' || text[0] == '+') throw std::invalid_argument(text);
+    v = std::stoull(text, &used, 10);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size())
+    Fail(key, "expected an integer 0.." + std::to_string(UINT64_MAX) + ", found " + Describe(n));
+  return v;
+}
+
 bool YamlReader::Bool(const std::string& key, bool fallback) {
   if (!Has(key)) return fallback;
   try {
@@ -233,9 +250,10 @@ Eigen::MatrixXd AsMatrix(const YAML::Node& n, const std::string& where, const st
     c = ci;
   }
   if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols))
-    throw InputError(where, field, fmt::format("expected a {}x{} matrix, found {}x{}",
-                                               rows >= 0 ? std::to_string(rows) : "n",
-                                               cols >= 0 ? std::to_string(cols) : "m", r, c));
+    throw InputError(where, field,
+                     rows >= 0 && cols >= 0 ? fmt::format("expected a {}x{} matrix, found {}x{}", rows, cols, r, c)
+                     : rows >= 0            ? fmt::format("expected {} rows, found a {}x{} matrix", rows, r, c)
+                                            : fmt::format("expected {} columns, found a {}x{} matrix", cols, r, c));
   Eigen::MatrixXd M(r, c);
   for (int i = 0; i < r; ++i)
     for (int j = 0; j < c; ++j)
@@ -279,7 +297,10 @@ void YamlReader::Finish() const {
       for (const auto& a : known) list += (list.empty() ? "" : ", ") + a;
       what += "; expected one of: " + list;
     }
-    Fail(k, what);
+    std::string where = Where(k);
+    for (const auto& kv : node_)  // point at the key, not its value
+      if (kv.first.Scalar() == k && where.rfind("--set", 0) != 0) where = MarkString(source_->file, kv.first.Mark());
+    throw InputError(where, Field(k), what);
   }
 }
 

@@ -2,6 +2,7 @@
 // it), the dotted field, and what was expected. Keys a reader never asked about are unknown.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <set>
 #include <string>
@@ -40,6 +41,7 @@ class YamlReader {
   double Number(const std::string& key, double fallback);
   double Positive(const std::string& key, double fallback);  // > 0 and finite
   long Integer(const std::string& key, long fallback);
+  std::uint64_t Unsigned(const std::string& key, std::uint64_t fallback);  // every 64-bit value exact
   bool Bool(const std::string& key, bool fallback);
   std::string String(const std::string& key, const std::string& fallback);
   std::string Choice(const std::string& key, const std::string& fallback,

@@ -13,3 +13,7 @@ target_link_libraries(concord_solvers
           SUNDIALS::sunnonlinsolfixedpoint_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunmatrixsparse_shared
           NLopt::nlopt_cxx PkgConfig::IPOPT)
+
+# linalg/ calls LAPACK (dgees, dtrsyl) through its Fortran symbols.
+find_package(LAPACK REQUIRED)
+target_link_libraries(concord_solvers PRIVATE LAPACK::LAPACK)

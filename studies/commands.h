@@ -28,6 +28,23 @@ struct ReproduceOptions {
 };
 int RunReproduce(const ReproduceOptions& o);
 
+struct SynthCommandOptions {
+  std::string scenario;
+  std::string out;
+  std::vector<std::string> sets;
+  std::string form = "proof";
+  std::string objective = "feasible";
+  double qmin = 1.0;
+  double epsilon = 1e-6;
+  bool normalise = false;
+  std::string backend = "ipopt";  // ipopt | nlopt | care | all
+  std::string algorithm = "slsqp";
+  std::string gain_convention = "paper";
+  std::vector<int> robots;  // empty: all
+  bool force = false;
+};
+int RunSynth(const SynthCommandOptions& o);
+
 std::string VersionText();
 
 }  // namespace concord

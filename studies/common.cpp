@@ -30,6 +30,21 @@ nlohmann::json YamlToJson(const YAML::Node& node) {
   const std::string& s = node.Scalar();
   if (s == "true") return true;
   if (s == "false") return false;
+  // Integers stay integers (ids, seeds, streams); everything else numeric is a double.
+  if (!s.empty() && s.find_first_not_of("0123456789-") == std::string::npos) {
+    try {
+      std::size_t used = 0;
+      const long long v = std::stoll(s, &used);
+      if (used == s.size()) return v;
+    } catch (const std::exception&) {
+    }
+    try {
+      std::size_t used = 0;
+      const unsigned long long v = std::stoull(s, &used);
+      if (used == s.size()) return v;
+    } catch (const std::exception&) {
+    }
+  }
   try {
     std::size_t used = 0;
     const double v = std::stod(s, &used);

@@ -46,9 +46,14 @@ void WritePlot(const fs::path& dir, const PlotSpec& spec) {
   gp += "set grid lc rgb '#dddddd'\nset key outside right top noenhanced\n";
   if (spec.logy) gp += "set logscale y\n";
   int obj = 1;
-  for (const auto& [a, b] : spec.shaded)
-    gp += fmt::format("set object {} rect from {}, graph 0 to {}, graph 1 behind fc rgb '#f3e0c8' fs solid 0.6 noborder\n",
-                      obj++, a, b);
+  for (std::size_t k = 0; k < spec.shaded.size(); ++k) {
+    const auto& sh = spec.shaded[k];
+    gp += fmt::format("set object {} rect from {}, graph 0 to {}, graph 1 behind fc rgb '#e8a060' fs transparent solid 0.18 noborder\n",
+                      obj++, sh.from, sh.to);
+    if (!sh.label.empty())
+      gp += fmt::format("set label {} {} at {}, graph {} left font ',10' tc rgb '#a05010' noenhanced\n", k + 1,
+                        Quote(sh.label), sh.from, 0.97 - 0.05 * static_cast<double>(k % 4));
+  }
   gp += "plot ";
   for (std::size_t s = 0; s < spec.series.size(); ++s) {
     if (s) gp += ", \\\n     ";

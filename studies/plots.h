@@ -14,7 +14,11 @@ struct PlotSpec {
   std::vector<std::string> series;             // one title per y column
   std::vector<double> x;                       // shared abscissa
   std::vector<std::vector<double>> y;          // y[s][k]
-  std::vector<std::pair<double, double>> shaded;  // x intervals to shade (fault windows)
+  struct Shade {
+    double from = 0.0, to = 0.0;
+    std::string label;  // drawn at the top of the interval
+  };
+  std::vector<Shade> shaded;  // x intervals to shade (fault windows); overlaps show darker
   bool logy = false;
 };
 

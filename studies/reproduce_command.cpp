@@ -86,6 +86,8 @@ int RunReproduce(const ReproduceOptions& o) {
   if (o.plots && !GnuplotAvailable())
     throw InputError("--plots", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox); pass --no-plots");
   OutputDir out(o.out, o.force);
+  const double horizon = runs.front().horizon;
+  nlohmann::json readings = nlohmann::json::object();  // per law, the readings every run applied
 
   nlohmann::json rows = nlohmann::json::array();
   std::string csv = "law,severity,robot,ise_concord,ise_paper,ise_rel_diff,iae_concord,iae_paper,iae_rel_diff,status\n";
@@ -99,6 +101,9 @@ int RunReproduce(const ReproduceOptions& o) {
       const Scenario& s = runs[k++];
       std::cerr << fmt::format("reproduce: [{}/{}] law {}, {} severity ...\n", k, runs.size(), law, sev);
       const SimulationResult r = Simulate(s);
+      nlohmann::json rd = nlohmann::json::object();
+      for (const auto& [key, value] : r.readings) rd[key] = value;
+      readings[law] = rd;
       const fs::path dir = out.path() / "runs" / (law + "-" + sev);
       fs::create_directories(dir);
       WriteSimulationOutputs(dir, s, r, o.plots);
@@ -125,6 +130,8 @@ int RunReproduce(const ReproduceOptions& o) {
       {"paper_table", table_file},
       {"scenario", scenario},
       {"overrides", o.sets},
+      {"horizon", horizon},
+      {"readings", readings},
       {"note", "low severity: the scenario as given; high: faults.robot_scale.2 = 10 (f_2 ten times "
                "larger). 'none' is the no-adaptation baseline (Fig. 5), absent from Table 2. Nothing "
                "is tuned toward the paper's values; relative_difference = (concord - paper) / |paper|."},
@@ -132,9 +139,18 @@ int RunReproduce(const ReproduceOptions& o) {
       {"versions", VersionsJson()}};
   WriteText(out / "table2.json", doc.dump(2) + "\n");
   WriteText(out / "table2.csv", csv);
-  WriteText(out / "table2.txt", text);
+  std::string reading_text;
+  for (const auto& [law, rd] : readings.items()) {
+    reading_text += law + ":";
+    for (const auto& [k, v] : rd.items()) reading_text += " " + k + "=" + v.get<std::string>() + ";";
+    reading_text += "\n";
+  }
+  WriteText(out / "table2.txt", fmt::format("Table 2 over 0..{} s (the paper's: 0..100 s)\n", horizon) + text +
+                                    "\nreadings:\n" + reading_text);
   out.Commit();
-  std::cout << "Table 2 (ISE and IAE of v_xi - v_x0 over 0..100 s): concord beside the paper\n" << text;
+  std::cout << fmt::format("Table 2 (ISE and IAE of v_xi - v_x0 over 0..{} s): concord beside the paper\n", horizon) << text;
+  if (horizon != 100.0)
+    std::cout << fmt::format("note: the paper's values are over 0..100 s; these runs end at {} s\n", horizon);
   std::cout << "outputs: " << out.final_path().string() << "\n";
   return failed ? 1 : 0;
 }

@@ -1,5 +1,8 @@
 #include "studies/simulate_outputs.h"
 
+#include <map>
+#include <set>
+
 #include <fmt/format.h>
 
 #include "studies/common.h"
@@ -48,11 +51,16 @@ std::string TrajectoryCsv(const SimulationResult& r) {
 void WritePlots(const std::filesystem::path& dir, const Scenario& s, const SimulationResult& r) {
   const Trajectory& tr = r.trajectory;
   const int n = r.n, m = r.m, N = r.followers, na = static_cast<int>(r.adaptive_names.size());
-  std::vector<std::pair<double, double>> windows;
+  // One shaded interval per distinct fault window, labelled with its robots.
+  std::map<std::pair<double, double>, std::set<int>> by_window;
   if (s.faults.enabled)
-    for (const auto& f : s.faults.signals) windows.emplace_back(f.t_on, std::min(f.t_off, s.horizon));
-  std::sort(windows.begin(), windows.end());
-  windows.erase(std::unique(windows.begin(), windows.end()), windows.end());
+    for (const auto& f : s.faults.signals) by_window[{f.t_on, std::min(f.t_off, s.horizon)}].insert(f.robot);
+  std::vector<PlotSpec::Shade> windows;
+  for (const auto& [w, robots] : by_window) {
+    std::string label = "fault";
+    for (int i : robots) label += fmt::format(" f{}", i);
+    windows.push_back({w.first, w.second, label});
+  }
   const std::string tag = fmt::format("law {}, {}", s.law.name, r.integration.options.name);
   auto series = [&](auto value, bool with_leader, const std::string& name, const std::string& title,
                     const std::string& ylabel) {
@@ -70,8 +78,8 @@ void WritePlots(const std::filesystem::path& dir, const Scenario& s, const Simul
     }
     WritePlot(dir, p);
   };
-  const int px = s.leader.n() > 0 ? 0 : 0;
-  const int vx = s.robots.begin()->second.vx_index;
+  const int px = s.leader.px_index;
+  const int vx = s.leader.vx_index;
   series([&](std::size_t k, int i) { return tr.Y(k, n * i + px); }, true, "px",
          "Position p_x", "p_x [m]");
   series([&](std::size_t k, int i) { return tr.Y(k, n * i + vx); }, true, "vx", "Velocity v_x",

@@ -8,8 +8,10 @@
 
 namespace {
 
+// The named flags are kept as text and become --set assignments, so the scenario's validation
+// (numbers, NaN, ranges) applies to them exactly as to the file.
 void AddSimulationFlags(CLI::App* app, std::vector<std::string>& sets, std::string& law,
-                        std::string& integrator, double& rtol, double& atol, double& step) {
+                        std::string& integrator, std::string& rtol, std::string& atol, std::string& step) {
   app->add_option("--set", sets, "Override a scenario key: KEY=VALUE (repeatable), e.g. law.r=5");
   app->add_option("--law", law, "Control law: proposed | lv | hu | none (= --set law.name=...)");
   app->add_option("--integrator", integrator,
@@ -21,18 +23,12 @@ void AddSimulationFlags(CLI::App* app, std::vector<std::string>& sets, std::stri
 
 // Named flags are --set assignments, applied after the explicit --set ones.
 void AppendFlagSets(std::vector<std::string>& sets, const std::string& law, const std::string& integrator,
-                    double rtol, double atol, double step) {
-  auto num = [](double v) {
-    std::ostringstream s;
-    s.precision(17);
-    s << v;
-    return s.str();
-  };
+                    const std::string& rtol, const std::string& atol, const std::string& step) {
   if (!law.empty()) sets.push_back("law.name=" + law);
   if (!integrator.empty()) sets.push_back("integrator.name=" + integrator);
-  if (rtol == rtol) sets.push_back("integrator.rtol=" + num(rtol));
-  if (atol == atol) sets.push_back("integrator.atol=" + num(atol));
-  if (step == step) sets.push_back("integrator.step=" + num(step));
+  if (!rtol.empty()) sets.push_back("integrator.rtol=" + rtol);
+  if (!atol.empty()) sets.push_back("integrator.atol=" + atol);
+  if (!step.empty()) sets.push_back("integrator.step=" + step);
 }
 
 }  // namespace
@@ -46,7 +42,7 @@ int main(int argc, char** argv) {
 
   concord::SimulateOptions sim;
   std::string sim_law, sim_integrator;
-  double sim_rtol = NAN, sim_atol = NAN, sim_step = NAN;
+  std::string sim_rtol, sim_atol, sim_step;
   bool sim_no_plots = false;
   auto* simulate = app.add_subcommand("simulate", "Simulate a scenario's closed loop");
   simulate->add_option("scenario", sim.scenario, "Scenario YAML file")->required();
@@ -66,6 +62,22 @@ int main(int argc, char** argv) {
   reproduce->add_flag("--force", rep.force, "Replace an existing output folder");
   reproduce->add_flag("--no-plots", rep_no_plots, "Skip the SVG plots");
 
+  concord::SynthCommandOptions syn;
+  auto* synth = app.add_subcommand("synth", "Synthesise P_i, K_i, Gamma_i per robot by optimisation, certified");
+  synth->add_option("scenario", syn.scenario, "Scenario YAML file")->required();
+  synth->add_option("--out", syn.out, "Output folder (must not exist, unless --force)")->required();
+  synth->add_option("--form", syn.form, "form8 (A P + P A^T - 2 B B^T < -Q) | proof (A^T P + P A - 2 P B B^T P < -Q)");
+  synth->add_option("--objective", syn.objective, "feasible | max-qmin | max-rate | min-trace | min-cond");
+  synth->add_option("--qmin", syn.qmin, "Required lambda_min(Q) (Q = qmin I); the floor for max-rate");
+  synth->add_option("--epsilon", syn.epsilon, "Margin of the strict inequalities");
+  synth->add_flag("--normalise", syn.normalise, "max-qmin with lambda_max(P) <= 1");
+  synth->add_option("--backend", syn.backend, "ipopt | nlopt | care | all");
+  synth->add_option("--algorithm", syn.algorithm, "nlopt algorithm: slsqp | mma | cobyla");
+  synth->add_option("--gain-convention", syn.gain_convention, "paper (K = -B^T P) | inverse (K = -B^T P^-1)");
+  synth->add_option("--robots", syn.robots, "Robots to synthesise (default: all), e.g. --robots 1,2")->delimiter(',');
+  synth->add_option("--set", syn.sets, "Override a scenario key: KEY=VALUE");
+  synth->add_flag("--force", syn.force, "Replace an existing output folder");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -82,6 +94,7 @@ int main(int argc, char** argv) {
       sim.plots = !sim_no_plots;
       return concord::RunSimulate(sim);
     }
+    if (*synth) return concord::RunSynth(syn);
     if (*reproduce) {
       rep.plots = !rep_no_plots;
       return concord::RunReproduce(rep);

@@ -127,7 +127,7 @@ BOOST_AUTO_TEST_CASE(unknown_key_is_named_with_a_suggestion) {
 }
 
 BOOST_AUTO_TEST_CASE(wrong_matrix_size) {
-  const std::string p = Write("size.yaml", Minimal("") + "leader: {A: [[0,1],[0,0]], B: [[0],[1]]}\n");
+  const std::string p = Write("size.yaml", Minimal("") + "leader: {A: [[0,1],[0,0]], B: [[0],[1]]}\nstate: {px_index: 0, vx_index: 1}\n");
   // the leader has 2 states, the robots' masses give 4
   ExpectError([&] { LoadScenario(p); }, {"robots.1.mass", "4-state"});
   const std::string q = Write("size2.yaml",
@@ -193,4 +193,40 @@ BOOST_AUTO_TEST_CASE(fault_signal_errors) {
   // a permanent fault is allowed
   const Scenario s = LoadScenario(kPaper, {"faults.signals=[{robot: 1, window: [10, .inf], constant: 1}]"});
   BOOST_TEST(std::isinf(s.faults.signals[0].t_off));
+}
+
+BOOST_AUTO_TEST_CASE(state_layout_must_fit_the_state) {
+  const std::string p = Write("layout.yaml", Minimal("") + "leader: {A: [[0,1],[0,0]], B: [[0],[1]]}\n");
+  // 2 states: the default v_x index 2 does not exist
+  ExpectError([&] { LoadScenario(p); }, {"state.vx_index", "2 states"});
+}
+
+BOOST_AUTO_TEST_CASE(per_robot_c0_keeps_the_law_default_elsewhere) {
+  const Scenario s = LoadScenario(kPaper, {"law.c0.3=5"});
+  BOOST_TEST(s.law.c0->at(3) == 5.0);
+  BOOST_TEST(s.law.c0->at(1) == 2.0);  // proposed: c_i(0) = 2
+  const Scenario t = LoadScenario(kPaper, {"law.name=lv", "law.c0.3=5"});
+  BOOST_TEST(t.law.c0->at(1) == 1.0);
+}
+
+BOOST_AUTO_TEST_CASE(resolved_scenario_loads_from_anywhere) {
+  // written from a relative path, read from another folder: the gains path must still resolve
+  const fs::path cwd = fs::current_path();
+  fs::current_path(std::string(CONCORD_SOURCE_DIR));
+  const Scenario s = LoadScenario("data/paper/scenario.yaml");
+  fs::current_path(cwd);
+  const std::string p = Write("sub_resolved.yaml", ToYamlString(s));
+  const Scenario t = LoadScenario(p);
+  BOOST_TEST(t.gains_file == s.gains_file);
+  BOOST_TEST(fs::path(t.gains_file).is_absolute());
+}
+
+BOOST_AUTO_TEST_CASE(large_seeds_are_exact) {
+  const Scenario a = LoadScenario(kPaper, {"faults.seed=18446744073709551615"});
+  BOOST_TEST(a.faults.seed == UINT64_MAX);
+  const Scenario b = LoadScenario(kPaper, {"faults.seed=9007199254740993"});
+  const Scenario c = LoadScenario(kPaper, {"faults.seed=9007199254740992"});
+  BOOST_TEST(b.faults.seed != c.faults.seed);
+  ExpectError([] { LoadScenario(kPaper, {"faults.seed=1e30"}); }, {"faults.seed", "integer"});
+  ExpectError([] { LoadScenario(kPaper, {"faults.seed=-1"}); }, {"faults.seed", "integer"});
 }

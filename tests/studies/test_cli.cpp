@@ -104,15 +104,41 @@ BOOST_AUTO_TEST_CASE(simulate_writes_every_output) {
 
 BOOST_AUTO_TEST_CASE(existing_folder_needs_force) {
   const fs::path out = Scratch("exists");
-  fs::create_directories(out);
-  std::ofstream(out / "keep.txt") << "mine";
   Run r = Concord("simulate " + kPaper + " --out " + out.string() + " --set horizon=1 --no-plots");
+  BOOST_REQUIRE_MESSAGE(r.code == 0, r.err);
+  std::ofstream(out / "mine.txt") << "mine";
+  r = Concord("simulate " + kPaper + " --out " + out.string() + " --set horizon=1 --no-plots");
   BOOST_TEST(r.code == 2);
   BOOST_TEST(r.err.find("--force") != std::string::npos, r.err);
-  BOOST_TEST(fs::exists(out / "keep.txt"));
+  BOOST_TEST(fs::exists(out / "mine.txt"));
   r = Concord("simulate " + kPaper + " --out " + out.string() + " --set horizon=1 --no-plots --force");
   BOOST_TEST(r.code == 0, r.err);
-  BOOST_TEST(!fs::exists(out / "keep.txt"));
+  BOOST_TEST(!fs::exists(out / "mine.txt"));  // a concord output is replaced whole
+  BOOST_TEST(fs::exists(out / "metrics.json"));
+}
+
+BOOST_AUTO_TEST_CASE(force_never_replaces_a_folder_that_is_not_a_concord_output) {
+  const fs::path out = Scratch("not_ours");
+  fs::create_directories(out);
+  std::ofstream(out / "thesis.tex") << "years of work";
+  const Run r = Concord("simulate " + kPaper + " --out " + out.string() + " --set horizon=1 --no-plots --force");
+  BOOST_TEST(r.code == 2, r.err);
+  BOOST_TEST(r.err.find("not a concord output") != std::string::npos, r.err);
+  BOOST_TEST(fs::exists(out / "thesis.tex"));
+  // nor the working folder or one that holds it
+  const Run up = Concord("simulate " + kPaper + " --out .. --set horizon=1 --no-plots --force");
+  BOOST_TEST(up.code == 2, up.err);
+}
+
+BOOST_AUTO_TEST_CASE(missing_parent_folders_are_created_only_on_success) {
+  const fs::path base = Scratch("deep");
+  const fs::path out = base / "a" / "b";
+  // rejected after the output folder was prepared: nothing of a/ may remain
+  const Run r = Concord("simulate " + kPaper + " --out " + out.string() + " --set horizon=1 --no-plots --set integrator.max_steps=0");
+  BOOST_TEST(r.code == 2, r.err);
+  BOOST_TEST(!fs::exists(base / "a"));
+  const Run ok = Concord("simulate " + kPaper + " --out " + out.string() + " --set horizon=1 --no-plots");
+  BOOST_TEST(ok.code == 0, ok.err);
   BOOST_TEST(fs::exists(out / "metrics.json"));
 }
 
@@ -131,6 +157,12 @@ BOOST_AUTO_TEST_CASE(bad_input_exits_2_and_writes_nothing) {
       {"simulate " + kPaper + " --gains /nonexistent/g.yaml", "/nonexistent/g.yaml"},
       {"simulate " + kPaper + " --set 'topology={pinning: {}, edges: [[2, 1]]}'", "spanning tree"},
       {"simulate " + kPaper + " --set 'faults.noise_sigma=.nan'", "faults.noise_sigma"},
+      {"simulate " + kPaper + " --rtol nan", "integrator.rtol"},
+      {"simulate " + kPaper + " --step abc", "integrator.step"},
+      {"simulate " + kPaper + " --set faults.sample_period=1e-8", "faults.sample_period"},
+      {"simulate " + kPaper + " --set output.dt=500", "output.dt"},
+      {"simulate " + kPaper + " --set law.phi=-1", "law.phi"},
+      {"simulate " + kPaper + " --set 'faults.signals=[{robot: 1, window: [0, 1], constnt: 1}]'", "did you mean"},
   };
   for (const auto& c : cases) {
     const fs::path out = Scratch("bad");
@@ -161,4 +193,61 @@ BOOST_AUTO_TEST_CASE(integration_failure_is_a_marked_partial_result) {
   BOOST_TEST(m["status"] == "failed");
   BOOST_TEST(m["integrator"]["status"] == "too_much_work");
   BOOST_TEST(m["integrator"]["t_reached"].get<double>() < 100.0);
+}
+
+BOOST_AUTO_TEST_CASE(synth_then_simulate_with_the_synthesised_gains) {
+  const fs::path out = Scratch("synth");
+  Run r = Concord("synth " + kPaper + " --out " + out.string() + " --objective min-trace --qmin 3 --backend all");
+  BOOST_REQUIRE_MESSAGE(r.code == 0, r.err);
+  const auto j = nlohmann::json::parse(Slurp(out / "synth.json"));
+  BOOST_TEST(j["schema"] == "concord.synth/1");
+  BOOST_REQUIRE(j["robots"].size() == 5u);
+  for (const auto& rb : j["robots"]) {
+    BOOST_TEST(rb["status"] == "optimal");
+    BOOST_TEST(rb["certificate"]["passed"] == true);
+    BOOST_TEST(rb["certificate"]["qmin_admitted"].get<double>() > 3.0);
+    for (const auto& b : rb["backends"]) BOOST_TEST(b["relative_difference"].get<double>() < 1e-6, b.dump());
+  }
+  BOOST_TEST(j["network"][0]["reading"] == "eigenvalues");
+  BOOST_TEST(std::abs(j["network"][0]["r_min"].get<double>() - 1.0) < 1e-12);
+  BOOST_TEST(r.out.find("robot 3: optimal") != std::string::npos, r.out);
+  // the gains file loads in simulate
+  const fs::path sim = Scratch("synth_sim");
+  r = Concord("simulate " + kPaper + " --gains " + (out / "gains.yaml").string() + " --out " + sim.string() +
+              " --set horizon=35 --no-plots");
+  BOOST_TEST(r.code == 0, r.err);
+  const auto m = nlohmann::json::parse(Slurp(sim / "metrics.json"));
+  BOOST_TEST(m["status"] == "ok");
+}
+
+BOOST_AUTO_TEST_CASE(synth_infeasible_is_a_result_with_its_supremum) {
+  const fs::path out = Scratch("synth_inf");
+  const Run r = Concord("synth " + kPaper + " --out " + out.string() + " --form form8 --qmin 2.5 --robots 1,4");
+  BOOST_REQUIRE_MESSAGE(r.code == 0, r.err);
+  const auto j = nlohmann::json::parse(Slurp(out / "synth.json"));
+  BOOST_REQUIRE(j["robots"].size() == 2u);
+  BOOST_TEST(j["robots"][0]["status"] == "infeasible");
+  BOOST_TEST(std::abs(j["robots"][0]["supremum_qmin"].get<double>() - 2.0 / (1 + 0.04)) < 1e-6);
+  BOOST_TEST(std::abs(j["robots"][1]["supremum_qmin"].get<double>() - 2.0 / (1 + 0.25)) < 1e-6);
+}
+
+BOOST_AUTO_TEST_CASE(synth_bad_input_exits_2) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--qmin 0", "--qmin"},
+      {"--qmin -1", "--qmin"},
+      {"--epsilon 0", "--epsilon"},
+      {"--backend care --form form8", "care"},
+      {"--backend gurobi", "--backend gurobi"},
+      {"--objective max-speed", "--objective"},
+      {"--robots 9", "--robots 9"},
+      {"--set 'robots.2.A=[[0,0,1,0],[0,0,0,1],[0,0,1,0],[0,0,0,1]]' --set 'robots.2.B=[[0,0],[0,0],[0,0],[0,1]]' --set robots.2.mass=null",
+       "robots.2"},
+  };
+  for (const auto& [args, expect] : cases) {
+    const fs::path out = Scratch("synth_bad");
+    const Run r = Concord("synth " + kPaper + " --out " + out.string() + " " + args);
+    BOOST_TEST(r.code == 2, args << " -> " << r.code << ": " << r.err);
+    BOOST_TEST(r.err.find(expect) != std::string::npos, args << ": " << r.err);
+    ExpectNothingWritten(out);
+  }
 }

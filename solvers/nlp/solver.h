@@ -1,0 +1,131 @@
+// One Solver interface for the NLP backends (Ipopt, NLopt), a registry, and results as objects.
+// Every answer is re-checked against the problem itself: objective and constraint violation in
+// a SolveResult are recomputed at the returned x, never taken from the backend.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <ostream>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "solvers/nlp/nlp.h"
+
+namespace concord::nlp {
+
+enum class SolveStatus {
+  kOptimal,         // converged, and the returned x is feasible to constraint_tolerance
+  kFeasible,        // stopped early (acceptable level, tiny steps, roundoff) at a feasible x
+  kInfeasible,      // the backend detected (local) infeasibility
+  kUnbounded,       // iterates or objective diverged
+  kIterationLimit,  // iteration, evaluation or time limit reached
+  kFailed,          // anything else, including a converged point that fails the independent check
+};
+std::string ToString(SolveStatus status);
+inline std::ostream& operator<<(std::ostream& os, SolveStatus status) {
+  return os << ToString(status);
+}
+
+struct SolverOptions {
+  // Ipopt: tol (scaled KKT error). NLopt: ftol_rel and xtol_rel.
+  double tolerance = 1e-9;
+  // Largest absolute violation of any bound (on x or g(x)) that counts as feasible, for every
+  // backend and for the independent check. The backends aim at half of it: Ipopt (constr_viol_tol)
+  // also relaxes bounds by 0.1 x this (bound_relax_factor); NLopt: each constraint's tolerance.
+  double constraint_tolerance = 1e-8;
+  // Ipopt: dual_inf_tol (unscaled).
+  double dual_tolerance = 1e-6;
+  // Ipopt: acceptable_tol and acceptable_compl_inf_tol; acceptable_iter. An acceptable stop is
+  // reported as kFeasible, never kOptimal.
+  double acceptable_tolerance = 1e-6;
+  int acceptable_iterations = 15;
+  // Ipopt: max_iter. NLopt: maxeval (it counts evaluations, not iterations).
+  int max_iterations = 3000;
+  // 0: none. Ipopt: max_cpu_time (Ipopt 3.11 has no wall-clock limit). NLopt: maxtime.
+  double max_time_s = 0.0;
+  int print_level = 0;  // Ipopt print_level (0-12); NLopt prints nothing
+  // NLopt: slsqp | mma | cobyla. Ipopt ignores it.
+  std::string algorithm = "slsqp";
+  // Ipopt: hessian_approximation exact (when the problem has every Hessian) or limited-memory.
+  bool exact_hessian = true;
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::kFailed;
+  std::string solver;         // "ipopt", "nlopt/slsqp", ...
+  std::string message;        // why, when not kOptimal; notes otherwise
+  std::string solver_status;  // the backend's own code, e.g. "Solve_Succeeded", "XTOL_REACHED"
+  Eigen::VectorXd x;          // the returned point (the initial point if the backend gave none)
+  double objective = std::numeric_limits<double>::quiet_NaN();         // recomputed at x
+  double solver_objective = std::numeric_limits<double>::quiet_NaN();  // as the backend said
+  double constraint_violation = std::numeric_limits<double>::infinity();  // recomputed at x
+  std::string worst_constraint;  // where the violation is largest (empty when none)
+  // Multipliers of g for the Lagrangian f(x) + λᵀ g(x); empty when the backend gives none.
+  Eigen::VectorXd multipliers;
+  int iterations = 0;   // Ipopt: iterations. NLopt: objective evaluations (it counts no iterations)
+  int evaluations = 0;  // objective evaluations
+  double wall_time_s = 0.0;  // the solve itself (for Ipopt, not the wait for the process lock)
+  SolverOptions options;     // the options in effect (a fallback, e.g. to limited-memory, shows here)
+  std::vector<std::pair<std::string, std::string>> backend_options;  // every option set, in order
+
+  bool optimal() const { return status == SolveStatus::kOptimal; }
+  // A feasible point came back (optimal or not).
+  bool feasible() const { return status == SolveStatus::kOptimal || status == SolveStatus::kFeasible; }
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual std::string Name() const = 0;
+  // Compiled into this build.
+  virtual bool available() const = 0;
+  // Usable at run time; Solve on a solver that is not reports kFailed and why.
+  virtual bool enabled() const = 0;
+  // Empty when this solver can take the problem with these options, else why not (as Drake's
+  // ExplainUnsatisfiedProgramAttributes). Throws std::invalid_argument for unknown options.
+  virtual std::string ExplainUnsupported(const Problem& problem,
+                                         const SolverOptions& options) const {
+    return {};
+  }
+  // Throws std::invalid_argument for options out of range, an empty problem, or a problem the
+  // solver does not take (ExplainUnsupported). Numerical trouble, a throwing evaluator included,
+  // is a result, never an exception: Ipopt takes a throw (or a non-finite value) as an
+  // evaluation error at that trial point and cuts its step back; NLopt stops (kFailed). The first
+  // message thrown is in SolveResult::message either way.
+  virtual SolveResult Solve(const Problem& problem, const SolverOptions& options) const = 0;
+};
+
+// Interior point (MUMPS), exact Jacobian and Hessian. Ipopt 3.11's MUMPS is not thread-safe:
+// solves from any number of threads are serialised by one process-wide lock.
+class IpoptSolver final : public Solver {
+ public:
+  std::string Name() const override { return "ipopt"; }
+  bool available() const override;
+  bool enabled() const override { return available(); }
+  SolveResult Solve(const Problem& problem, const SolverOptions& options) const override;
+};
+
+// NLopt's SLSQP and MMA (exact gradients) and COBYLA (derivative-free). NLopt does not detect
+// infeasibility: a point that violates the constraints is kFailed, whatever NLopt said.
+// MMA takes no equality constraints (ExplainUnsupported says so, Solve throws).
+class NloptSolver final : public Solver {
+ public:
+  std::string Name() const override { return "nlopt"; }
+  bool available() const override;
+  bool enabled() const override { return available(); }
+  std::string ExplainUnsupported(const Problem& problem,
+                                 const SolverOptions& options) const override;
+  SolveResult Solve(const Problem& problem, const SolverOptions& options) const override;
+};
+
+// Every backend concord knows, compiled in or not.
+const std::vector<std::string>& SolverNames();
+// Throws std::invalid_argument for an unknown name or a backend not compiled into this build.
+std::unique_ptr<Solver> MakeSolver(const std::string& name);
+// The algorithms NloptSolver accepts in SolverOptions::algorithm.
+const std::vector<std::string>& NloptAlgorithmNames();
+
+}  // namespace concord::nlp

@@ -1,0 +1,35 @@
+// Shared by the NLP backends; not part of the public interface.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include "solvers/nlp/solver.h"
+
+namespace concord::nlp::detail {
+
+// Throws std::invalid_argument naming the option and what was expected.
+void ValidateOptions(const SolverOptions& options);
+void ValidateProblem(const Problem& problem);
+
+// Recomputes objective and violation at result.x from the problem, and demotes kOptimal and
+// kFeasible to kFailed when that point is not feasible to options.constraint_tolerance (or the
+// objective is not finite). An evaluator throwing here is a failure too.
+void Certify(const Problem& problem, SolveResult& result);
+
+// Starting point for backends that need it inside the bounds.
+Eigen::VectorXd ClampToBounds(const Problem& problem, const Eigen::VectorXd& x);
+
+std::string FormatNumber(double value);
+
+class Stopwatch {
+ public:
+  double Seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace concord::nlp::detail

@@ -1,0 +1,33 @@
+#include "synthesis/network_r.h"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "solvers/linalg/certificates.h"
+
+namespace concord::synthesis {
+
+RequiredR MinimalR(const Graph& g, const std::string& reading) {
+  RequiredR out;
+  out.reading = reading;
+  if (reading == "eigenvalues") {
+    const Eigen::VectorXcd ev = g.HEigenvalues();
+    out.lambda = ev.size() ? ev.real().minCoeff() : 0.0;
+  } else if (reading == "symmetric_part") {
+    out.lambda = linalg::MinEigSym(g.H());
+  } else {
+    throw std::invalid_argument("reading must be eigenvalues or symmetric_part, not '" + reading + "'");
+  }
+  if (out.lambda > 0) {
+    out.r = 1.0 / out.lambda;
+    out.detail = fmt::format("r >= 1 / {:.9g} = {:.9g}", out.lambda, *out.r);
+  } else {
+    out.detail = fmt::format("{} of L + G reach {:.9g} <= 0: no r > 0 gives r (L + G) >= I",
+                             reading == "eigenvalues" ? "the real parts of the eigenvalues" : "the eigenvalues of the symmetric part",
+                             out.lambda);
+  }
+  return out;
+}
+
+}  // namespace concord::synthesis

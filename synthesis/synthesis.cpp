@@ -1,0 +1,417 @@
+#include "synthesis/synthesis.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "lib/gains.h"
+#include "solvers/linalg/certificates.h"
+#include "solvers/linalg/riccati.h"
+#include "solvers/nlp/solver.h"
+#include "synthesis/poly.h"
+
+namespace concord::synthesis {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+Eigen::MatrixXd Sym(const Eigen::MatrixXd& M) { return 0.5 * (M + M.transpose()); }
+
+// Cholesky factor of the symmetric part of M with its eigenvalues clipped to >= floor: a start
+// for a slack S with S Sᵀ ≈ M (exact where M is comfortably positive definite).
+Eigen::MatrixXd ClippedCholesky(const Eigen::MatrixXd& M, double floor) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Sym(M));
+  const Eigen::VectorXd d = es.eigenvalues().cwiseMax(floor);
+  const Eigen::MatrixXd C = es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+  return Eigen::LLT<Eigen::MatrixXd>(Sym(C)).matrixL();
+}
+
+void SetLower(Eigen::VectorXd& x, int first, const Eigen::MatrixXd& L) {
+  for (int i = 0; i < L.rows(); ++i)
+    for (int j = 0; j <= i; ++j) x(first + VechIndex(i, j)) = L(i, j);
+}
+
+Eigen::MatrixXd ProofRiccati(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double q,
+                             double* residual = nullptr) {
+  const int n = static_cast<int>(A.rows()), m = static_cast<int>(B.cols());
+  const auto r = linalg::care(A, B, q * Eigen::MatrixXd::Identity(n, n), 0.5 * Eigen::MatrixXd::Identity(m, m));
+  if (residual) *residual = r.residual_rel;
+  if (r.status != linalg::CareStatus::kOk) return Eigen::MatrixXd();
+  return r.x;
+}
+
+double Objective(const std::string& objective, const Certificate& c) {
+  if (objective == "feasible") return c.qmin_admitted;
+  if (objective == "max-qmin") return c.qmin_admitted;
+  if (objective == "max-rate") return c.rate;
+  if (objective == "min-trace") return c.trace;
+  return c.cond;  // min-cond
+}
+
+struct Formulation {
+  nlp::Problem problem;
+  int p_first = 0, q_var = -1, t_var = -1, eta_var = -1, s_var = -1, kappa_var = -1;
+};
+
+// P (vech), L with P − s I = L Lᵀ, S with −M(P) − Q − εI = S Sᵀ, and per objective q, t, W, η, s, κ.
+Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const SynthOptions& o,
+                  const Eigen::MatrixXd& Qfixed, const Eigen::MatrixXd& P0) {
+  const int n = static_cast<int>(A.rows());
+  const int v = VechSize(n);
+  const double bnd = o.bound, eps = o.epsilon;
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  Formulation f;
+  nlp::Problem& pb = f.problem;
+  const bool variable_q = o.objective == "max-qmin" || o.objective == "max-rate";
+  const bool upper = o.objective == "max-rate" || o.objective == "min-cond" ||
+                     (o.objective == "max-qmin" && o.normalise);
+  f.p_first = pb.AddVariables("P", v, -bnd, bnd).offset;
+  const int l_first = pb.AddVariables("L", v, -bnd, bnd).offset;
+  const int s_first = pb.AddVariables("S", v, -bnd, bnd).offset;
+  int w_first = -1;
+  if (variable_q) f.q_var = pb.AddVariables("q", 1, o.objective == "max-rate" ? o.qmin : -bnd, bnd).offset;
+  if (upper) {
+    w_first = pb.AddVariables("W", v, -bnd, bnd).offset;
+    if (!(o.objective == "max-qmin")) f.t_var = pb.AddVariables("t", 1, eps, bnd).offset;
+  }
+  if (o.objective == "max-rate") f.eta_var = pb.AddVariables("eta", 1, 0.0, bnd).offset;
+  if (o.objective == "min-cond") {
+    f.s_var = pb.AddVariables("s", 1, eps, bnd).offset;
+    f.kappa_var = pb.AddVariables("kappa", 1, 1.0, bnd).offset;
+  }
+
+  const PolyMatrix P = SymmetricVariable(n, f.p_first);
+  const PolyMatrix L = LowerTriangularVariable(n, l_first);
+  const PolyMatrix S = LowerTriangularVariable(n, s_first);
+  // P − s I − L Lᵀ = 0 (s = ε, or the variable s of min-cond): P > 0 with a margin.
+  PolyMatrix lower_gap = Add(P, Multiply(L, Transpose(L)), -1.0);
+  for (int i = 0; i < n; ++i)
+    lower_gap[i][i] += f.s_var >= 0 ? Poly::Variable(f.s_var, -1.0) : Poly::Constant(-eps);
+  pb.AddConstraint(MakePolyConstraint("P_minus_sI_eq_LLt", Vech(lower_gap), Eigen::VectorXd::Zero(v),
+                                      Eigen::VectorXd::Zero(v)));
+  // −M(P) − Q − ε I − S Sᵀ = 0: the condition with margin ε.
+  PolyMatrix M;
+  if (o.form == "form8") {
+    M = Add(Add(MulConstLeft(A, P), MulConstRight(P, A.transpose())), FromConstant(2.0 * B * B.transpose()), -1.0);
+  } else {
+    M = Add(Add(MulConstLeft(A.transpose(), P), MulConstRight(P, A)),
+            Multiply(P, MulConstLeft(2.0 * B * B.transpose(), P)), -1.0);
+  }
+  PolyMatrix gap = Add(Scale(M, -1.0), Multiply(S, Transpose(S)), -1.0);
+  for (int i = 0; i < n; ++i) {
+    gap[i][i] += Poly::Constant(-eps);
+    if (variable_q) gap[i][i] += Poly::Variable(f.q_var, -1.0);
+  }
+  if (!variable_q) gap = Add(gap, FromConstant(Qfixed), -1.0);
+  pb.AddConstraint(MakePolyConstraint("condition_eq_SSt", Vech(gap), Eigen::VectorXd::Zero(v), Eigen::VectorXd::Zero(v)));
+  // t I − P − W Wᵀ = 0 (t = 1 when normalising): λ_max(P) <= t.
+  if (upper) {
+    const PolyMatrix W = LowerTriangularVariable(n, w_first);
+    PolyMatrix up = Add(Scale(P, -1.0), Multiply(W, Transpose(W)), -1.0);
+    for (int i = 0; i < n; ++i) up[i][i] += f.t_var >= 0 ? Poly::Variable(f.t_var) : Poly::Constant(1.0);
+    pb.AddConstraint(MakePolyConstraint("tI_minus_P_eq_WWt", Vech(up), Eigen::VectorXd::Zero(v), Eigen::VectorXd::Zero(v)));
+  }
+  if (o.objective == "max-rate") {  // q − η t >= 0
+    Poly g = Poly::Variable(f.q_var) - Multiply(Poly::Variable(f.eta_var), Poly::Variable(f.t_var));
+    pb.AddConstraint(MakePolyConstraint("q_ge_eta_t", {g}, Eigen::VectorXd::Zero(1),
+                                        Eigen::VectorXd::Constant(1, nlp::kInfinity)));
+  }
+  if (o.objective == "min-cond") {  // κ s − t >= 0
+    Poly g = Multiply(Poly::Variable(f.kappa_var), Poly::Variable(f.s_var)) - Poly::Variable(f.t_var);
+    pb.AddConstraint(MakePolyConstraint("kappa_s_ge_t", {g}, Eigen::VectorXd::Zero(1),
+                                        Eigen::VectorXd::Constant(1, nlp::kInfinity)));
+  }
+
+  Poly cost;
+  if (o.objective == "max-qmin") cost = Poly::Variable(f.q_var, -1.0);
+  if (o.objective == "max-rate") cost = Poly::Variable(f.eta_var, -1.0);
+  if (o.objective == "min-trace")
+    for (int i = 0; i < n; ++i) cost += Poly::Variable(f.p_first + VechIndex(i, i));
+  if (o.objective == "min-cond") cost = Poly::Variable(f.kappa_var);
+  pb.AddCost(MakePolyCost(o.objective, cost));
+
+  // Start from P0 with every slack consistent where it can be.
+  Eigen::VectorXd x = pb.InitialValues();
+  SetLower(x, f.p_first, P0);  // vech of a symmetric matrix = its lower triangle
+  SetLower(x, l_first, ClippedCholesky(P0 - eps * I, 1e-6));
+  const Eigen::MatrixXd M0 = ConditionMatrix(o.form, A, B, P0);
+  const double lmax = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Sym(P0)).eigenvalues().maxCoeff();
+  double q0 = 0.0;
+  if (variable_q) {
+    q0 = std::max(0.5 * AdmittedQmin(o.form, A, B, P0), o.objective == "max-rate" ? o.qmin : 0.0);
+    x(f.q_var) = q0;
+  }
+  const Eigen::MatrixXd Q0 = variable_q ? Eigen::MatrixXd(q0 * I) : Qfixed;
+  SetLower(x, s_first, ClippedCholesky(-M0 - Q0 - eps * I, 1e-6));
+  if (upper) {
+    const double t0 = f.t_var >= 0 ? 1.5 * lmax : 1.0;
+    if (f.t_var >= 0) x(f.t_var) = t0;
+    SetLower(x, w_first, ClippedCholesky(t0 * I - P0, 1e-6));
+  }
+  if (f.eta_var >= 0) x(f.eta_var) = q0 / x(f.t_var);
+  if (f.s_var >= 0) {
+    const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Sym(P0)).eigenvalues().minCoeff();
+    x(f.s_var) = std::max(eps, 0.5 * lmin);
+    SetLower(x, l_first, ClippedCholesky(P0 - x(f.s_var) * I, 1e-6));
+    x(f.kappa_var) = std::max(1.0, x(f.t_var) / x(f.s_var));
+  }
+  pb.SetInitialValues(x);
+  return f;
+}
+
+// A starting P: the proof form's Riccati solution, or its inverse for form8 (which then
+// satisfies A Y + Y Aᵀ − 2 B Bᵀ = −Y Q Y < 0).
+Eigen::MatrixXd StartingP(const std::string& form, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double q) {
+  const Eigen::MatrixXd X = ProofRiccati(A, B, std::max(q, 1e-3));
+  if (X.size() == 0) return Eigen::MatrixXd::Identity(A.rows(), A.cols());
+  if (form == "form8") return Sym(X.inverse());
+  return X;
+}
+
+Eigen::MatrixXd ExtractP(const Formulation& f, const Eigen::VectorXd& x, int n) {
+  Eigen::MatrixXd P(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j <= i; ++j) P(i, j) = P(j, i) = x(f.p_first + VechIndex(i, j));
+  return P;
+}
+
+}  // namespace
+
+Eigen::MatrixXd ConditionMatrix(const std::string& form, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                const Eigen::MatrixXd& P) {
+  if (form == "form8") return A * P + P * A.transpose() - 2.0 * B * B.transpose();
+  return A.transpose() * P + P * A - 2.0 * P * B * B.transpose() * P;
+}
+
+double AdmittedQmin(const std::string& form, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                    const Eigen::MatrixXd& P) {
+  return -linalg::MaxEigSym(ConditionMatrix(form, A, B, P));
+}
+
+std::optional<double> Form8NullSpaceBound(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A.transpose(), Eigen::ComputeFullV);
+  const auto& s = svd.singularValues();
+  const double tol = std::max(1.0, s.size() ? s(0) : 0.0) * 1e-12 * A.rows();
+  int rank = 0;
+  for (int k = 0; k < s.size(); ++k) rank += s(k) > tol;
+  if (rank == A.rows()) return std::nullopt;
+  const Eigen::MatrixXd V = svd.matrixV().rightCols(A.rows() - rank);  // Aᵀ V = 0
+  const Eigen::MatrixXd BtV = B.transpose() * V;
+  return 2.0 * linalg::MinEigSym(BtV.transpose() * BtV);
+}
+
+const std::vector<std::string>& ObjectiveNames() {
+  static const std::vector<std::string> v = {"feasible", "max-qmin", "max-rate", "min-trace", "min-cond"};
+  return v;
+}
+
+const std::vector<std::string>& BackendNames() {
+  static const std::vector<std::string> v = {"ipopt", "nlopt", "care"};
+  return v;
+}
+
+bool Supports(const std::string& backend, const std::string& form, const std::string& objective) {
+  if (backend == "care") return form == "proof" && (objective == "feasible" || objective == "min-trace" || objective == "max-qmin");
+  return backend == "ipopt" || backend == "nlopt";
+}
+
+Certificate Certify(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& P,
+                    const Eigen::MatrixXd& Q, const SynthOptions& o) {
+  Certificate c;
+  if (!P.allFinite()) {
+    c.reason = "P is not finite";
+    return c;
+  }
+  c.p_asymmetry = (P - P.transpose()).norm() / std::max(P.norm(), 1e-300);
+  c.p_eigenvalues = linalg::SymmetricPartEigenvalues(P);
+  const double lmin = c.p_eigenvalues(0), lmax = c.p_eigenvalues(c.p_eigenvalues.size() - 1);
+  const Eigen::MatrixXd M = ConditionMatrix(o.form, A, B, P);
+  c.condition_max_eig = linalg::MaxEigSym(M + Q);
+  c.qmin_admitted = -linalg::MaxEigSym(M);
+  c.rate = lmax > 0 ? c.qmin_admitted / lmax : 0.0;
+  c.trace = P.trace();
+  c.cond = lmin > 0 ? lmax / lmin : INFINITY;
+  const double qreq = o.Q ? linalg::MinEigSym(*o.Q) : o.qmin;
+  if (c.p_asymmetry > 1e-12) {
+    c.reason = fmt::format("P is not symmetric (relative asymmetry {:.2e})", c.p_asymmetry);
+  } else if (!(lmin > 0)) {
+    c.reason = fmt::format("P is not positive definite (lambda_min {:.3e})", lmin);
+  } else if (o.objective != "max-qmin" && o.objective != "max-rate" && !(c.condition_max_eig < 0)) {
+    c.reason = fmt::format("the {} inequality fails: lambda_max(M(P) + Q) = {:.3e} >= 0", o.form, c.condition_max_eig);
+  } else if ((o.objective == "max-qmin" || o.objective == "max-rate") && !(c.qmin_admitted > 0)) {
+    c.reason = fmt::format("P admits no Q > 0 (largest lambda_min(Q) {:.3e})", c.qmin_admitted);
+  } else if (o.objective == "max-rate" && c.qmin_admitted < qreq * (1 - 1e-9)) {
+    c.reason = fmt::format("lambda_min(Q) {:.6g} below the floor {:.6g}", c.qmin_admitted, qreq);
+  } else if (o.objective == "max-qmin" && o.normalise && lmax > 1.0 + 1e-9) {
+    c.reason = fmt::format("lambda_max(P) = {:.9g} > 1 (normalised)", lmax);
+  } else {
+    c.passed = true;
+  }
+  return c;
+}
+
+AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const SynthOptions& o) {
+  const int n = static_cast<int>(A.rows()), m = static_cast<int>(B.cols());
+  if (A.cols() != n || B.rows() != n) throw std::invalid_argument(fmt::format("robot {}: A must be n x n and B n x m", robot));
+  if (o.form != "form8" && o.form != "proof") throw std::invalid_argument("form must be form8 or proof, not '" + o.form + "'");
+  bool known = false;
+  for (const auto& obj : ObjectiveNames()) known |= obj == o.objective;
+  if (!known) throw std::invalid_argument("unknown objective '" + o.objective + "'");
+  if (!(o.epsilon > 0)) throw std::invalid_argument("epsilon must be > 0");
+  if (!(o.qmin > 0) && o.objective != "max-qmin") throw std::invalid_argument("qmin must be > 0");
+  if (o.Q && (o.Q->rows() != n || o.Q->cols() != n)) throw std::invalid_argument(fmt::format("Q must be {}x{}", n, n));
+  if (o.Q && !(linalg::MinEigSym(*o.Q) > 0)) throw std::invalid_argument("Q must be positive definite");
+  if (!Supports(o.backend, o.form, o.objective))
+    throw std::invalid_argument(fmt::format("backend {} cannot solve objective {} of form {}", o.backend, o.objective, o.form));
+
+  const auto t0 = Clock::now();
+  AgentResult r;
+  r.robot = robot;
+  r.options = o;
+  r.backend = o.backend == "nlopt" ? "nlopt/" + o.algorithm : o.backend;
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd Qreq = o.Q ? *o.Q : Eigen::MatrixXd(o.qmin * I);
+  auto finish = [&](AgentResult& res) {
+    res.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (res.P.size()) {
+      res.K = GainK(res.P, B, o.gain_convention);
+      res.Gamma = GainGamma(res.P, B, o.gain_convention);
+    }
+    return res;
+  };
+
+  // The proof form's supremum of λ_min(Q) is unbounded: its Riccati equation has a stabilising
+  // solution for every Q (for stabilisable (A, B)). Show it rather than let a solver diverge.
+  if (o.form == "proof" && o.objective == "max-qmin" && !o.normalise) {
+    std::string shown;
+    for (double q : {1e2, 1e4, 1e6}) {
+      double res = 0;
+      const Eigen::MatrixXd X = ProofRiccati(A, B, q, &res);
+      if (X.size()) shown += fmt::format("{}q = {:g}: residual {:.1e}", shown.empty() ? "" : "; ", q, res);
+    }
+    r.status = "unbounded";
+    r.supremum = INFINITY;
+    r.objective = INFINITY;
+    r.evidence = "A^T P + P A - 2 P B B^T P + q I = 0 has a stabilising solution for every q > 0 (" + shown +
+                 "); pass --normalise for the problem with lambda_max(P) <= 1";
+    return finish(r);
+  }
+
+  if (o.backend == "care") {
+    // Riccati route: P solves A^T P + P A − 2 P B B^T P + Q' = 0 with Q' = Q + ε I (the strict
+    // inequality with margin). min-trace: the stabilising solution is the least P of the
+    // inequality, so it is also the minimum-trace answer.
+    auto solve = [&](const Eigen::MatrixXd& Q) {
+      const auto c = linalg::care(A, B, Sym(Q), 0.5 * Eigen::MatrixXd::Identity(m, m));
+      return c;
+    };
+    if (o.objective == "max-qmin") {  // normalised: bisection on q, λ_max(X(q)) increases with q
+      double lo = 0.0, hi = 1.0;
+      auto lmax_at = [&](double q) {
+        const auto c = solve(q * I);
+        return c.status == linalg::CareStatus::kOk ? c.x_max_eigenvalue : INFINITY;
+      };
+      while (lmax_at(hi) <= 1.0 && hi < o.bound) hi *= 2;
+      for (int k = 0; k < 200 && hi - lo > 1e-13 * hi; ++k) (lmax_at(0.5 * (lo + hi)) <= 1.0 ? lo : hi) = 0.5 * (lo + hi);
+      const auto c = solve(lo * I);
+      r.P = c.x;
+      r.iterations = 200;
+      r.solver_status = ToString(c.status);
+      r.certificate = Certify(A, B, r.P, lo * I, o);
+      r.certificate.riccati_residual = c.residual_rel;
+      r.Q = r.certificate.qmin_admitted * I;
+    } else {
+      const auto c = solve(Qreq + o.epsilon * I);
+      r.solver_status = ToString(c.status);
+      if (c.status != linalg::CareStatus::kOk) {
+        r.status = "failed";
+        r.message = c.message;
+        return finish(r);
+      }
+      r.P = c.x;
+      r.certificate = Certify(A, B, r.P, Qreq, o);
+      r.certificate.riccati_residual = c.residual_rel;
+      r.Q = Qreq;
+    }
+    r.objective = Objective(o.objective, r.certificate);
+    r.status = r.certificate.passed ? (o.objective == "feasible" ? "feasible" : "optimal") : "failed";
+    if (!r.certificate.passed) r.message = "certificate: " + r.certificate.reason;
+    if (o.objective == "max-qmin") r.supremum = r.objective;
+    return finish(r);
+  }
+
+  // NLP backends.
+  const double q_start = o.objective == "max-qmin" ? 1.0 : linalg::MinEigSym(Qreq);
+  Eigen::MatrixXd P0 = StartingP(o.form, A, B, q_start);
+  if (o.objective == "max-qmin" && o.normalise) {
+    const double l = linalg::MaxEigSym(P0);
+    if (l > 0) P0 /= (1.2 * l);
+  }
+  Formulation f = Build(A, B, o, Qreq, P0);
+  nlp::SolverOptions so;
+  so.tolerance = o.tolerance;
+  so.constraint_tolerance = 1e-8;
+  so.max_iterations = o.max_iterations;
+  so.algorithm = o.algorithm;
+  const auto solver = nlp::MakeSolver(o.backend);
+  const nlp::SolveResult s = solver->Solve(f.problem, so);
+  r.iterations = s.iterations;
+  r.solver_status = s.solver_status;
+  r.P = ExtractP(f, s.x, n);
+  const double qa = AdmittedQmin(o.form, A, B, r.P);
+  r.Q = (o.objective == "max-qmin" || o.objective == "max-rate") ? Eigen::MatrixXd(std::max(qa, 0.0) * I) : Qreq;
+  r.certificate = Certify(A, B, r.P, r.Q, o);
+  r.objective = Objective(o.objective, r.certificate);
+  // On the box: the objective runs away.
+  double top = 0.0;
+  for (int k = 0; k < s.x.size(); ++k) top = std::max(top, std::abs(s.x(k)));
+  const bool on_box = s.x.size() && top >= 0.99 * o.bound;
+  if (r.certificate.passed && on_box && (o.objective == "max-rate" || o.objective == "max-qmin")) {
+    r.status = "unbounded";
+    r.evidence = fmt::format("the optimum reached the variable bound {:g} with objective {:.6g} and growing", o.bound, r.objective);
+    r.supremum = o.objective == "max-qmin" ? std::optional<double>(INFINITY) : std::nullopt;
+    return finish(r);
+  }
+  if (r.certificate.passed && s.feasible()) {
+    r.status = s.optimal() ? (o.objective == "feasible" ? "feasible" : "optimal") : "feasible";
+    if (!s.optimal()) r.message = s.message;
+    if (o.objective == "max-qmin") r.supremum = r.objective;
+    return finish(r);
+  }
+  if (r.certificate.passed) {  // the solver stopped short, but the point is certified
+    r.status = "feasible";
+    r.message = "solver: " + s.message + "; the returned P passes the certificate";
+    return finish(r);
+  }
+  // Not certified. Is the request reachable at all? Compare with the supremum of λ_min(Q).
+  r.message = "solver: " + ToString(s.status) + (s.message.empty() ? "" : " (" + s.message + ")") +
+              "; certificate: " + r.certificate.reason;
+  if (o.objective != "max-qmin" && o.objective != "max-rate") {
+    const double qreq = linalg::MinEigSym(Qreq);
+    std::optional<double> bound = o.form == "form8" ? Form8NullSpaceBound(A, B) : std::nullopt;
+    SynthOptions sup = o;
+    sup.objective = "max-qmin";
+    const AgentResult best = SynthesizeAgent(robot, A, B, sup);
+    if (best.supremum) r.supremum = *best.supremum;
+    if (bound && qreq >= *bound) {
+      r.status = "infeasible";
+      r.supremum = r.supremum ? std::min(*r.supremum, *bound) : *bound;
+      r.evidence = fmt::format(
+          "for every P, v^T M(P) v = -2 v^T B B^T v on the left null space of A (A^T v = 0), so "
+          "lambda_min(Q) <= {:.9g} < {:.9g} requested", *bound, qreq);
+      return finish(r);
+    }
+    if (best.supremum && std::isfinite(*best.supremum) && qreq > *best.supremum * (1 + 1e-6)) {
+      r.status = "infeasible";
+      r.evidence = fmt::format("max-qmin reaches lambda_min(Q) = {:.9g} < {:.9g} requested", *best.supremum, qreq);
+      return finish(r);
+    }
+  }
+  r.status = "failed";
+  return finish(r);
+}
+
+}  // namespace concord::synthesis

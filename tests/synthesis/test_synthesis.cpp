@@ -1,0 +1,178 @@
+#define BOOST_TEST_MODULE synthesis
+#include <boost/test/unit_test.hpp>
+#include <boost/test/data/test_case.hpp>
+
+#include <cmath>
+
+#include "lib/agent.h"
+#include "lib/graph.h"
+#include "solvers/nlp/solver.h"
+#include "synthesis/network_r.h"
+#include "synthesis/poly.h"
+#include "synthesis/synthesis.h"
+
+using namespace concord;
+using namespace concord::synthesis;
+namespace bdata = boost::unit_test::data;
+
+namespace {
+
+Eigen::MatrixXd M1(double v) { return Eigen::MatrixXd::Constant(1, 1, v); }
+double Rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+SynthOptions Opt(const std::string& backend, const std::string& form, const std::string& objective, double qmin = 1.0) {
+  SynthOptions o;
+  o.backend = backend.substr(0, backend.find('/'));
+  if (backend.find('/') != std::string::npos) o.algorithm = backend.substr(backend.find('/') + 1);
+  o.form = form;
+  o.objective = objective;
+  o.qmin = qmin;
+  return o;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(poly_constraints_have_exact_derivatives) {
+  // (x0 + 2 x1)(x2 - 1) + 3 x0^2 - x1 and a cost x0 x1 + x2
+  nlp::Problem pb;
+  pb.AddVariables("x", 3, -10, 10, 0.5);
+  const Poly a = Poly::Variable(0) + Poly::Variable(1, 2.0);
+  const Poly b = Poly::Variable(2) - Poly::Constant(1.0);
+  Poly g = Multiply(a, b) + Multiply(Poly::Variable(0, 3.0), Poly::Variable(0)) - Poly::Variable(1);
+  pb.AddConstraint(MakePolyConstraint("g", {g, Multiply(Poly::Variable(1), Poly::Variable(2))},
+                                      Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(2)));
+  pb.AddCost(MakePolyCost("f", Multiply(Poly::Variable(0), Poly::Variable(1)) + Poly::Variable(2)));
+  const Eigen::VectorXd x = (Eigen::VectorXd(3) << 0.3, -1.2, 2.5).finished();
+  const auto e = nlp::CheckDerivatives(pb, x);
+  BOOST_TEST(e.hessian_checked);
+  BOOST_TEST(e.Max() < 1e-7, e.worst);
+  BOOST_TEST(std::abs(g.Value(x) - ((0.3 - 2.4) * 1.5 + 0.27 + 1.2)) < 1e-14);
+}
+
+// Scalar proof form: 2 a p − 2 b² p² < −q holds for p above the larger root, so the least p is
+// p* = (a + sqrt(a² + 2 b² q)) / (2 b²) (with q + ε for the margin): min-trace's answer.
+BOOST_DATA_TEST_CASE(scalar_proof_min_trace, bdata::make(std::vector<std::string>{"ipopt", "nlopt/slsqp", "care"}), backend) {
+  const double a = -1.0, b = 2.0, q = 3.0;
+  SynthOptions o = Opt(backend, "proof", "min-trace", q);
+  const AgentResult r = SynthesizeAgent(1, M1(a), M1(b), o);
+  BOOST_TEST_INFO(r.message);
+  BOOST_REQUIRE(r.status == "optimal");
+  const double qe = q + o.epsilon;
+  const double p = (a + std::sqrt(a * a + 2 * b * b * qe)) / (2 * b * b);
+  BOOST_TEST(Rel(r.P(0, 0), p) < 1e-6, backend << ": " << r.P(0, 0) << " vs " << p);
+  BOOST_TEST(r.certificate.passed);
+  BOOST_TEST(r.K(0, 0) == -b * r.P(0, 0));
+}
+
+// Scalar proof form normalised (p <= 1): q < 2 b² p² − 2 a p is largest at p = 1 when
+// 4 b² p − 2 a > 0 there: sup q = 2 b² − 2 a.
+BOOST_DATA_TEST_CASE(scalar_proof_normalised_max_qmin, bdata::make(std::vector<std::string>{"ipopt", "nlopt/slsqp", "care"}), backend) {
+  const double a = -1.0, b = 1.0;
+  SynthOptions o = Opt(backend, "proof", "max-qmin");
+  o.normalise = true;
+  const AgentResult r = SynthesizeAgent(1, M1(a), M1(b), o);
+  BOOST_TEST_INFO(r.message);
+  BOOST_REQUIRE(r.status == "optimal");
+  BOOST_TEST(Rel(r.objective, 2 * b * b - 2 * a) < 1e-6, backend << ": " << r.objective);
+}
+
+BOOST_AUTO_TEST_CASE(proof_max_qmin_is_unbounded_without_normalising) {
+  const Agent ag = DoubleIntegratorAgent(1, 0.5);
+  const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, Opt("ipopt", "proof", "max-qmin"));
+  BOOST_TEST(r.status == "unbounded");
+  BOOST_TEST(r.evidence.find("every q") != std::string::npos);
+}
+
+// Form (8) for the paper's robots: with Aᵀ v = 0, v = (1, 0, m, 0) or (0, 1, 0, m), vᵀ M v =
+// −2 vᵀ B Bᵀ v = −2 (a² + b²) whatever P, and |v|² = (1 + m²)(a² + b²): sup λ_min(Q) = 2 / (1 + m²).
+BOOST_AUTO_TEST_CASE(form8_null_space_bound_is_two_over_one_plus_m_squared) {
+  for (double m : {0.2, 10.0, 2.0, 0.5}) {
+    const Agent ag = DoubleIntegratorAgent(1, m);
+    const auto bound = Form8NullSpaceBound(ag.A, ag.B);
+    BOOST_REQUIRE(bound.has_value());
+    BOOST_TEST(Rel(*bound, 2.0 / (1.0 + m * m)) < 1e-12, "m = " << m);
+  }
+  BOOST_TEST(!Form8NullSpaceBound(M1(-1.0), M1(1.0)).has_value());
+}
+
+BOOST_DATA_TEST_CASE(form8_max_qmin_reaches_the_bound, bdata::make(std::vector<std::string>{"ipopt", "nlopt/slsqp"}), backend) {
+  const double m = 0.5;
+  const Agent ag = DoubleIntegratorAgent(1, m);
+  const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, Opt(backend, "form8", "max-qmin"));
+  BOOST_TEST_INFO(r.message << " " << r.evidence);
+  BOOST_TEST((r.status == "optimal" || r.status == "feasible"));
+  BOOST_TEST(r.certificate.passed);
+  BOOST_TEST(r.objective <= 2.0 / (1 + m * m) + 1e-9);
+  BOOST_TEST(Rel(r.objective, 2.0 / (1 + m * m)) < 1e-4, backend << ": " << r.objective);
+}
+
+BOOST_AUTO_TEST_CASE(form8_infeasible_request_reports_the_supremum) {
+  // Theorem 1 asks lambda_min(Q) > 2; form (8) never admits it for these robots.
+  const Agent ag = DoubleIntegratorAgent(1, 0.2);
+  const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, Opt("ipopt", "form8", "feasible", 2.5));
+  BOOST_TEST(r.status == "infeasible", r.status << ": " << r.message);
+  BOOST_REQUIRE(r.supremum.has_value());
+  BOOST_TEST(*r.supremum <= 2.0 / (1 + 0.04) + 1e-9);
+  BOOST_TEST(r.evidence.find("null space") != std::string::npos);
+}
+
+BOOST_DATA_TEST_CASE(backends_agree_on_the_paper_robots_min_trace,
+                     bdata::make(std::vector<std::string>{"ipopt", "nlopt/slsqp"}), backend) {
+  for (double m : {0.2, 10.0, 2.0, 0.5}) {
+    const Agent ag = DoubleIntegratorAgent(1, m);
+    const AgentResult ref = SynthesizeAgent(1, ag.A, ag.B, Opt("care", "proof", "min-trace", 3.0));
+    BOOST_REQUIRE(ref.status == "optimal");
+    BOOST_TEST(ref.certificate.riccati_residual < 1e-10);
+    const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, Opt(backend, "proof", "min-trace", 3.0));
+    BOOST_TEST_INFO(backend << " m = " << m << ": " << r.message);
+    BOOST_TEST(r.status == "optimal");
+    BOOST_TEST(Rel(r.objective, ref.objective) < 1e-6, backend << " m = " << m << ": " << r.objective << " vs " << ref.objective);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(certificate_rejects_a_perturbed_P) {
+  const Agent ag = DoubleIntegratorAgent(1, 2.0);
+  SynthOptions o = Opt("care", "proof", "feasible", 1.0);
+  const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, o);
+  BOOST_REQUIRE(r.certificate.passed);
+  Eigen::MatrixXd P = r.P;
+  P(0, 0) -= 1.05 * r.certificate.p_eigenvalues(0) * 10;  // indefinite
+  BOOST_TEST(!Certify(ag.A, ag.B, P, Eigen::MatrixXd::Identity(4, 4), o).passed);
+  P = r.P;
+  P(0, 2) += 1e-3;  // asymmetric
+  BOOST_TEST(!Certify(ag.A, ag.B, P, Eigen::MatrixXd::Identity(4, 4), o).passed);
+  // a P that is positive definite but violates the inequality: the Riccati solution for a much
+  // smaller Q certifies for that Q, not for Q = 10 I.
+  const AgentResult small = SynthesizeAgent(1, ag.A, ag.B, Opt("care", "proof", "feasible", 0.01));
+  BOOST_TEST(!Certify(ag.A, ag.B, small.P, 10 * Eigen::MatrixXd::Identity(4, 4), o).passed);
+}
+
+BOOST_AUTO_TEST_CASE(every_objective_on_a_paper_robot) {
+  const Agent ag = DoubleIntegratorAgent(3, 2.0);
+  for (const std::string form : {"form8", "proof"})
+    for (const std::string obj : {"feasible", "max-rate", "min-trace", "min-cond"}) {
+      const double q = form == "form8" ? 0.2 : 1.0;  // form8's supremum here is 0.4
+      const AgentResult r = SynthesizeAgent(3, ag.A, ag.B, Opt("ipopt", form, obj, q));
+      BOOST_TEST_INFO(form << " " << obj << ": " << r.status << " " << r.message << " " << r.evidence);
+      BOOST_TEST((r.status == "optimal" || r.status == "feasible" || r.status == "unbounded"));
+      if (r.status != "unbounded") BOOST_TEST(r.certificate.passed);
+    }
+}
+
+BOOST_AUTO_TEST_CASE(minimal_r_for_the_chain_and_fig14) {
+  // The chain: L + G is lower bidiagonal with unit diagonal, eigenvalues all 1 -> r = 1; its
+  // symmetric part is tridiagonal with 1 on the diagonal and -1/2 off it: lambda_min = 1 - cos(pi/6).
+  const auto e = MinimalR(Fig3Topology(), "eigenvalues");
+  BOOST_REQUIRE(e.r.has_value());
+  BOOST_TEST(std::abs(*e.r - 1.0) < 1e-12);
+  const auto s = MinimalR(Fig3Topology(), "symmetric_part");
+  BOOST_REQUIRE(s.r.has_value());
+  BOOST_TEST(std::abs(s.lambda - (1.0 - std::cos(M_PI / 6))) < 1e-12);
+  // A graph whose symmetric part is indefinite: robot 2 hears 1 with weight 5, only 1 is pinned.
+  Graph g(2);
+  g.SetPinning(1, 1.0);
+  g.SetEdge(2, 1, 5.0);
+  const auto t = MinimalR(g, "symmetric_part");
+  BOOST_TEST(!t.r.has_value());
+  BOOST_TEST(MinimalR(g, "eigenvalues").r.has_value());
+}
