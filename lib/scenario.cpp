@@ -389,6 +389,9 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file,
   s.integrator.max_step = integ.Number("max_step", 0.0);
   if (s.integrator.max_step < 0) integ.Fail("max_step", "expected a number >= 0 (0: no limit)");
   if (s.integrator.step > s.horizon) integ.Fail("step", "the step is longer than the horizon");
+  if (s.integrator.linear_solver != "dense" && s.integrator.name != "cvode-bdf")
+    s.warnings.push_back("integrator.linear_solver=" + s.integrator.linear_solver + " applies to cvode-bdf only; " +
+                         s.integrator.name + " ignores it");
   integ.Finish();
 
   YamlReader out = top.Map("output");

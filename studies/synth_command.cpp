@@ -104,6 +104,9 @@ int RunSynth(const SynthCommandOptions& o) {
     bool ok = false;
     for (const auto& a : nlp::NloptAlgorithmNames()) ok |= a == o.algorithm;
     if (!ok) bad("--algorithm " + o.algorithm, "expected slsqp, mma or cobyla");
+    if (o.algorithm == "mma")
+      bad("--algorithm mma", "MMA takes no equality constraints (the Cholesky-slack form of the matrix inequalities) "
+                             "and their eigenvalue form is not smooth: use slsqp or cobyla");
   }
   std::vector<int> robots = o.robots;
   if (robots.empty())
@@ -111,6 +114,16 @@ int RunSynth(const SynthCommandOptions& o) {
   for (int id : robots) {
     if (!s.robots.count(id)) bad(fmt::format("--robots {}", id), fmt::format("the scenario has robots 1..{}", s.followers()));
     const Agent& a = s.robots.at(id);
+    const auto ctrb = linalg::ControllabilityRank(a.A, a.B);
+    if (!ctrb.full_rank) {
+      std::string modes;
+      for (int k = 0; k < ctrb.uncontrollable_eigenvalues.size(); ++k)
+        modes += fmt::format("{}{:.6g}{:+.6g}i", k ? ", " : "", ctrb.uncontrollable_eigenvalues(k).real(),
+                             ctrb.uncontrollable_eigenvalues(k).imag());
+      throw InputError(o.scenario, fmt::format("robots.{}", id),
+                       fmt::format("(A, B) of robot {} is not controllable (Assumption 2): the controllability matrix "
+                                   "has rank {} < {}; uncontrollable modes {}", id, ctrb.rank, ctrb.n, modes));
+    }
     const auto stab = linalg::IsStabilisable(a.A, a.B);
     if (stab.verdict != linalg::StabilisabilityVerdict::kStabilisable)
       throw InputError(o.scenario, fmt::format("robots.{}", id),

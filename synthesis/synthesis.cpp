@@ -162,6 +162,74 @@ Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Synt
   return f;
 }
 
+// Derivative-free formulation (COBYLA): x = vech(P) only, with the eigenvalue functions
+// themselves as constraints and objective. They are not smooth where eigenvalues repeat (the x
+// and y axes decouple, so they come in pairs), which a derivative-free method does not mind.
+class EigenFunction {
+ public:
+  EigenFunction(Eigen::MatrixXd A, Eigen::MatrixXd B, SynthOptions o, Eigen::MatrixXd Q)
+      : A_(std::move(A)), B_(std::move(B)), o_(std::move(o)), Q_(std::move(Q)) {}
+  Eigen::MatrixXd P(const nlp::ConstVectorRef& x) const {
+    const int n = static_cast<int>(A_.rows());
+    Eigen::MatrixXd P(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j <= i; ++j) P(i, j) = P(j, i) = x(VechIndex(i, j));
+    return P;
+  }
+  // g = [λ_min(P) − ε, condition margin, (λ_max(P) <= 1 when normalising)], all >= 0.
+  void Constraints(const nlp::ConstVectorRef& x, nlp::VectorRef g) const {
+    const Eigen::MatrixXd P = this->P(x);
+    const Eigen::VectorXd ev = linalg::SymmetricPartEigenvalues(P);
+    g(0) = ev(0) - o_.epsilon;
+    const double qa = AdmittedQmin(o_.form, A_, B_, P);
+    if (o_.objective == "max-qmin") {
+      g(1) = qa - o_.epsilon;
+    } else if (o_.objective == "max-rate") {
+      g(1) = qa - o_.qmin;
+    } else {
+      g(1) = -linalg::MaxEigSym(ConditionMatrix(o_.form, A_, B_, P) + Q_) - o_.epsilon;
+    }
+    if (g.size() > 2) g(2) = 1.0 - ev(ev.size() - 1);
+  }
+  double Cost(const nlp::ConstVectorRef& x) const {
+    const Eigen::MatrixXd P = this->P(x);
+    const Eigen::VectorXd ev = linalg::SymmetricPartEigenvalues(P);
+    if (o_.objective == "max-qmin") return -AdmittedQmin(o_.form, A_, B_, P);
+    if (o_.objective == "max-rate") return -AdmittedQmin(o_.form, A_, B_, P) / ev(ev.size() - 1);
+    if (o_.objective == "min-trace") return P.trace();
+    if (o_.objective == "min-cond") return ev(ev.size() - 1) / std::max(ev(0), 1e-300);
+    return 0.0;
+  }
+
+ private:
+  Eigen::MatrixXd A_, B_;
+  SynthOptions o_;
+  Eigen::MatrixXd Q_;
+};
+
+Formulation BuildDerivativeFree(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const SynthOptions& o,
+                                const Eigen::MatrixXd& Qfixed, const Eigen::MatrixXd& P0) {
+  const int n = static_cast<int>(A.rows());
+  const int v = VechSize(n);
+  Formulation f;
+  f.p_first = f.problem.AddVariables("P", v, -o.bound, o.bound).offset;
+  auto fn = std::make_shared<EigenFunction>(A, B, o, Qfixed);
+  const int rows = o.objective == "max-qmin" && o.normalise ? 3 : 2;
+  nlp::ConstraintFunctions cf;
+  cf.value = [fn](const nlp::ConstVectorRef& x, nlp::VectorRef g) { fn->Constraints(x, g); };
+  cf.jacobian = [](const nlp::ConstVectorRef&, double*) {};  // derivative-free: never asked
+  f.problem.AddConstraint(nlp::MakeConstraint("eigenvalue_margins", Eigen::VectorXd::Zero(rows),
+                                              Eigen::VectorXd::Constant(rows, nlp::kInfinity), cf));
+  nlp::CostFunctions cost;
+  cost.value = [fn](const nlp::ConstVectorRef& x) { return fn->Cost(x); };
+  cost.gradient = [](const nlp::ConstVectorRef&, nlp::VectorRef) {};
+  f.problem.AddCost(nlp::MakeCost(o.objective, cost));
+  Eigen::VectorXd x(v);
+  SetLower(x, 0, P0);
+  f.problem.SetInitialValues(x);
+  return f;
+}
+
 // A starting P: the proof form's Riccati solution, or its inverse for form8 (which then
 // satisfies A Y + Y Aᵀ − 2 B Bᵀ = −Y Q Y < 0).
 Eigen::MatrixXd StartingP(const std::string& form, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double q) {
@@ -214,6 +282,7 @@ const std::vector<std::string>& BackendNames() {
 }
 
 bool Supports(const std::string& backend, const std::string& form, const std::string& objective) {
+  if (backend == "nlopt/mma") return false;  // no equality constraints, and the eigenvalue forms are not smooth
   if (backend == "care") return form == "proof" && (objective == "feasible" || objective == "min-trace" || objective == "max-qmin");
   return backend == "ipopt" || backend == "nlopt";
 }
@@ -264,6 +333,10 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
   if (!(o.qmin > 0) && o.objective != "max-qmin") throw std::invalid_argument("qmin must be > 0");
   if (o.Q && (o.Q->rows() != n || o.Q->cols() != n)) throw std::invalid_argument(fmt::format("Q must be {}x{}", n, n));
   if (o.Q && !(linalg::MinEigSym(*o.Q) > 0)) throw std::invalid_argument("Q must be positive definite");
+  if (o.backend == "nlopt" && o.algorithm == "mma")
+    throw std::invalid_argument("nlopt/mma cannot solve these matrix inequalities: it takes no equality constraints "
+                                "(the Cholesky-slack form) and the eigenvalue form is not smooth; use nlopt/slsqp, "
+                                "nlopt/cobyla or ipopt");
   if (!Supports(o.backend, o.form, o.objective))
     throw std::invalid_argument(fmt::format("backend {} cannot solve objective {} of form {}", o.backend, o.objective, o.form));
 
@@ -350,11 +423,12 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
     const double l = linalg::MaxEigSym(P0);
     if (l > 0) P0 /= (1.2 * l);
   }
-  Formulation f = Build(A, B, o, Qreq, P0);
+  const bool derivative_free = o.backend == "nlopt" && o.algorithm == "cobyla";
+  Formulation f = derivative_free ? BuildDerivativeFree(A, B, o, Qreq, P0) : Build(A, B, o, Qreq, P0);
   nlp::SolverOptions so;
   so.tolerance = o.tolerance;
   so.constraint_tolerance = 1e-8;
-  so.max_iterations = o.max_iterations;
+  so.max_iterations = derivative_free ? std::max(o.max_iterations, 20000) : o.max_iterations;
   so.algorithm = o.algorithm;
   const auto solver = nlp::MakeSolver(o.backend);
   const nlp::SolveResult s = solver->Solve(f.problem, so);
@@ -373,6 +447,12 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
     r.status = "unbounded";
     r.evidence = fmt::format("the optimum reached the variable bound {:g} with objective {:.6g} and growing", o.bound, r.objective);
     r.supremum = o.objective == "max-qmin" ? std::optional<double>(INFINITY) : std::nullopt;
+    return finish(r);
+  }
+  if (r.certificate.passed && on_box) {  // min-trace / min-cond / feasible on the box
+    r.status = "feasible";
+    r.evidence = fmt::format("not attained: the solution reached the variable bound {:g}; the {} value {:.6g} is "
+                             "approached as P grows, so it is a limit, not an optimum", o.bound, o.objective, r.objective);
     return finish(r);
   }
   if (r.certificate.passed && s.feasible()) {

@@ -374,6 +374,9 @@ SolveResult IpoptSolver::Solve(const Problem& problem, const SolverOptions& opti
     } catch (const std::exception& e) {
       r.status = SolveStatus::kFailed;
       why = std::string("Ipopt threw: ") + e.what();
+    } catch (...) {
+      r.status = SolveStatus::kFailed;
+      why = "Ipopt threw an unknown exception";
     }
     r.wall_time_s = clock.Seconds();
   }

@@ -298,6 +298,9 @@ SolveResult NloptSolver::Solve(const Problem& problem, const SolverOptions& opti
     r.status = SolveStatus::kFailed;
     r.solver_status = ToString(code);
     why = std::string("NLopt refused the problem: ") + e.what();
+  } catch (...) {
+    r.status = SolveStatus::kFailed;
+    why = "NLopt threw an unknown exception";
   }
   r.wall_time_s = clock.Seconds();
   if (!cb.error.empty()) why += (why.empty() ? "" : "; ") + ("an evaluation threw: " + cb.error);
