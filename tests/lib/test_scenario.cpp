@@ -230,3 +230,15 @@ BOOST_AUTO_TEST_CASE(large_seeds_are_exact) {
   ExpectError([] { LoadScenario(kPaper, {"faults.seed=1e30"}); }, {"faults.seed", "integer"});
   ExpectError([] { LoadScenario(kPaper, {"faults.seed=-1"}); }, {"faults.seed", "integer"});
 }
+
+BOOST_AUTO_TEST_CASE(example_scenarios_load) {
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(std::string(CONCORD_SOURCE_DIR) + "/data/scenarios")) {
+    if (e.path().extension() != ".yaml" || e.path().string().find("_gains") != std::string::npos) continue;
+    const Scenario s = LoadScenario(e.path().string());
+    BOOST_TEST(s.followers() > 0, e.path());
+    BOOST_TEST(s.warnings.empty(), e.path());
+    ++count;
+  }
+  BOOST_TEST(count >= 1);
+}
