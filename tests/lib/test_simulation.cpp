@@ -93,6 +93,20 @@ std::string Num(double v) {
   return s.str();
 }
 
+// One follower with p' = v, v' = f (no damping, no input: P = 0) behind a still leader, so its
+// motion is the integral of its faults: closed forms for the metrics.
+std::string FreeRobotScenario(const std::string& name, double horizon, const std::string& x0,
+                              const std::string& faults) {
+  const fs::path dir = fs::temp_directory_path() / "concord_test_simulation";
+  fs::create_directories(dir);
+  std::ofstream(dir / "zero_gains.yaml") << "robots:\n  1: {P: [[0,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,0]]}\n";
+  const std::string a4 = "[[0,0,1,0],[0,0,0,1],[0,0,0,0],[0,0,0,0]]", z42 = "[[0,0],[0,0],[0,0],[0,0]]";
+  std::ofstream(dir / name) << "horizon: " << horizon << "\nleader: {A: " << a4 << ", B: " << z42 << ", u: [0, 0]}\n"
+                            << "robots:\n  1: {A: " << a4 << ", B: " << z42 << ", x0: " << x0
+                            << ", offset: [0, 0, 0, 0]}\ngains: zero_gains.yaml\nlaw: {name: none}\nfaults: " << faults << "\n";
+  return (dir / name).string();
+}
+
 Scenario LinearScenario(const std::string& integrator, double horizon) {
   return LoadScenario(kPaper, {"law.name=none", "faults.enabled=false", "horizon=" + std::to_string(horizon),
                                "integrator.name=" + integrator, "output.dt=0.5"});
@@ -158,22 +172,14 @@ BOOST_AUTO_TEST_CASE(euler_converges_at_first_order) {
 }
 
 BOOST_AUTO_TEST_CASE(metrics_match_closed_form_integrals) {
-  // One free follower (A = B = 0, P = 0) and a still leader; a constant fault on v_x from t = 0
+  // One free follower (p' = v, v' = f, no input) and a still leader; a constant fault on v_x from t = 0
   // drives v_x = -1 + t, so e = t - 1 changes sign at t = 1: on [0, 3]
   // ISE = integral (t - 1)^2 = ((3 - 1)^3 + 1) / 3 = 3, IAE = 1/2 + (3 - 1)^2 / 2 = 2.5;
   // position error p = -1 t + t^2 / 2 (from 0): ISE_p = integral (t^2/2 - t)^2 = t^5/20 - t^4/4 + t^3/3 at 3.
-  const fs::path dir = fs::temp_directory_path() / "concord_test_simulation";
-  fs::create_directories(dir);
-  std::ofstream(dir / "zero_gains.yaml") << "robots:\n  1: {P: [[0,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,0]]}\n";
-  // p' = v, v' = f: an integrator chain with no damping and no input.
-  const std::string z4 = "[[0,0,1,0],[0,0,0,1],[0,0,0,0],[0,0,0,0]]", z42 = "[[0,0],[0,0],[0,0],[0,0]]";
-  std::ofstream(dir / "free.yaml")
-      << "horizon: 3\nleader: {A: " << z4 << ", B: " << z42 << ", u: [0, 0]}\n"
-      << "robots:\n  1: {A: " << z4 << ", B: " << z42 << ", x0: [0, 0, -1, 0], offset: [0, 0, 0, 0]}\n"
-      << "gains: zero_gains.yaml\nlaw: {name: none}\n"
-      << "faults: {signals: [{robot: 1, component: vx, window: [0, .inf], constant: 1}]}\n";
+  const std::string free = FreeRobotScenario("free.yaml", 3.0, "[0, 0, -1, 0]",
+                                              "{signals: [{robot: 1, component: vx, window: [0, .inf], constant: 1}]}");
   for (const std::string name : {"cvode-bdf", "cvode-adams", "dopri5", "rk4"}) {
-    const Scenario s = LoadScenario((dir / "free.yaml").string(), {"integrator.name=" + name,
+    const Scenario s = LoadScenario(free, {"integrator.name=" + name,
                                                                    "integrator.rtol=1e-10", "integrator.atol=1e-12"});
     const SimulationResult r = Simulate(s);
     BOOST_REQUIRE(r.ok());
@@ -251,28 +257,22 @@ BOOST_AUTO_TEST_CASE(noise_is_the_same_whatever_the_integrator) {
   // A free follower (p' = v, v' = f) driven only by held white noise on [0.2, 0.7]: v(1) is exactly
   // T * (sum of the held samples), which every integrator must reproduce, since each steps onto
   // every sample boundary and the noise is a function of (seed, stream, k) alone.
-  const fs::path dir = fs::temp_directory_path() / "concord_test_simulation";
-  fs::create_directories(dir);
-  std::ofstream(dir / "zero_gains.yaml") << "robots:\n  1: {P: [[0,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,0]]}\n";
-  const std::string a4 = "[[0,0,1,0],[0,0,0,1],[0,0,0,0],[0,0,0,0]]", z42 = "[[0,0],[0,0],[0,0],[0,0]]";
-  std::ofstream(dir / "noise.yaml")
-      << "horizon: 1\nleader: {A: " << a4 << ", B: " << z42 << ", u: [0, 0]}\n"
-      << "robots:\n  1: {A: " << a4 << ", B: " << z42 << ", offset: [0, 0, 0, 0]}\n"
-      << "gains: zero_gains.yaml\nlaw: {name: none}\n"
-      << "faults: {seed: 7, noise_sigma: 0.5, signals: [{robot: 1, component: vx, window: [0.2, 0.7], noise: true}]}\n";
-  const Scenario base = LoadScenario((dir / "noise.yaml").string());
+  const std::string noise = FreeRobotScenario(
+      "noise.yaml", 1.0, "[0, 0, 0, 0]",
+      "{seed: 7, noise_sigma: 0.5, signals: [{robot: 1, component: vx, window: [0.2, 0.7], noise: true}]}");
+  const Scenario base = LoadScenario(noise);
   const FaultModel f = BuildFaults(base);
   double exact = 0.0;
   for (int k = 200; k < 700; ++k) exact += 1e-3 * f.Value(0, (k + 0.5) * 1e-3);
   BOOST_TEST(std::abs(exact) > 1e-3);  // a real signal
   for (const std::string name : {"cvode-bdf", "cvode-adams", "dopri5", "rk4", "euler"}) {
-    const SimulationResult r = Simulate(LoadScenario((dir / "noise.yaml").string(), {"integrator.name=" + name}));
+    const SimulationResult r = Simulate(LoadScenario(noise, {"integrator.name=" + name}));
     BOOST_REQUIRE(r.ok());
     const double v = r.trajectory.Y(r.trajectory.size() - 1, 4 + 2);
     BOOST_TEST(std::abs(v - exact) < 1e-9, name << ": v(1) = " << v << ", exact " << exact);
     BOOST_TEST(r.integration.stats.restarts >= 500, name);
   }
   // another seed gives another signal
-  const Scenario other = LoadScenario((dir / "noise.yaml").string(), {"faults.seed=8"});
+  const Scenario other = LoadScenario(noise, {"faults.seed=8"});
   BOOST_TEST(BuildFaults(other).Value(0, 0.3005) != f.Value(0, 0.3005));
 }
