@@ -45,6 +45,16 @@ struct SynthCommandOptions {
 };
 int RunSynth(const SynthCommandOptions& o);
 
+struct VerifyOptions {
+  std::string scenario;
+  std::string out;
+  std::vector<std::string> sets;
+  std::string gains;
+  bool strict = false;  // exit 1 when a condition fails
+  bool force = false;
+};
+int RunVerify(const VerifyOptions& o);
+
 std::string VersionText();
 
 }  // namespace concord

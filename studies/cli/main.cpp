@@ -78,6 +78,17 @@ int main(int argc, char** argv) {
   synth->add_option("--set", syn.sets, "Override a scenario key: KEY=VALUE");
   synth->add_flag("--force", syn.force, "Replace an existing output folder");
 
+  concord::VerifyOptions ver;
+  std::string ver_law;
+  auto* verify = app.add_subcommand("verify", "Check the static conditions of Theorem 1 for given gains");
+  verify->add_option("scenario", ver.scenario, "Scenario YAML file")->required();
+  verify->add_option("--out", ver.out, "Output folder (must not exist, unless --force)")->required();
+  verify->add_option("--gains", ver.gains, "Gains file replacing the scenario's");
+  verify->add_option("--law", ver_law, "Control law (= --set law.name=...)");
+  verify->add_option("--set", ver.sets, "Override a scenario key: KEY=VALUE");
+  verify->add_flag("--strict", ver.strict, "Exit 1 when a condition fails");
+  verify->add_flag("--force", ver.force, "Replace an existing output folder");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -95,6 +106,10 @@ int main(int argc, char** argv) {
       return concord::RunSimulate(sim);
     }
     if (*synth) return concord::RunSynth(syn);
+    if (*verify) {
+      if (!ver_law.empty()) ver.sets.push_back("law.name=" + ver_law);
+      return concord::RunVerify(ver);
+    }
     if (*reproduce) {
       rep.plots = !rep_no_plots;
       return concord::RunReproduce(rep);

@@ -139,6 +139,16 @@ BOOST_AUTO_TEST_CASE(unstable_uncontrollable_mode_has_no_stabilising_solution) {
   const MatrixXd t = RandomOrthogonal(2, rng);
   const CareResult rot = care(t * a * t.transpose(), t * b, MatrixXd::Identity(2, 2), MatrixXd::Identity(1, 1));
   BOOST_TEST(ToString(rot.status) == "no_stabilising_solution");
+  BOOST_TEST(rot.u11_sigma_min <= CareOptions{}.u11_tol);  // caught by the U11 test...
+  BOOST_TEST(rot.message.find("not a graph") != std::string::npos, rot.message);
+  // ...and, with that test switched off, by the closed-loop Hurwitz test (the uncontrollable
+  // eigenvalue +1 survives any feedback).
+  CareOptions no_u11;
+  no_u11.u11_tol = 0.0;
+  const CareResult rot2 = care(t * a * t.transpose(), t * b, MatrixXd::Identity(2, 2), MatrixXd::Identity(1, 1), no_u11);
+  BOOST_TEST(ToString(rot2.status) == "no_stabilising_solution");
+  BOOST_TEST(rot2.message.find("does not stabilise") != std::string::npos, rot2.message);
+  BOOST_TEST(rot2.closed_loop_max_real > 0.5);  // ≈ +1, blurred by roundoff in an X of size 1/ε
 
   // A stable uncontrollable mode is harmless: solution exists.
   a(0, 0) = -1.0;
@@ -159,7 +169,8 @@ BOOST_AUTO_TEST_CASE(imaginary_axis_modes_have_no_stabilising_solution) {
   a << 0, 1, -1, 0;
   const CareResult o = care(a, MatrixXd::Zero(2, 1), MatrixXd::Identity(2, 2), MatrixXd::Identity(1, 1));
   BOOST_TEST(ToString(o.status) == "no_stabilising_solution");
-  BOOST_TEST(!o.message.empty());
+  BOOST_TEST(o.message.find("imaginary axis") != std::string::npos, o.message);  // the gap test fired
+  BOOST_TEST(o.imag_axis_gap <= CareOptions{}.imag_axis_tol);
   // An uncontrollable, observable integrator inside a random controllable system, hidden by a
   // rotation: the Hamiltonian's Jordan block at 0 splits by roundoff into ±O(√ε), which must
   // still be recognised as on the axis rather than returned as a "stabilising" X of size 1/√ε.
@@ -172,6 +183,7 @@ BOOST_AUTO_TEST_CASE(imaginary_axis_modes_have_no_stabilising_solution) {
     b5.bottomRows(n - 1) = RandomMatrix(n - 1, 2, rng);
     const CareResult j = care(t * a5 * t.transpose(), t * b5, MatrixXd::Identity(n, n), MatrixXd::Identity(2, 2));
     BOOST_TEST(ToString(j.status) == "no_stabilising_solution", "seed " << seed << ": " << j.message);
+    BOOST_TEST(j.message.find("imaginary axis") != std::string::npos, j.message);
     // The same system with the mode moved to −1 is fine.
     a5(0, 0) = -1.0;
     const CareResult k = care(t * a5 * t.transpose(), t * b5, MatrixXd::Identity(n, n), MatrixXd::Identity(2, 2));
@@ -365,6 +377,18 @@ BOOST_AUTO_TEST_CASE(singular_cases_detected) {
   a << 0, 1, -1, 0;  // ±i
   BOOST_TEST(ToString(lyap_t(a, MatrixXd::Identity(2, 2)).status) == "singular");
   BOOST_TEST(ToString(lyap(MatrixXd::Zero(3, 3), MatrixXd::Identity(3, 3)).status) == "singular");
+  // Nearly singular: λ1 + λ2 = 1e-13, which dtrsyl would still solve without complaint
+  // (X12 = −1e13); the separation test reports it, and can be switched off.
+  a << 1, 0, 0, -1 + 1e-13;
+  const MatrixXd ones = MatrixXd::Ones(2, 2);
+  const LyapunovResult near = lyap(a, ones);
+  BOOST_TEST(ToString(near.status) == "singular");
+  BOOST_TEST(near.separation < 1e-12);
+  LyapunovOptions lax;
+  lax.singular_tol = 0.0;
+  const LyapunovResult forced = lyap(a, ones, lax);
+  BOOST_TEST_REQUIRE(ToString(forced.status) == "ok");
+  BOOST_TEST(forced.x(0, 1) == -1e13, boost::test_tools::tolerance(1e-3));
   // Unstable but not singular (λ = 1, 2): solvable, X ≺ 0.
   a << 1, 5, 0, 2;
   const LyapunovResult u = lyap(a, MatrixXd::Identity(2, 2));

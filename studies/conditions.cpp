@@ -1,0 +1,131 @@
+#include "studies/conditions.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "solvers/linalg/certificates.h"
+#include "synthesis/network_r.h"
+#include "synthesis/synthesis.h"
+
+namespace concord {
+
+namespace {
+
+// The printed K and Gamma carry 4 decimals: relative agreement to 1e-3 is what the rounding
+// carried through the product allows (DESIGN.md).
+constexpr double kConsistencyTol = 1e-3;
+constexpr double kSymmetryTol = 1e-12;
+
+ConditionCheck Robot(const std::string& id, int i, bool holds, double margin, std::string detail,
+                     std::string reading = "") {
+  return {id, fmt::format("robot {}", i), i, holds, margin, std::move(detail), std::move(reading)};
+}
+
+ConditionCheck Network(const std::string& id, bool holds, double margin, std::string detail, std::string reading = "") {
+  return {id, "network", 0, holds, margin, std::move(detail), std::move(reading)};
+}
+
+void Consistency(std::vector<ConditionCheck>& out, const std::string& id, int i, const Eigen::MatrixXd& file,
+                 const Eigen::MatrixXd& computed, const std::string& formula) {
+  if (file.size() == 0) {
+    out.push_back(Robot(id, i, true, kConsistencyTol,
+                        fmt::format("not in the gains file: {} is computed from P", formula)));
+    return;
+  }
+  const double d = (file - computed).norm() / std::max(file.norm(), 1e-300);
+  out.push_back(Robot(id, i, d <= kConsistencyTol, kConsistencyTol - d,
+                      fmt::format("||file - ({})||_F / ||file||_F = {:.3e} (tolerance {:g}: the printed rounding)",
+                                  formula, d, kConsistencyTol)));
+}
+
+}  // namespace
+
+std::vector<ConditionCheck> StaticConditions(const Scenario& s) {
+  std::vector<ConditionCheck> out;
+  std::vector<double> admitted_form8, admitted_proof, lmax_p;
+  for (const auto& [i, a] : s.robots) {
+    const AgentGains& g = s.gains.robots.at(i);
+    const Eigen::MatrixXd& P = g.P;
+    const double asym = (P - P.transpose()).norm() / std::max(P.norm(), 1e-300);
+    out.push_back(Robot("P_symmetric", i, asym <= kSymmetryTol, kSymmetryTol - asym,
+                        fmt::format("||P - P^T||_F / ||P||_F = {:.3e}", asym)));
+    const Eigen::VectorXd ev = linalg::SymmetricPartEigenvalues(P);
+    out.push_back(Robot("P_positive_definite", i, ev(0) > 0, ev(0),
+                        fmt::format("eigenvalues of (P + P^T)/2: [{:.6g} .. {:.6g}]", ev(0), ev(ev.size() - 1)),
+                        "symmetric part (P is used as given)"));
+    lmax_p.push_back(ev(ev.size() - 1));
+    for (const std::string form : {"form8", "proof"}) {
+      const double q = synthesis::AdmittedQmin(form, a.A, a.B, P);
+      (form == "form8" ? admitted_form8 : admitted_proof).push_back(q);
+      out.push_back(Robot(form == "form8" ? "lmi_form8" : "lmi_proof_form", i, q > 0, q,
+                          fmt::format("-lambda_max of the symmetric part of {} = {:.6g}: the largest lambda_min(Q) "
+                                      "these P admit{}",
+                                      form == "form8" ? "A P + P A^T - 2 B B^T"
+                                                      : "A^T P + P A - 2 P B B^T P",
+                                      q, q > 0 ? "" : " (none)"),
+                          "symmetric part of the condition matrix, Q = 0"));
+      // Theorem 1 asks lambda_min(Q) > 2: reached by these P, and reachable by any P?
+      std::string sup;
+      if (form == "form8") {
+        const auto bound = synthesis::Form8NullSpaceBound(a.A, a.B);
+        synthesis::SynthOptions o;
+        o.form = "form8";
+        o.objective = "max-qmin";
+        const auto best = synthesis::SynthesizeAgent(i, a.A, a.B, o);
+        sup = fmt::format("supremum over every P: {}{}",
+                          best.supremum ? fmt::format("{:.9g} (concord synth max-qmin, {})", *best.supremum, best.status)
+                                        : std::string("not found"),
+                          bound ? fmt::format("; bound for every P from the null space of A^T: {:.9g}", *bound) : "");
+      } else {
+        sup = "supremum over every P: unbounded (the Riccati equation reaches any Q)";
+      }
+      out.push_back(Robot("qmin_gt_2", i, q > 2, q - 2,
+                          fmt::format("these P admit lambda_min(Q) up to {:.6g}; {}", q, sup), form));
+    }
+    const Eigen::MatrixXd K = GainK(P, a.B, s.gains.convention);
+    const Eigen::MatrixXd G = GainGamma(P, a.B, s.gains.convention);
+    Consistency(out, "K_consistent", i, g.K_file, K, s.gains.convention == "inverse" ? "-B^T P^-1" : "-B^T P");
+    Consistency(out, "Gamma_consistent", i, g.Gamma_file, G,
+                s.gains.convention == "inverse" ? "P^-1 B B^T P^-1" : "P B B^T P");
+    const auto c = linalg::ControllabilityRank(a.A, a.B);
+    out.push_back(Robot("controllable", i, c.full_rank, c.full_rank ? c.smallest_kept_rel : -1.0 * (c.n - c.rank),
+                        fmt::format("rank of [B, AB, ...] = {} of {} (smallest kept singular value {:.3e} relative)",
+                                    c.rank, c.n, c.smallest_kept_rel),
+                        "Assumption 2"));
+    const double eta = ev(ev.size() - 1) > 0 ? std::max(admitted_proof.back(), admitted_form8.back()) / ev(ev.size() - 1) : 0.0;
+    out.push_back(Robot("convergence_rate", i, eta > 0, eta,
+                        fmt::format("eta = lambda_min(Q) / lambda_max(P) = {:.6g} with the largest lambda_min(Q) "
+                                    "these P admit under either form (form8 {:.6g}, proof {:.6g})",
+                                    eta, admitted_form8.back(), admitted_proof.back()),
+                        "Remark 2, per robot"));
+  }
+  // Network.
+  const Graph& gr = s.graph;
+  const auto lost = gr.UnreachableFromLeader();
+  std::string lost_text;
+  for (int i : lost) lost_text += fmt::format("{}{}", lost_text.empty() ? "" : ", ", i);
+  out.push_back(Network("spanning_tree", lost.empty(), lost.empty() ? 1.0 : -static_cast<double>(lost.size()),
+                        lost.empty() ? "every follower is reachable from the leader"
+                                     : "followers " + lost_text + " cannot be reached from the leader",
+                        "Assumption 1"));
+  const Eigen::MatrixXd H = gr.H();
+  const double hasym = (H - H.transpose()).norm();
+  const double hmin = linalg::MinEigSym(H);
+  out.push_back(Network("lemma1_LG_symmetric_pd", hasym == 0.0 && hmin > 0, hasym == 0.0 ? hmin : -hasym,
+                        fmt::format("||(L + G) - (L + G)^T||_F = {:.6g}; lambda_min of the symmetric part {:.6g}{}",
+                                    hasym, hmin,
+                                    hasym == 0.0 ? "" : ": L + G of a directed graph is not symmetric, as Lemma 1 claims"),
+                        "Lemma 1 as printed"));
+  for (const std::string reading : {"eigenvalues", "symmetric_part"}) {
+    const auto rr = synthesis::MinimalR(gr, reading);
+    const double r = s.law.r.all;
+    const double margin = r * rr.lambda - 1.0;
+    out.push_back(Network("r_LG_ge_I", margin >= 0, margin,
+                          fmt::format("r = {} gives r * {:.6g} - 1 = {:.6g}; {}", r, rr.lambda, margin, rr.detail),
+                          reading));
+  }
+  return out;
+}
+
+}  // namespace concord

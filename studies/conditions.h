@@ -1,0 +1,26 @@
+// The static conditions of the paper's Theorem 1, checked on given gains and a scenario: each
+// with a fixed id, a scope, a signed margin (positive where it holds) and the reading it applies.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "lib/scenario.h"
+
+namespace concord {
+
+struct ConditionCheck {
+  std::string id;       // e.g. lmi_form8
+  std::string scope;    // "robot 3" or "network"
+  int robot = 0;        // 0: network
+  bool holds = false;
+  double margin = 0.0;  // > 0 where it holds
+  std::string detail;
+  std::string reading;  // which interpretation of the paper, where there is more than one
+};
+
+// Every static check, in a fixed order (robots first, then the network). The suprema of
+// qmin_gt_2 come from concord synth's max-qmin (Ipopt) and the form (8) null-space bound.
+std::vector<ConditionCheck> StaticConditions(const Scenario& s);
+
+}  // namespace concord

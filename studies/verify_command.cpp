@@ -1,0 +1,49 @@
+// concord verify: which conditions of Theorem 1 hold for given gains and scenario, by how much.
+// This version checks the static conditions; the dynamic ones along a trajectory come next.
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "lib/scenario.h"
+#include "studies/commands.h"
+#include "studies/common.h"
+#include "studies/conditions.h"
+#include "studies/output_dir.h"
+
+namespace concord {
+
+int RunVerify(const VerifyOptions& o) {
+  const Scenario s = LoadScenario(o.scenario, o.sets, o.gains);
+  OutputDir out(o.out, o.force);
+  const std::vector<ConditionCheck> checks = StaticConditions(s);
+  nlohmann::json conditions = nlohmann::json::array();
+  std::vector<std::string> failing;
+  std::cout << fmt::format("verify: {} with gains {}\n", o.scenario, s.gains_file);
+  std::cout << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", "check", "scope", "holds", "margin", "reading");
+  for (const auto& c : checks) {
+    conditions.push_back({{"id", c.id}, {"scope", c.scope}, {"holds", c.holds}, {"margin", c.margin},
+                          {"detail", c.detail}, {"reading", c.reading}});
+    if (!c.holds) failing.push_back(c.id + " (" + c.scope + (c.reading.empty() ? "" : ", " + c.reading) + ")");
+    std::cout << fmt::format("  {:<24} {:<9} {:<6} {:>13.6g}  {}\n", c.id, c.scope, c.holds ? "yes" : "NO", c.margin,
+                             c.reading);
+  }
+  const nlohmann::json doc = {
+      {"schema", "concord.verify/1"},
+      {"summary",
+       {{"checks", checks.size()}, {"holding", checks.size() - failing.size()}, {"failing", failing},
+        {"verdict", failing.empty() ? "every static condition holds" : "some conditions of Theorem 1 do not hold"}}},
+      {"conditions", conditions},
+      {"scope_of_this_version", "static conditions only; the dynamic conditions along a trajectory (V, V-dot, "
+                                "the bound (20)) and the HTML report are not in this version"},
+      {"gains", s.gains_file},
+      {"scenario", YamlToJson(ToYaml(s))},
+      {"overrides", o.sets},
+      {"versions", VersionsJson()}};
+  WriteText(out / "report.json", doc.dump(2) + "\n");
+  out.Commit();
+  std::cout << fmt::format("{} of {} checks hold\noutputs: {}\n", checks.size() - failing.size(), checks.size(),
+                           out.final_path().string());
+  return (o.strict && !failing.empty()) ? 1 : 0;
+}
+
+}  // namespace concord

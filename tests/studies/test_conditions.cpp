@@ -1,0 +1,156 @@
+#define BOOST_TEST_MODULE conditions
+#include <boost/test/unit_test.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "lib/scenario.h"
+#include "studies/conditions.h"
+#include "synthesis/synthesis.h"
+
+using namespace concord;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string MatrixText(const Eigen::MatrixXd& M) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "[";
+  for (int i = 0; i < M.rows(); ++i) {
+    s << (i ? ", [" : "[");
+    for (int j = 0; j < M.cols(); ++j) s << (j ? ", " : "") << M(i, j);
+    s << "]";
+  }
+  return s.str() + "]";
+}
+
+// Two robots of mass 1 with P_1 = P, P_2 = the proof form's Riccati solution, optional K_1.
+Scenario Make(const Eigen::MatrixXd& P1, const std::string& topology, const Eigen::MatrixXd& K1 = {}) {
+  const fs::path dir = fs::temp_directory_path() / "concord_test_conditions";
+  fs::create_directories(dir);
+  const Agent a = DoubleIntegratorAgent(2, 1.0);
+  synthesis::SynthOptions o;
+  o.backend = "care";
+  o.objective = "min-trace";
+  const Eigen::MatrixXd P2 = synthesis::SynthesizeAgent(2, a.A, a.B, o).P;
+  std::ofstream(dir / "gains.yaml") << "robots:\n  1: {P: " << MatrixText(P1)
+                                    << (K1.size() ? ", K: " + MatrixText(K1) : std::string()) << "}\n  2: {P: "
+                                    << MatrixText(P2) << "}\n";
+  std::ofstream(dir / "s.yaml") << "robots: {1: {mass: 1}, 2: {mass: 1}}\ngains: gains.yaml\ntopology: " << topology << "\n";
+  return LoadScenario((dir / "s.yaml").string());
+}
+
+const ConditionCheck& Find(const std::vector<ConditionCheck>& c, const std::string& id, const std::string& scope,
+                           const std::string& reading = "") {
+  for (const auto& x : c)
+    if (x.id == id && x.scope == scope && (reading.empty() || x.reading == reading)) return x;
+  BOOST_FAIL("no check " + id + " " + scope);
+  return c.front();
+}
+
+Eigen::MatrixXd Riccati(double q) {
+  const Agent a = DoubleIntegratorAgent(1, 1.0);
+  synthesis::SynthOptions o;
+  o.backend = "care";
+  o.objective = "feasible";
+  o.qmin = q;
+  return synthesis::SynthesizeAgent(1, a.A, a.B, o).P;
+}
+
+const std::string kChain = "chain";
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_riccati_P_passes_the_proof_form_and_its_margins_are_right) {
+  const Eigen::MatrixXd P = Riccati(3.0);
+  const auto c = StaticConditions(Make(P, kChain));
+  BOOST_TEST(Find(c, "P_symmetric", "robot 1").holds);
+  BOOST_TEST(Find(c, "P_positive_definite", "robot 1").holds);
+  const auto& proof = Find(c, "lmi_proof_form", "robot 1");
+  BOOST_TEST(proof.holds);
+  // P solves the equation with Q = (3 + eps) I: the largest admitted lambda_min(Q) is 3 + eps
+  BOOST_TEST(std::abs(proof.margin - (3.0 + 1e-6)) < 1e-8);
+  BOOST_TEST(Find(c, "qmin_gt_2", "robot 1", "proof").holds);
+  BOOST_TEST(!Find(c, "qmin_gt_2", "robot 1", "form8").holds);  // form (8): at most 2/(1+m^2) = 1
+  BOOST_TEST(Find(c, "qmin_gt_2", "robot 1", "form8").detail.find("null space") != std::string::npos);
+  BOOST_TEST(Find(c, "K_consistent", "robot 1").holds);
+  BOOST_TEST(Find(c, "controllable", "robot 1").holds);
+  BOOST_TEST(Find(c, "convergence_rate", "robot 1").margin > 0);
+}
+
+BOOST_AUTO_TEST_CASE(asymmetric_and_indefinite_P_fail) {
+  Eigen::MatrixXd P = Riccati(1.0);
+  P(0, 2) += 0.1;
+  auto c = StaticConditions(Make(P, kChain));
+  BOOST_TEST(!Find(c, "P_symmetric", "robot 1").holds);
+  BOOST_TEST(Find(c, "P_symmetric", "robot 1").margin < 0);
+  BOOST_TEST(Find(c, "P_symmetric", "robot 2").holds);
+  Eigen::MatrixXd Q = Riccati(1.0);
+  Q(1, 1) = -Q(1, 1);
+  c = StaticConditions(Make(Q, kChain));
+  BOOST_TEST(!Find(c, "P_positive_definite", "robot 1").holds);
+  BOOST_TEST(Find(c, "P_positive_definite", "robot 1").margin < 0);
+}
+
+BOOST_AUTO_TEST_CASE(a_P_violating_each_form) {
+  // The identity violates both forms for the damped double integrator:
+  // form8: A + A^T - 2 B B^T has +1 entries off the diagonal (eigenvalues of both signs);
+  // proof: A^T + A - 2 B B^T likewise.
+  const auto c = StaticConditions(Make(Eigen::MatrixXd::Identity(4, 4), kChain));
+  BOOST_TEST(!Find(c, "lmi_form8", "robot 1").holds);
+  BOOST_TEST(!Find(c, "lmi_proof_form", "robot 1").holds);
+  // and a form-8 answer passes form 8
+  const Agent a = DoubleIntegratorAgent(1, 1.0);
+  synthesis::SynthOptions o;
+  o.form = "form8";
+  o.qmin = 0.5;
+  const auto r = synthesis::SynthesizeAgent(1, a.A, a.B, o);
+  BOOST_REQUIRE(r.certificate.passed);
+  const auto d = StaticConditions(Make(r.P, kChain));
+  BOOST_TEST(Find(d, "lmi_form8", "robot 1").holds);
+  BOOST_TEST(Find(d, "lmi_form8", "robot 1").margin > 0.5);
+}
+
+BOOST_AUTO_TEST_CASE(inconsistent_K_fails) {
+  const Eigen::MatrixXd P = Riccati(1.0);
+  const Agent a = DoubleIntegratorAgent(1, 1.0);
+  Eigen::MatrixXd K = -a.B.transpose() * P;
+  BOOST_TEST(Find(StaticConditions(Make(P, kChain, K)), "K_consistent", "robot 1").holds);
+  K(0, 0) *= 1.01;
+  const auto& k = Find(StaticConditions(Make(P, kChain, K)), "K_consistent", "robot 1");
+  BOOST_TEST(!k.holds);
+  BOOST_TEST(k.margin < 0);
+}
+
+BOOST_AUTO_TEST_CASE(graph_checks) {
+  const Eigen::MatrixXd P = Riccati(1.0);
+  // the chain: spanning tree, L + G not symmetric
+  auto c = StaticConditions(Make(P, kChain));
+  BOOST_TEST(Find(c, "spanning_tree", "network").holds);
+  BOOST_TEST(!Find(c, "lemma1_LG_symmetric_pd", "network").holds);
+  BOOST_TEST(Find(c, "r_LG_ge_I", "network", "eigenvalues").holds);  // r = 5, eigenvalues 1
+  // a symmetric L + G: both pinned, hearing each other
+  c = StaticConditions(Make(P, "{pinning: {1: 1, 2: 1}, edges: [[1, 2], [2, 1]]}"));
+  BOOST_TEST(Find(c, "lemma1_LG_symmetric_pd", "network").holds);
+  BOOST_TEST(Find(c, "lemma1_LG_symmetric_pd", "network").margin > 0);
+  // no spanning tree (allowed, so the check reports it)
+  c = StaticConditions(Make(P, "{pinning: {1: 1}, edges: [], allow_no_spanning_tree: true}"));
+  BOOST_TEST(!Find(c, "spanning_tree", "network").holds);
+  BOOST_TEST(Find(c, "spanning_tree", "network").detail.find("2") != std::string::npos);
+}
+
+BOOST_AUTO_TEST_CASE(the_paper_gains) {
+  // What concord finds of the printed gains (the report must say it, not assume it).
+  const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml");
+  const auto c = StaticConditions(s);
+  for (int i = 1; i <= 5; ++i) {
+    const std::string r = "robot " + std::to_string(i);
+    BOOST_TEST(!Find(c, "P_symmetric", r).holds, r);  // the printed P are not symmetric
+    BOOST_TEST(Find(c, "P_positive_definite", r).holds, r);
+    BOOST_TEST(!Find(c, "lmi_form8", r).holds, r);
+    BOOST_TEST(!Find(c, "qmin_gt_2", r, "proof").holds, r);
+    BOOST_TEST(Find(c, "K_consistent", r).holds, r);
+  }
+  BOOST_TEST(!Find(c, "lemma1_LG_symmetric_pd", "network").holds);
+}
