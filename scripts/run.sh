@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# scripts/run.sh main: set up, build, run the main job (the paper study).
+# scripts/run.sh main: set up, build, run the main job (the paper study: Table 2, then the
+# static conditions of Theorem 1 for the printed gains).
 # scripts/run.sh test: set up, build, run every test (ctest).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -13,6 +14,8 @@ CONCORD_BUILD_DIR="$build" "$root/scripts/setup.sh"
 if [ "$job" = main ]; then
   out="${CONCORD_OUT:-$root/out}"
   "$build/concord" reproduce table2 --out "$out/table2" --force
+  "$build/concord" verify "$root/data/paper/scenario.yaml" --out "$out/verify" --force
+  echo "main job: Table 2 in $out/table2/table2.txt, static conditions in $out/verify/report.json"
 else
   cd "$build"
   ctest --output-on-failure -j2
