@@ -55,6 +55,7 @@ nlohmann::json ResultJson(const AgentResult& r) {
             {"convergence_rate", c.rate},
             {"trace_P", c.trace},
             {"cond_P", Num(c.cond)},
+            {"closed_loop_abscissa", std::isnan(c.closed_loop_abscissa) ? nlohmann::json(nullptr) : Num(c.closed_loop_abscissa)},
             {"riccati_residual", c.riccati_residual >= 0 ? nlohmann::json(c.riccati_residual) : nlohmann::json(nullptr)}}},
           {"P", r.P.size() ? Mat(r.P) : nlohmann::json(nullptr)},
           {"K", r.K.size() ? Mat(r.K) : nlohmann::json(nullptr)},
@@ -78,17 +79,28 @@ int RunSynth(const SynthCommandOptions& o) {
   if (!(o.qmin > 0) || !std::isfinite(o.qmin)) bad("--qmin", fmt::format("expected a positive number, found {}", o.qmin));
   if (!(o.epsilon > 0) || !std::isfinite(o.epsilon)) bad("--epsilon", fmt::format("expected a positive number, found {}", o.epsilon));
   if (o.gain_convention != "paper" && o.gain_convention != "inverse") bad("--gain-convention " + o.gain_convention, "expected paper or inverse");
+  if (o.backend == "nlopt" || o.backend == "all") {
+    bool ok = false;
+    for (const auto& a : nlp::NloptAlgorithmNames()) ok |= a == o.algorithm;
+    if (!ok) bad("--algorithm " + o.algorithm, "expected slsqp, mma or cobyla");
+    if (o.algorithm == "mma")
+      bad("--algorithm mma", "MMA takes no equality constraints (the Cholesky-slack form of the matrix inequalities) "
+                             "and their eigenvalue form is not smooth: use slsqp or cobyla");
+  }
   std::vector<std::string> backends;
+  // Supports() tells NLopt's algorithms apart (COBYLA takes fewer objectives).
+  auto key = [&](const std::string& b) { return b == "nlopt" ? "nlopt/" + o.algorithm : b; };
   if (o.backend == "all") {
     for (const auto& b : synthesis::BackendNames())
-      if (synthesis::Supports(b, o.form, o.objective)) backends.push_back(b);
+      if (synthesis::Supports(key(b), o.form, o.objective)) backends.push_back(b);
   } else {
     bool ok = false;
     for (const auto& b : synthesis::BackendNames()) ok |= b == o.backend;
     if (!ok) bad("--backend " + o.backend, "expected ipopt, nlopt, care or all");
-    if (!synthesis::Supports(o.backend, o.form, o.objective))
-      bad("--backend " + o.backend, fmt::format("the {} backend cannot solve objective {} of form {}{}", o.backend,
-                                               o.objective, o.form, o.backend == "care" ? " (care: form proof; feasible, min-trace, max-qmin)" : ""));
+    if (!synthesis::Supports(key(o.backend), o.form, o.objective))
+      bad("--backend " + o.backend, fmt::format("the {} backend cannot solve objective {} of form {}{}", key(o.backend),
+                                               o.objective, o.form, o.backend == "care" ? " (care: form proof; feasible, min-trace, max-qmin)"
+                                               : key(o.backend) == "nlopt/cobyla" ? synthesis::CobylaScope() : synthesis::SlsqpScope()));
     backends.push_back(o.backend);
   }
   for (const auto& b : backends) {
@@ -99,14 +111,6 @@ int RunSynth(const SynthCommandOptions& o) {
     } catch (const std::invalid_argument& e) {
       bad("--backend " + b, e.what());
     }
-  }
-  if (o.backend == "nlopt" || o.backend == "all") {
-    bool ok = false;
-    for (const auto& a : nlp::NloptAlgorithmNames()) ok |= a == o.algorithm;
-    if (!ok) bad("--algorithm " + o.algorithm, "expected slsqp, mma or cobyla");
-    if (o.algorithm == "mma")
-      bad("--algorithm mma", "MMA takes no equality constraints (the Cholesky-slack form of the matrix inequalities) "
-                             "and their eigenvalue form is not smooth: use slsqp or cobyla");
   }
   std::vector<int> robots = o.robots;
   if (robots.empty())

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -51,9 +52,12 @@ double Objective(const std::string& objective, const Certificate& c) {
   return c.cond;  // min-cond
 }
 
+class EigenFunction;
+
 struct Formulation {
   nlp::Problem problem;
   int p_first = 0, q_var = -1, t_var = -1, eta_var = -1, s_var = -1, kappa_var = -1;
+  std::shared_ptr<const EigenFunction> eigen;  // derivative-free: its variables map to P
 };
 
 // P (vech), L with P − s I = L Lᵀ, S with −M(P) − Q − εI = S Sᵀ, and per objective q, t, W, η, s, κ.
@@ -165,16 +169,26 @@ Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Synt
 // Derivative-free formulation (COBYLA): x = vech(P) only, with the eigenvalue functions
 // themselves as constraints and objective. They are not smooth where eigenvalues repeat (the x
 // and y axes decouple, so they come in pairs), which a derivative-free method does not mind.
+//
+// Scaling: x = vech(Z) with P = T (I + Z) Tᵀ, T the Cholesky factor of the start P0. The paper's
+// robots span masses 0.2..10, so entries of P differ by orders of magnitude; in these coordinates
+// every variable is O(1) at the start, and the box [-1, kCobylaUpper] makes NLopt's default
+// initial step (its rhobegin) 0.75 in each, a relative change of P instead of a quarter of the box.
+constexpr double kCobylaUpper = 1e3;
+
 class EigenFunction {
  public:
-  EigenFunction(Eigen::MatrixXd A, Eigen::MatrixXd B, SynthOptions o, Eigen::MatrixXd Q)
-      : A_(std::move(A)), B_(std::move(B)), o_(std::move(o)), Q_(std::move(Q)) {}
+  EigenFunction(Eigen::MatrixXd A, Eigen::MatrixXd B, SynthOptions o, Eigen::MatrixXd Q, Eigen::MatrixXd T)
+      : A_(std::move(A)), B_(std::move(B)), o_(std::move(o)), Q_(std::move(Q)), T_(std::move(T)) {}
   Eigen::MatrixXd P(const nlp::ConstVectorRef& x) const {
     const int n = static_cast<int>(A_.rows());
-    Eigen::MatrixXd P(n, n);
+    Eigen::MatrixXd Z = Eigen::MatrixXd::Identity(n, n);
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j <= i; ++j) P(i, j) = P(j, i) = x(VechIndex(i, j));
-    return P;
+      for (int j = 0; j <= i; ++j) {
+        Z(i, j) += x(VechIndex(i, j));
+        if (i != j) Z(j, i) = Z(i, j);
+      }
+    return Sym(T_ * Z * T_.transpose());
   }
   // g = [λ_min(P) − ε, condition margin, (λ_max(P) <= 1 when normalising)], all >= 0.
   void Constraints(const nlp::ConstVectorRef& x, nlp::VectorRef g) const {
@@ -204,7 +218,7 @@ class EigenFunction {
  private:
   Eigen::MatrixXd A_, B_;
   SynthOptions o_;
-  Eigen::MatrixXd Q_;
+  Eigen::MatrixXd Q_, T_;
 };
 
 Formulation BuildDerivativeFree(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const SynthOptions& o,
@@ -212,8 +226,9 @@ Formulation BuildDerivativeFree(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
   const int n = static_cast<int>(A.rows());
   const int v = VechSize(n);
   Formulation f;
-  f.p_first = f.problem.AddVariables("P", v, -o.bound, o.bound).offset;
-  auto fn = std::make_shared<EigenFunction>(A, B, o, Qfixed);
+  f.p_first = f.problem.AddVariables("Z", v, -1.0, kCobylaUpper).offset;
+  auto fn = std::make_shared<EigenFunction>(A, B, o, Qfixed, Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(Sym(P0)).matrixL()));
+  f.eigen = fn;
   const int rows = o.objective == "max-qmin" && o.normalise ? 3 : 2;
   nlp::ConstraintFunctions cf;
   cf.value = [fn](const nlp::ConstVectorRef& x, nlp::VectorRef g) { fn->Constraints(x, g); };
@@ -224,9 +239,7 @@ Formulation BuildDerivativeFree(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
   cost.value = [fn](const nlp::ConstVectorRef& x) { return fn->Cost(x); };
   cost.gradient = [](const nlp::ConstVectorRef&, nlp::VectorRef) {};
   f.problem.AddCost(nlp::MakeCost(o.objective, cost));
-  Eigen::VectorXd x(v);
-  SetLower(x, 0, P0);
-  f.problem.SetInitialValues(x);
+  f.problem.SetInitialValues(Eigen::VectorXd::Zero(v));  // Z = 0: P = P0
   return f;
 }
 
@@ -240,6 +253,7 @@ Eigen::MatrixXd StartingP(const std::string& form, const Eigen::MatrixXd& A, con
 }
 
 Eigen::MatrixXd ExtractP(const Formulation& f, const Eigen::VectorXd& x, int n) {
+  if (f.eigen) return f.eigen->P(x);
   Eigen::MatrixXd P(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j <= i; ++j) P(i, j) = P(j, i) = x(f.p_first + VechIndex(i, j));
@@ -281,10 +295,37 @@ const std::vector<std::string>& BackendNames() {
   return v;
 }
 
+namespace {
+// Measured on the paper's five robots against Ipopt (tests/synthesis, backends_agree_...): with the
+// eigenvalue functions as constraints COBYLA either stops at an infeasible point or short of the
+// optimum by far more than 1e-4 (e.g. form8 max-qmin at m = 2: 0.357 vs 0.4), for every objective,
+// even started at the Riccati answer with the variables scaled by it. So it takes none until its
+// formulation reaches the 1e-4 bar; BuildDerivativeFree stays for that work.
+bool CobylaSupports(const std::string&, const std::string&) { return false; }
+// SLSQP on the Cholesky-slack form misses 1e-6 where: max-qmin at m = 10 (form8 0.0198012 vs
+// 0.0198020; proof normalised 2 ppm off), form8 max-rate (stops short on every robot), min-cond
+// (form8 at m = 10 and proof at m = 0.5: uncertified points). Elsewhere it agrees with Ipopt to 1e-6.
+bool SlsqpSupports(const std::string& form, const std::string& objective) {
+  return !(objective == "max-qmin" || objective == "min-cond" || (form == "form8" && objective == "max-rate"));
+}
+}  // namespace
+
+std::string CobylaScope() {
+  return " (nlopt/cobyla is not offered for any objective: on the paper's robots it does not reach the certified "
+         "optimum to 1e-4; use --algorithm slsqp or --backend ipopt)";
+}
+
+std::string SlsqpScope() {
+  return " (nlopt/slsqp does not reach Ipopt's certified optimum to 1e-6 for max-qmin, min-cond and form8 "
+         "max-rate; use --backend ipopt)";
+}
+
 bool Supports(const std::string& backend, const std::string& form, const std::string& objective) {
-  if (backend == "nlopt/mma") return false;  // no equality constraints, and the eigenvalue forms are not smooth
   if (backend == "care") return form == "proof" && (objective == "feasible" || objective == "min-trace" || objective == "max-qmin");
-  return backend == "ipopt" || backend == "nlopt";
+  if (backend == "ipopt") return true;
+  if (backend == "nlopt" || backend == "nlopt/slsqp") return SlsqpSupports(form, objective);
+  if (backend == "nlopt/cobyla") return CobylaSupports(form, objective);
+  return false;  // nlopt/mma (no equality constraints; the eigenvalue forms are not smooth), unknown names
 }
 
 Certificate Certify(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& P,
@@ -303,6 +344,10 @@ Certificate Certify(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Ei
   c.rate = lmax > 0 ? c.qmin_admitted / lmax : 0.0;
   c.trace = P.trace();
   c.cond = lmin > 0 ? lmax / lmin : INFINITY;
+  if (o.form == "proof") {  // K = −BᵀP with R = I/2: the closed loop A − 2 B Bᵀ P
+    const Eigen::MatrixXd Acl = A - 2.0 * B * B.transpose() * P;
+    c.closed_loop_abscissa = Eigen::EigenSolver<Eigen::MatrixXd>(Acl, false).eigenvalues().real().maxCoeff();
+  }
   const double qreq = o.Q ? linalg::MinEigSym(*o.Q) : o.qmin;
   if (c.p_asymmetry > 1e-12) {
     c.reason = fmt::format("P is not symmetric (relative asymmetry {:.2e})", c.p_asymmetry);
@@ -337,7 +382,7 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
     throw std::invalid_argument("nlopt/mma cannot solve these matrix inequalities: it takes no equality constraints "
                                 "(the Cholesky-slack form) and the eigenvalue form is not smooth; use nlopt/slsqp, "
                                 "nlopt/cobyla or ipopt");
-  if (!Supports(o.backend, o.form, o.objective))
+  if (!Supports(o.backend == "nlopt" ? "nlopt/" + o.algorithm : o.backend, o.form, o.objective))
     throw std::invalid_argument(fmt::format("backend {} cannot solve objective {} of form {}", o.backend, o.objective, o.form));
 
   const auto t0 = Clock::now();
@@ -370,6 +415,24 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
     r.objective = INFINITY;
     r.evidence = "A^T P + P A - 2 P B B^T P + q I = 0 has a stabilising solution for every q > 0 (" + shown +
                  "); pass --normalise for the problem with lambda_max(P) <= 1";
+    return finish(r);
+  }
+
+  // Proof max-rate is unbounded too: along the Riccati family X(q) (solution for Q = q I),
+  // λ_min(Q) = q while λ_max(X(q)) grows like √q (the quadratic term 2 X B Bᵀ X balances q I),
+  // so η = q / λ_max(X(q)) grows like √q. Show the family rather than let a solver run to the box.
+  if (o.form == "proof" && o.objective == "max-rate") {
+    std::string shown;
+    for (double q : {std::max(o.qmin, 1.0), 1e2 * std::max(o.qmin, 1.0), 1e4 * std::max(o.qmin, 1.0)}) {
+      const Eigen::MatrixXd X = ProofRiccati(A, B, q);
+      if (!X.size()) continue;
+      shown += fmt::format("{}q = {:g}: eta = {:.6g}", shown.empty() ? "" : "; ", q,
+                           q / linalg::MaxEigSym(X));
+    }
+    r.status = "unbounded";
+    r.objective = INFINITY;
+    r.evidence = "eta = lambda_min(Q) / lambda_max(P) grows like sqrt(q) along the stabilising solutions of "
+                 "A^T P + P A - 2 P B B^T P + q I = 0 (" + shown + ")";
     return finish(r);
   }
 
@@ -424,7 +487,11 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
     if (l > 0) P0 /= (1.2 * l);
   }
   const bool derivative_free = o.backend == "nlopt" && o.algorithm == "cobyla";
-  Formulation f = derivative_free ? BuildDerivativeFree(A, B, o, Qreq, P0) : Build(A, B, o, Qreq, P0);
+  // SLSQP on a constant cost stops at its first iterate (ftol_rel is met at once), before the
+  // equalities are satisfied: give it the min-trace cost; any certified point answers "feasible".
+  SynthOptions built = o;
+  if (o.backend == "nlopt" && o.objective == "feasible") built.objective = "min-trace";
+  Formulation f = derivative_free ? BuildDerivativeFree(A, B, built, Qreq, P0) : Build(A, B, built, Qreq, P0);
   nlp::SolverOptions so;
   so.tolerance = o.tolerance;
   so.constraint_tolerance = 1e-8;
@@ -442,7 +509,8 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
   // On the box: the objective runs away.
   double top = 0.0;
   for (int k = 0; k < s.x.size(); ++k) top = std::max(top, std::abs(s.x(k)));
-  const bool on_box = s.x.size() && top >= 0.99 * o.bound;
+  const bool on_box = s.x.size() && (derivative_free ? top >= 0.99 * kCobylaUpper || r.P.cwiseAbs().maxCoeff() >= 0.99 * o.bound
+                                                      : top >= 0.99 * o.bound);
   if (r.certificate.passed && on_box && (o.objective == "max-rate" || o.objective == "max-qmin")) {
     r.status = "unbounded";
     r.evidence = fmt::format("the optimum reached the variable bound {:g} with objective {:.6g} and growing", o.bound, r.objective);

@@ -2,6 +2,7 @@
 // found by an NLP backend (Ipopt, NLopt) or the Riccati equation, then certified independently.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,9 @@ struct Certificate {
   double rate = 0.0;               // η = qmin_admitted / λ_max(P) (Remark 2)
   double trace = 0.0, cond = 0.0;  // of P
   double riccati_residual = -1.0;  // care backend: relative residual of the equation
+  // proof form: max Re λ(A − 2 B Bᵀ P), the closed loop of K = −BᵀP (R = I/2); < 0: Hurwitz.
+  // NaN for form8 (its natural gain is −BᵀP⁻¹, see DESIGN.md).
+  double closed_loop_abscissa = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct AgentResult {
@@ -78,7 +82,11 @@ std::optional<double> Form8NullSpaceBound(const Eigen::MatrixXd& A, const Eigen:
 
 const std::vector<std::string>& ObjectiveNames();
 const std::vector<std::string>& BackendNames();  // ipopt, nlopt, care
-// Which objectives a backend handles for a form.
+// Which objectives a backend handles for a form. backend: ipopt, care, nlopt (= nlopt/slsqp),
+// nlopt/slsqp, nlopt/cobyla, nlopt/mma (never).
 bool Supports(const std::string& backend, const std::string& form, const std::string& objective);
+// What nlopt/cobyla takes, for messages: " (nlopt/cobyla: ...)".
+std::string CobylaScope();
+std::string SlsqpScope();  // likewise for nlopt/slsqp
 
 }  // namespace concord::synthesis

@@ -240,6 +240,9 @@ BOOST_AUTO_TEST_CASE(synth_bad_input_exits_2) {
       {"--backend gurobi", "--backend gurobi"},
       {"--objective max-speed", "--objective"},
       {"--robots 9", "--robots 9"},
+      {"--backend nlopt --algorithm mma", "mma"},
+      {"--backend nlopt --algorithm cobyla", "cobyla"},
+      {"--backend nlopt --objective max-qmin --form form8", "nlopt"},
       {"--set 'robots.2.A=[[0,0,1,0],[0,0,0,1],[0,0,1,0],[0,0,0,1]]' --set 'robots.2.B=[[0,0],[0,0],[0,0],[0,1]]' --set robots.2.mass=null",
        "robots.2"},
   };
