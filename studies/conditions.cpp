@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "lib/lyapunov.h"
+#include "lib/simulation.h"
 #include "solvers/linalg/certificates.h"
 #include "synthesis/network_r.h"
 #include "synthesis/synthesis.h"
@@ -126,6 +128,35 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s) {
                           reading));
   }
   return out;
+}
+
+std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r) {
+  const LyapunovSeries L = LyapunovAlong(s, r);
+  std::size_t positive = 0;
+  std::vector<std::pair<double, double>> intervals;
+  double vmax = -INFINITY, tmax = 0.0;
+  for (std::size_t k = 0; k < L.t.size(); ++k) {
+    if (L.Vdot[k] > vmax) {
+      vmax = L.Vdot[k];
+      tmax = L.t[k];
+    }
+    if (L.Vdot[k] > 0) {
+      ++positive;
+      if (!intervals.empty() && k > 0 && L.Vdot[k - 1] > 0) intervals.back().second = L.t[k];
+      else intervals.emplace_back(L.t[k], L.t[k]);
+    }
+  }
+  const double frac = L.t.empty() ? 0.0 : static_cast<double>(positive) / static_cast<double>(L.t.size());
+  std::string list;
+  for (std::size_t k = 0; k < intervals.size() && k < 8; ++k)
+    list += fmt::format("{}[{:.3f}, {:.3f}]", k ? ", " : "", intervals[k].first, intervals[k].second);
+  if (intervals.size() > 8) list += fmt::format(" and {} more", intervals.size() - 8);
+  return {Network("Vdot_nonpositive", positive == 0, -vmax,
+                  fmt::format("V-dot > 0 at {:.4g} % of the output times{}{}; max V-dot {:.6g} at t = {:.4g} s "
+                              "(law {}, gamma1 {}, gamma2 {}, over 0..{} s)",
+                              100.0 * frac, intervals.empty() ? "" : ", in ", list, vmax, tmax, s.law.name,
+                              ToString(s.lyapunov.gamma1), ToString(s.lyapunov.gamma2), r.integration.t_reached),
+                  "V of (9), V-dot exact from the right-hand side")};
 }
 
 }  // namespace concord

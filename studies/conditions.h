@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "lib/scenario.h"
+#include "lib/simulation.h"
 
 namespace concord {
 
@@ -22,5 +23,10 @@ struct ConditionCheck {
 // Every static check, in a fixed order (robots first, then the network). The suprema of
 // qmin_gt_2 come from concord synth's max-qmin (Ipopt) and the form (8) null-space bound.
 std::vector<ConditionCheck> StaticConditions(const Scenario& s);
+
+// Along a simulation of the scenario: Vdot_nonpositive (V of (9) with the scenario's gamma_i1,
+// gamma_i2 and V-dot computed exactly from the right-hand side: the fraction of output times with
+// V-dot > 0 and the intervals where it is). More dynamic checks come with the full report.
+std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r);
 
 }  // namespace concord

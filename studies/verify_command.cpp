@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "lib/scenario.h"
+#include "lib/simulation.h"
 #include "studies/commands.h"
 #include "studies/common.h"
 #include "studies/conditions.h"
@@ -15,7 +16,10 @@ namespace concord {
 int RunVerify(const VerifyOptions& o) {
   const Scenario s = LoadScenario(o.scenario, o.sets, o.gains);
   OutputDir out(o.out, o.force);
-  const std::vector<ConditionCheck> checks = StaticConditions(s);
+  std::vector<ConditionCheck> checks = StaticConditions(s);
+  const SimulationResult sim = Simulate(s);
+  const auto dynamic = DynamicConditions(s, sim);
+  checks.insert(checks.end(), dynamic.begin(), dynamic.end());
   nlohmann::json conditions = nlohmann::json::array();
   std::vector<std::string> failing;
   std::cout << fmt::format("verify: {} with gains {}\n", o.scenario, s.gains_file);
@@ -33,8 +37,10 @@ int RunVerify(const VerifyOptions& o) {
        {{"checks", checks.size()}, {"holding", checks.size() - failing.size()}, {"failing", failing},
         {"verdict", failing.empty() ? "every static condition holds" : "some conditions of Theorem 1 do not hold"}}},
       {"conditions", conditions},
-      {"scope_of_this_version", "static conditions only; the dynamic conditions along a trajectory (V, V-dot, "
-                                "the bound (20)) and the HTML report are not in this version"},
+      {"scope_of_this_version", "the static conditions and Vdot_nonpositive along a simulation; the other dynamic "
+                                "conditions (the bound (20) term by term, step (14), c > gamma1, boundedness) and "
+                                "the HTML report are not in this version"},
+      {"simulation", {{"status", sim.ok() ? "ok" : "failed"}, {"integrator", IntegrationJson(sim.integration)}}},
       {"gains", s.gains_file},
       {"scenario", YamlToJson(ToYaml(s))},
       {"overrides", o.sets},

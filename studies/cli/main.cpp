@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
 
   concord::VerifyOptions ver;
   std::string ver_law;
-  auto* verify = app.add_subcommand("verify", "Check the static conditions of Theorem 1 for given gains");
+  auto* verify = app.add_subcommand("verify", "Check the conditions of Theorem 1 for given gains (static, and V-dot along a simulation)");
   verify->add_option("scenario", ver.scenario, "Scenario YAML file")->required();
   verify->add_option("--out", ver.out, "Output folder (must not exist, unless --force)")->required();
   verify->add_option("--gains", ver.gains, "Gains file replacing the scenario's");

@@ -140,6 +140,23 @@ BOOST_AUTO_TEST_CASE(graph_checks) {
   BOOST_TEST(Find(c, "spanning_tree", "network").detail.find("2") != std::string::npos);
 }
 
+BOOST_AUTO_TEST_CASE(vdot_check_reports_where_v_grows) {
+  const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml", {"horizon=60"});
+  const auto c = DynamicConditions(s, Simulate(s));
+  BOOST_REQUIRE(c.size() == 1u);
+  BOOST_TEST(c[0].id == "Vdot_nonpositive");
+  // the faults push V up while they act: V-dot > 0 somewhere, and the margin says by how much
+  BOOST_TEST(!c[0].holds);
+  BOOST_TEST(c[0].margin < 0);
+  BOOST_TEST(c[0].detail.find("% of the output times") != std::string::npos);
+  // without faults and with the Riccati gains V still need not decrease: whatever it is, the
+  // check must agree with the series it summarises
+  const Scenario q = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
+                                  {"horizon=20", "faults.enabled=false"});
+  const auto d = DynamicConditions(q, Simulate(q));
+  BOOST_TEST(d[0].holds == (d[0].margin >= 0));
+}
+
 BOOST_AUTO_TEST_CASE(the_paper_gains) {
   // What concord finds of the printed gains (the report must say it, not assume it).
   const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml");

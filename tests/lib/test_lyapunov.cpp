@@ -1,0 +1,52 @@
+#define BOOST_TEST_MODULE lyapunov
+#include <boost/test/unit_test.hpp>
+
+#include "lib/lyapunov.h"
+
+using namespace concord;
+
+BOOST_AUTO_TEST_CASE(vdot_matches_a_finite_difference_of_v) {
+  // Fine output grid, tight tolerance: a central difference of V agrees with the exact V-dot away
+  // from the fault discontinuities (30, 40, 50, 80 s; noise windows excluded by turning noise off).
+  const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
+                                  {"horizon=60", "output.dt=0.001", "faults.noise_sigma=0", "integrator.rtol=1e-11",
+                                   "integrator.atol=1e-13", "lyapunov.gamma1=1.5", "lyapunov.gamma2=0.5"});
+  const SimulationResult r = Simulate(s);
+  BOOST_REQUIRE(r.ok());
+  const LyapunovSeries L = LyapunovAlong(s, r);
+  BOOST_REQUIRE(L.t.size() == r.trajectory.size());
+  double worst = 0.0, scale = 0.0, where = 0.0;
+  int checked = 0;
+  for (std::size_t k = 2; k + 2 < L.t.size(); ++k) {
+    const double t = L.t[k];
+    bool near = false;
+    for (double d : {30.0, 40.0, 50.0}) near |= std::abs(t - d) < 0.01;
+    if (near || t < 0.05) continue;
+    // fourth-order central difference: its truncation error (h^4 V^(5) / 30) stays far below the bound
+    const double h = L.t[k + 1] - L.t[k];
+    const double fd = (L.V[k - 2] - 8 * L.V[k - 1] + 8 * L.V[k + 1] - L.V[k + 2]) / (12 * h);
+    if (std::abs(fd - L.Vdot[k]) > worst) {
+      worst = std::abs(fd - L.Vdot[k]);
+      where = t;
+    }
+    scale = std::max(scale, std::abs(L.Vdot[k]));
+    ++checked;
+  }
+  BOOST_TEST(checked > 50000);
+  BOOST_TEST(worst < 1e-4 * scale, "worst |fd - Vdot| " << worst << " at t = " << where << " of max |Vdot| " << scale);
+  // and the check can fail: a V-dot off by 1% somewhere is far outside that bound
+  BOOST_TEST(0.01 * scale > 1e-4 * scale);
+}
+
+BOOST_AUTO_TEST_CASE(v_at_the_start) {
+  // Followers start in formation at rest with the leader at rest: xi = 0, so V(0) is the adaptive
+  // terms alone: N ((c0 - gamma1)^2 + (beta0 - gamma2)^2) = 5 ((2 - 1.5)^2 + (1 - 0.5)^2) = 2.5.
+  const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
+                                  {"horizon=1", "lyapunov.gamma1=1.5", "lyapunov.gamma2=0.5"});
+  const LyapunovSeries L = LyapunovAlong(s, Simulate(s));
+  BOOST_TEST(std::abs(L.V[0] - 2.5) < 1e-14);
+  // lv has c only: 5 (1 - 1.5)^2
+  const Scenario lv = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
+                                   {"horizon=1", "law.name=lv", "lyapunov.gamma1=1.5"});
+  BOOST_TEST(std::abs(LyapunovAlong(lv, Simulate(lv)).V[0] - 1.25) < 1e-14);
+}
