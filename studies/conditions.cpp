@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/laws.h"
 #include "lib/lyapunov.h"
 #include "lib/simulation.h"
 #include "solvers/linalg/certificates.h"
@@ -151,12 +152,90 @@ std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const Simulatio
   for (std::size_t k = 0; k < intervals.size() && k < 8; ++k)
     list += fmt::format("{}[{:.3f}, {:.3f}]", k ? ", " : "", intervals[k].first, intervals[k].second);
   if (intervals.size() > 8) list += fmt::format(" and {} more", intervals.size() - 8);
-  return {Network("Vdot_nonpositive", positive == 0, -vmax,
+  std::vector<ConditionCheck> out;
+  out.push_back(Network("Vdot_nonpositive", positive == 0, -vmax,
                   fmt::format("V-dot > 0 at {:.4g} % of the output times{}{}; max V-dot {:.6g} at t = {:.4g} s "
                               "(law {}, gamma1 {}, gamma2 {}, over 0..{} s)",
                               100.0 * frac, intervals.empty() ? "" : ", in ", list, vmax, tmax, s.law.name,
                               ToString(s.lyapunov.gamma1), ToString(s.lyapunov.gamma2), r.integration.t_reached),
-                  "V of (9), V-dot exact from the right-hand side")};
+                  "V of (9), V-dot exact from the right-hand side"));
+
+  // The bound (20) term by term, with Q_i the largest lambda_min(Q) each P_i admits under the
+  // proof's form (the form its V-dot uses).
+  double qbar = INFINITY;
+  for (const auto& [i, a] : s.robots) qbar = std::min(qbar, synthesis::AdmittedQmin("proof", a.A, a.B, s.gains.robots.at(i).P));
+  const BoundSeries B = BoundAlong(s, r, qbar);
+  double mmin = INFINITY, tmin = 0.0;
+  std::size_t mpos = 0, s14 = 0;
+  double s14min = INFINITY, s14max = 0.0;
+  for (std::size_t k = 0; k < B.t.size(); ++k) {
+    if (B.margin[k] < mmin) {
+      mmin = B.margin[k];
+      tmin = B.t[k];
+    }
+    mpos += B.margin[k] > 0;
+    s14 += B.step14[k] > 0 && B.step14[k] < 1;
+    s14min = std::min(s14min, B.step14[k]);
+    s14max = std::max(s14max, B.step14[k]);
+  }
+  const double K = std::max<double>(1.0, static_cast<double>(B.t.size()));
+  out.push_back(Network("dynamic_margin", mmin > 0, mmin,
+                        fmt::format("min margin(t) {:.6g} at t = {:.4g} s; positive at {:.4g} % of the output times; "
+                                    "lambda_min(Qbar) = {:.6g}",
+                                    mmin, tmin, 100.0 * mpos / K, qbar),
+                        "(20) with Kronecker blocks, spectral norms; Q_i: the largest the P_i admit (proof form); "
+                        "R and Pi0 use absolute states (they depend on the origin)"));
+  out.push_back(Network("step14_norm", s14 == B.t.size(), std::min(s14min, 1.0 - s14max),
+                        fmt::format("||(c + w)(L + G) + (c - gamma1)(L + G)^2|| in [{:.6g}, {:.6g}]; inside (0, 1) at "
+                                    "{:.4g} % of the output times",
+                                    s14min, s14max, 100.0 * s14 / K),
+                        "spectral norm of the N x N matrix"));
+  // c_i > gamma_i1 and the boundedness of the adaptive gains.
+  const auto names = MakeLaw(s.law, r.n, r.m)->AdaptiveNames();
+  const Trajectory& tr = r.trajectory;
+  const int base = r.n * (r.followers + 1), na = static_cast<int>(names.size());
+  for (int a = 0; a < na; ++a) {
+    for (int i = 1; i <= r.followers; ++i) {
+      const int col = base + na * (i - 1) + a;
+      double lo = INFINITY, hi = -INFINITY, late_lo = INFINITY, late_hi = -INFINITY;
+      for (std::size_t k = 0; k < tr.size(); ++k) {
+        const double v = tr.Y(k, col);
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+        if (tr.t[k] >= 0.9 * tr.t.back()) {
+          late_lo = std::min(late_lo, v);
+          late_hi = std::max(late_hi, v);
+        }
+      }
+      if (names[a] == "c") {
+        const double g1 = s.lyapunov.gamma1.at(i);
+        out.push_back(Robot("c_gt_gamma1", i, lo > g1, lo - g1,
+                            fmt::format("min c_{}(t) = {:.6g} against gamma_{}1 = {:.6g}", i, lo, i, g1), "Remark 2"));
+      }
+      const double drift = (late_hi - late_lo) / std::max(1.0, std::abs(late_hi));
+      out.push_back(Robot("gains_bounded", i, std::isfinite(hi) && std::isfinite(lo) && drift < 1e-2, 1e-2 - drift,
+                          fmt::format("{}_{} in [{:.6g}, {:.6g}] over the run; over its last 10 % it moves by {:.3g} "
+                                      "(relative): {}",
+                                      names[a], i, lo, hi, drift, drift < 1e-2 ? "settled" : "not settled"),
+                          names[a]));
+    }
+  }
+  // Ultimate bound of |xi| after the last fault window closes.
+  double last_close = 0.0;
+  bool permanent = false;
+  for (const auto& f : s.faults.signals) {
+    if (std::isinf(f.t_off)) permanent = true;
+    else last_close = std::max(last_close, f.t_off);
+  }
+  double ub = 0.0;
+  for (std::size_t k = 0; k < B.t.size(); ++k)
+    if (B.t[k] >= last_close) ub = std::max(ub, std::sqrt(B.xi_norm2[k]));
+  out.push_back(Network("ultimate_bound_xi", !permanent && last_close < tr.t.back(), ub,
+                        permanent ? "a permanent fault never ends: no ultimate bound after the last fault"
+                                  : fmt::format("max |xi(t)| = {:.6g} over t >= {:.4g} s (after the last fault window)",
+                                                ub, last_close),
+                        "margin: the bound itself, max |xi| after the last fault (a size, not a pass/fail)"));
+  return out;
 }
 
 }  // namespace concord

@@ -25,8 +25,8 @@ struct ConditionCheck {
 std::vector<ConditionCheck> StaticConditions(const Scenario& s);
 
 // Along a simulation of the scenario: Vdot_nonpositive (V of (9) with the scenario's gamma_i1,
-// gamma_i2 and V-dot computed exactly from the right-hand side: the fraction of output times with
-// V-dot > 0 and the intervals where it is). More dynamic checks come with the full report.
+// gamma_i2, V-dot exact from the right-hand side), dynamic_margin (the bound (20) term by term),
+// step14_norm, c_gt_gamma1, gains_bounded and ultimate_bound_xi.
 std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r);
 
 }  // namespace concord

@@ -37,9 +37,8 @@ int RunVerify(const VerifyOptions& o) {
        {{"checks", checks.size()}, {"holding", checks.size() - failing.size()}, {"failing", failing},
         {"verdict", failing.empty() ? "every static condition holds" : "some conditions of Theorem 1 do not hold"}}},
       {"conditions", conditions},
-      {"scope_of_this_version", "the static conditions and Vdot_nonpositive along a simulation; the other dynamic "
-                                "conditions (the bound (20) term by term, step (14), c > gamma1, boundedness) and "
-                                "the HTML report are not in this version"},
+      {"scope_of_this_version", "static and dynamic conditions as JSON; the HTML report with plots is not in this "
+                                "version"},
       {"simulation", {{"status", sim.ok() ? "ok" : "failed"}, {"integrator", IntegrationJson(sim.integration)}}},
       {"gains", s.gains_file},
       {"scenario", YamlToJson(ToYaml(s))},

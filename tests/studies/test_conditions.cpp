@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "lib/scenario.h"
+#include "lib/lyapunov.h"
 #include "studies/conditions.h"
 #include "synthesis/synthesis.h"
 
@@ -143,7 +144,7 @@ BOOST_AUTO_TEST_CASE(graph_checks) {
 BOOST_AUTO_TEST_CASE(vdot_check_reports_where_v_grows) {
   const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml", {"horizon=60"});
   const auto c = DynamicConditions(s, Simulate(s));
-  BOOST_REQUIRE(c.size() == 1u);
+  BOOST_REQUIRE(c.size() >= 1u);
   BOOST_TEST(c[0].id == "Vdot_nonpositive");
   // the faults push V up while they act: V-dot > 0 somewhere, and the margin says by how much
   BOOST_TEST(!c[0].holds);
@@ -155,6 +156,29 @@ BOOST_AUTO_TEST_CASE(vdot_check_reports_where_v_grows) {
                                   {"horizon=20", "faults.enabled=false"});
   const auto d = DynamicConditions(q, Simulate(q));
   BOOST_TEST(d[0].holds == (d[0].margin >= 0));
+}
+
+BOOST_AUTO_TEST_CASE(bound_terms_at_the_start_by_hand) {
+  // At t = 0 the followers sit in formation at rest and the leader at rest at the origin: xi = 0,
+  // x_0 = 0, so every term with |xi| vanishes, Pi0 = |Pbar (I ⊗ B_0)|^2 N |u_0|^2, and step (14)'s
+  // norm is |c0 (L + G) + (c0 - gamma1)(L + G)^2| with w = 0.
+  const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
+                                  {"horizon=1", "lyapunov.gamma1=1.5"});
+  const SimulationResult r = Simulate(s);
+  const BoundSeries b = BoundAlong(s, r, 0.5);
+  BOOST_TEST(b.xi_norm2[0] == 0.0);
+  BOOST_TEST(b.R[0] == 0.0);
+  BOOST_TEST(b.F[0] == 0.0);
+  const Eigen::MatrixXd H = s.graph.H();
+  const Eigen::MatrixXd M = 2.0 * H + 0.5 * H * H;
+  BOOST_TEST(std::abs(b.step14[0] - Eigen::JacobiSVD<Eigen::MatrixXd>(M).singularValues()(0)) < 1e-12);
+  Eigen::MatrixXd PB = Eigen::MatrixXd::Zero(20, 10);
+  for (int i = 0; i < 5; ++i) PB.block(4 * i, 2 * i, 4, 2) = s.gains.robots.at(i + 1).P * s.leader.B;
+  const double pb = Eigen::JacobiSVD<Eigen::MatrixXd>(PB).singularValues()(0);
+  BOOST_TEST(std::abs(b.Pi0[0] - pb * pb * 5.0 * 1.0) < 1e-9 * b.Pi0[0]);
+  // phi term: 2 phi_min |c - gamma1|_F |c - I|_F^2 = 2 * 1 * sqrt(5 * 0.25) * 5 * 1
+  BOOST_TEST(std::abs(b.phi_term[0] - 2.0 * std::sqrt(1.25) * 5.0) < 1e-12);
+  BOOST_TEST(std::abs(b.margin[0] - (b.phi_term[0] - b.Pi0[0])) < 1e-9 * std::abs(b.margin[0]));
 }
 
 BOOST_AUTO_TEST_CASE(the_paper_gains) {
