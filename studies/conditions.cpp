@@ -131,8 +131,14 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s) {
   return out;
 }
 
-std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r) {
-  const LyapunovSeries L = LyapunovAlong(s, r);
+double ProofQbarMin(const Scenario& s) {
+  double qbar = INFINITY;
+  for (const auto& [i, a] : s.robots) qbar = std::min(qbar, synthesis::AdmittedQmin("proof", a.A, a.B, s.gains.robots.at(i).P));
+  return qbar;
+}
+
+std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L,
+                                              const BoundSeries& B) {
   std::size_t positive = 0;
   std::vector<std::pair<double, double>> intervals;
   double vmax = -INFINITY, tmax = 0.0;
@@ -160,11 +166,8 @@ std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const Simulatio
                               ToString(s.lyapunov.gamma1), ToString(s.lyapunov.gamma2), r.integration.t_reached),
                   "V of (9), V-dot exact from the right-hand side"));
 
-  // The bound (20) term by term, with Q_i the largest lambda_min(Q) each P_i admits under the
-  // proof's form (the form its V-dot uses).
-  double qbar = INFINITY;
-  for (const auto& [i, a] : s.robots) qbar = std::min(qbar, synthesis::AdmittedQmin("proof", a.A, a.B, s.gains.robots.at(i).P));
-  const BoundSeries B = BoundAlong(s, r, qbar);
+  // The bound (20) term by term.
+  const double qbar = ProofQbarMin(s);
   double mmin = INFINITY, tmin = 0.0;
   std::size_t mpos = 0, s14 = 0;
   double s14min = INFINITY, s14max = 0.0;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "lib/lyapunov.h"
 #include "lib/scenario.h"
 #include "lib/simulation.h"
 
@@ -27,6 +28,10 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s);
 // Along a simulation of the scenario: Vdot_nonpositive (V of (9) with the scenario's gamma_i1,
 // gamma_i2, V-dot exact from the right-hand side), dynamic_margin (the bound (20) term by term),
 // step14_norm, c_gt_gamma1, gains_bounded and ultimate_bound_xi.
-std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r);
+// lambda_min(Qbar) for (20): the smallest, over robots, of the largest lambda_min(Q_i) each P_i
+// admits under the proof's form (the form its V-dot uses).
+double ProofQbarMin(const Scenario& s);
+std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L,
+                                              const BoundSeries& B);
 
 }  // namespace concord

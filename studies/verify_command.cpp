@@ -1,6 +1,8 @@
 // concord verify: which conditions of Theorem 1 hold for given gains and scenario, by how much.
-// This version checks the static conditions; the dynamic ones along a trajectory come next.
+// Static and dynamic conditions, as report.json and a self-contained report.html.
 #include <iostream>
+
+#include "lib/errors.h"
 
 #include <fmt/format.h>
 
@@ -10,15 +12,21 @@
 #include "studies/common.h"
 #include "studies/conditions.h"
 #include "studies/output_dir.h"
+#include "studies/plots.h"
+#include "studies/report_html.h"
 
 namespace concord {
 
 int RunVerify(const VerifyOptions& o) {
   const Scenario s = LoadScenario(o.scenario, o.sets, o.gains);
+  if (!GnuplotAvailable())
+    throw InputError("verify", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox): the report needs it");
   OutputDir out(o.out, o.force);
   std::vector<ConditionCheck> checks = StaticConditions(s);
   const SimulationResult sim = Simulate(s);
-  const auto dynamic = DynamicConditions(s, sim);
+  const LyapunovSeries lyap = LyapunovAlong(s, sim);
+  const BoundSeries bound = BoundAlong(s, sim, ProofQbarMin(s));
+  const auto dynamic = DynamicConditions(s, sim, lyap, bound);
   checks.insert(checks.end(), dynamic.begin(), dynamic.end());
   nlohmann::json conditions = nlohmann::json::array();
   std::vector<std::string> failing;
@@ -37,17 +45,17 @@ int RunVerify(const VerifyOptions& o) {
        {{"checks", checks.size()}, {"holding", checks.size() - failing.size()}, {"failing", failing},
         {"verdict", failing.empty() ? "every static condition holds" : "some conditions of Theorem 1 do not hold"}}},
       {"conditions", conditions},
-      {"scope_of_this_version", "static and dynamic conditions as JSON; the HTML report with plots is not in this "
-                                "version"},
+      {"html", "report.html"},
       {"simulation", {{"status", sim.ok() ? "ok" : "failed"}, {"integrator", IntegrationJson(sim.integration)}}},
       {"gains", s.gains_file},
       {"scenario", YamlToJson(ToYaml(s))},
       {"overrides", o.sets},
       {"versions", VersionsJson()}};
   WriteText(out / "report.json", doc.dump(2) + "\n");
+  WriteVerifyHtml(out.path(), s, sim, checks, lyap, bound);
   out.Commit();
-  std::cout << fmt::format("{} of {} checks hold\noutputs: {}\n", checks.size() - failing.size(), checks.size(),
-                           out.final_path().string());
+  std::cout << fmt::format("{} of {} checks hold\nreport: {}\n", checks.size() - failing.size(), checks.size(),
+                           (out.final_path() / "report.html").string());
   return (o.strict && !failing.empty()) ? 1 : 0;
 }
 

@@ -32,3 +32,8 @@ foreach(part solvers lib synthesis studies)
     endif()
   endforeach()
 endforeach()
+
+# The browser test: headless Chromium renders the verification report; it must not hang.
+if(TARGET studies_test_report_browser)
+  set_tests_properties(studies_test_report_browser PROPERTIES TIMEOUT 240)
+endif()

@@ -254,3 +254,37 @@ BOOST_AUTO_TEST_CASE(synth_bad_input_exits_2) {
     ExpectNothingWritten(out);
   }
 }
+
+BOOST_AUTO_TEST_CASE(verify_writes_the_report_and_strict_fails_on_a_failed_condition) {
+  const fs::path out = Scratch("verify");
+  Run r = Concord("verify " + kPaper + " --out " + out.string() + " --set horizon=40");
+  BOOST_REQUIRE_MESSAGE(r.code == 0, r.err);
+  const auto j = nlohmann::json::parse(Slurp(out / "report.json"));
+  BOOST_TEST(j["schema"] == "concord.verify/1");
+  BOOST_TEST(j["conditions"].size() > 50u);
+  BOOST_TEST(fs::exists(out / "report.html"));
+  BOOST_TEST(r.out.find("report.html") != std::string::npos);
+  // the printed gains fail several conditions: --strict says so with exit 1, and still writes
+  const fs::path strict = Scratch("verify_strict");
+  r = Concord("verify " + kPaper + " --out " + strict.string() + " --set horizon=40 --strict");
+  BOOST_TEST(r.code == 1, r.err);
+  BOOST_TEST(fs::exists(strict / "report.json"));
+}
+
+BOOST_AUTO_TEST_CASE(verify_bad_gains_exit_2_naming_robot_and_matrix) {
+  const fs::path dir = Scratch("verify_gains");
+  fs::create_directories(dir);
+  std::ofstream(dir / "small.yaml") << "robots:\n  1: {P: [[1,0,0],[0,1,0],[0,0,1]]}\n";
+  std::ofstream(dir / "nan.yaml") << "robots:\n  1: {P: [[1,0,0,0],[0,.nan,0,0],[0,0,1,0],[0,0,0,1]]}\n";
+  std::ofstream(dir / "other.yaml")
+      << "robots:\n  7: {P: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"small.yaml", "robots.1.P"}, {"nan.yaml", "robots.1.P[2][2]"}, {"other.yaml", "robots.1"}};
+  for (const auto& [file, expect] : cases) {
+    const fs::path out = Scratch("verify_bad");
+    const Run r = Concord("verify " + kPaper + " --gains " + (dir / file).string() + " --out " + out.string());
+    BOOST_TEST(r.code == 2, file << ": " << r.err);
+    BOOST_TEST(r.err.find(expect) != std::string::npos, file << ": " << r.err);
+    ExpectNothingWritten(out);
+  }
+}

@@ -143,7 +143,8 @@ BOOST_AUTO_TEST_CASE(graph_checks) {
 
 BOOST_AUTO_TEST_CASE(vdot_check_reports_where_v_grows) {
   const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml", {"horizon=60"});
-  const auto c = DynamicConditions(s, Simulate(s));
+  const SimulationResult sr = Simulate(s);
+  const auto c = DynamicConditions(s, sr, LyapunovAlong(s, sr), BoundAlong(s, sr, ProofQbarMin(s)));
   BOOST_REQUIRE(c.size() >= 1u);
   BOOST_TEST(c[0].id == "Vdot_nonpositive");
   // the faults push V up while they act: V-dot > 0 somewhere, and the margin says by how much
@@ -154,7 +155,8 @@ BOOST_AUTO_TEST_CASE(vdot_check_reports_where_v_grows) {
   // check must agree with the series it summarises
   const Scenario q = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
                                   {"horizon=20", "faults.enabled=false"});
-  const auto d = DynamicConditions(q, Simulate(q));
+  const SimulationResult qr = Simulate(q);
+  const auto d = DynamicConditions(q, qr, LyapunovAlong(q, qr), BoundAlong(q, qr, ProofQbarMin(q)));
   BOOST_TEST(d[0].holds == (d[0].margin >= 0));
 }
 
