@@ -46,6 +46,7 @@ int RunVerify(const VerifyOptions& o) {
         {"verdict", failing.empty() ? "every static condition holds" : "some conditions of Theorem 1 do not hold"}}},
       {"conditions", conditions},
       {"html", "report.html"},
+      {"series", "series.csv: t, V, V-dot and the terms of (20) on the output grid"},
       {"simulation", {{"status", sim.ok() ? "ok" : "failed"}, {"integrator", IntegrationJson(sim.integration)}}},
       {"gains", s.gains_file},
       {"scenario", YamlToJson(ToYaml(s))},
@@ -53,6 +54,14 @@ int RunVerify(const VerifyOptions& o) {
       {"versions", VersionsJson()}};
   WriteText(out / "report.json", doc.dump(2) + "\n");
   WriteVerifyHtml(out.path(), s, sim, checks, lyap, bound);
+  // Every series behind the dynamic checks, on the full output grid.
+  fmt::memory_buffer csv;
+  fmt::format_to(std::back_inserter(csv), "t,V,Vdot,xi_norm2,qmin_xi2_term,phi_term,R,F,Pi0,margin,step14_norm\n");
+  for (std::size_t k = 0; k < lyap.t.size(); ++k)
+    fmt::format_to(std::back_inserter(csv), "{},{},{},{},{},{},{},{},{},{},{}\n", lyap.t[k], lyap.V[k], lyap.Vdot[k],
+                   bound.xi_norm2[k], bound.q_term[k], bound.phi_term[k], bound.R[k], bound.F[k], bound.Pi0[k],
+                   bound.margin[k], bound.step14[k]);
+  WriteText(out / "series.csv", fmt::to_string(csv));
   out.Commit();
   std::cout << fmt::format("{} of {} checks hold\nreport: {}\n", checks.size() - failing.size(), checks.size(),
                            (out.final_path() / "report.html").string());

@@ -264,6 +264,9 @@ BOOST_AUTO_TEST_CASE(verify_writes_the_report_and_strict_fails_on_a_failed_condi
   BOOST_TEST(j["conditions"].size() > 50u);
   BOOST_TEST(fs::exists(out / "report.html"));
   BOOST_TEST(r.out.find("report.html") != std::string::npos);
+  const std::string series = Slurp(out / "series.csv");
+  BOOST_TEST(series.rfind("t,V,Vdot,xi_norm2,qmin_xi2_term,phi_term,R,F,Pi0,margin,step14_norm\n", 0) == 0);
+  BOOST_TEST(std::count(series.begin(), series.end(), '\n') == 1 + 4001);
   // the printed gains fail several conditions: --strict says so with exit 1, and still writes
   const fs::path strict = Scratch("verify_strict");
   r = Concord("verify " + kPaper + " --out " + strict.string() + " --set horizon=40 --strict");
