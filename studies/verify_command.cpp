@@ -49,6 +49,7 @@ int RunVerify(const VerifyOptions& o) {
       {"series", "series.csv: t, V, V-dot and the terms of (20) on the output grid"},
       {"simulation", {{"status", sim.ok() ? "ok" : "failed"}, {"integrator", IntegrationJson(sim.integration)}}},
       {"gains", s.gains_file},
+      {"options", {{"strict", o.strict}, {"gains", o.gains.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.gains)}}},
       {"scenario", YamlToJson(ToYaml(s))},
       {"overrides", o.sets},
       {"versions", VersionsJson()}};

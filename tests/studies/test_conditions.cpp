@@ -113,6 +113,30 @@ BOOST_AUTO_TEST_CASE(a_P_violating_each_form) {
   BOOST_TEST(Find(d, "lmi_form8", "robot 1").margin > 0.5);
 }
 
+BOOST_AUTO_TEST_CASE(each_remaining_check_can_fail) {
+  // convergence_rate: the identity admits no Q > 0 under either form, so eta < 0
+  auto c = StaticConditions(Make(Eigen::MatrixXd::Identity(4, 4), kChain));
+  BOOST_TEST(!Find(c, "convergence_rate", "robot 1").holds);
+  // r_LG_ge_I: the 2-robot chain's symmetric part has lambda_min = 1 - cos(pi/3) = 1/2, so r >= 2: r = 5 holds;
+  // with r = 1.5 it fails
+  const fs::path dir = fs::temp_directory_path() / "concord_test_conditions";
+  const Scenario low_r = LoadScenario((dir / "s.yaml").string(), {"law.r=1.5"});
+  c = StaticConditions(low_r);
+  BOOST_TEST(!Find(c, "r_LG_ge_I", "network", "symmetric_part").holds);
+  BOOST_TEST(Find(c, "r_LG_ge_I", "network", "eigenvalues").holds);
+  // controllable: a robot with no y input (its B has a zero column)
+  const Scenario unc = LoadScenario((dir / "s.yaml").string(),
+                                    {"robots.1.mass=null", "robots.1.A=[[0,0,1,0],[0,0,0,1],[0,0,-1,0],[0,0,0,-1]]",
+                                     "robots.1.B=[[0,0],[0,0],[1,0],[0,0]]"});
+  BOOST_TEST(!Find(StaticConditions(unc), "controllable", "robot 1").holds);
+  // Gamma_consistent: a Gamma in the file that is not P B B^T P
+  const Eigen::MatrixXd P = Riccati(1.0);
+  std::ofstream(dir / "gamma.yaml") << "robots:\n  1: {P: " << MatrixText(P) << ", Gamma: "
+                                    << MatrixText(2.0 * Eigen::MatrixXd::Identity(4, 4)) << "}\n  2: {P: " << MatrixText(P) << "}\n";
+  const Scenario g = LoadScenario((dir / "s.yaml").string(), {}, (dir / "gamma.yaml").string());
+  BOOST_TEST(!Find(StaticConditions(g), "Gamma_consistent", "robot 1").holds);
+}
+
 BOOST_AUTO_TEST_CASE(inconsistent_K_fails) {
   const Eigen::MatrixXd P = Riccati(1.0);
   const Agent a = DoubleIntegratorAgent(1, 1.0);
