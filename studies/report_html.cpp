@@ -2,8 +2,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <map>
-#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -11,6 +9,7 @@
 #include "studies/common.h"
 #include "studies/output_dir.h"
 #include "studies/plots.h"
+#include "studies/simulate_outputs.h"
 
 namespace concord {
 
@@ -53,25 +52,13 @@ std::string InlineSvg(const fs::path& file) {
   return svg;
 }
 
-std::vector<PlotSpec::Shade> Windows(const Scenario& s) {
-  std::map<std::pair<double, double>, std::set<int>> by_window;
-  if (s.faults.enabled)
-    for (const auto& f : s.faults.signals) by_window[{f.t_on, std::min(f.t_off, s.horizon)}].insert(f.robot);
-  std::vector<PlotSpec::Shade> w;
-  for (const auto& [win, robots] : by_window) {
-    std::string label = "fault";
-    for (int i : robots) label += fmt::format(" f{}", i);
-    w.push_back({win.first, win.second, label});
-  }
-  return w;
-}
 
 }  // namespace
 
 void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationResult& r,
                      const std::vector<ConditionCheck>& checks, const LyapunovSeries& L, const BoundSeries& B) {
   const fs::path plots = dir / "plots";
-  const auto windows = Windows(s);
+  const auto windows = FaultWindowShades(s);
   std::vector<std::pair<std::string, std::string>> figures;  // (name, caption)
   auto plot = [&](const std::string& name, const std::string& title, const std::string& ylabel,
                   std::vector<std::string> series, std::vector<std::vector<double>> y, bool logy) {

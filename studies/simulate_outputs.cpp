@@ -51,16 +51,7 @@ std::string TrajectoryCsv(const SimulationResult& r) {
 void WritePlots(const std::filesystem::path& dir, const Scenario& s, const SimulationResult& r) {
   const Trajectory& tr = r.trajectory;
   const int n = r.n, m = r.m, N = r.followers, na = static_cast<int>(r.adaptive_names.size());
-  // One shaded interval per distinct fault window, labelled with its robots.
-  std::map<std::pair<double, double>, std::set<int>> by_window;
-  if (s.faults.enabled)
-    for (const auto& f : s.faults.signals) by_window[{f.t_on, std::min(f.t_off, s.horizon)}].insert(f.robot);
-  std::vector<PlotSpec::Shade> windows;
-  for (const auto& [w, robots] : by_window) {
-    std::string label = "fault";
-    for (int i : robots) label += fmt::format(" f{}", i);
-    windows.push_back({w.first, w.second, label});
-  }
+  const std::vector<PlotSpec::Shade> windows = FaultWindowShades(s);
   const std::string tag = fmt::format("law {}, {}", s.law.name, r.integration.options.name);
   auto series = [&](auto value, bool with_leader, const std::string& name, const std::string& title,
                     const std::string& ylabel) {
@@ -92,6 +83,19 @@ void WritePlots(const std::filesystem::path& dir, const Scenario& s, const Simul
 }
 
 }  // namespace
+
+std::vector<PlotSpec::Shade> FaultWindowShades(const Scenario& s) {
+  std::map<std::pair<double, double>, std::set<int>> by_window;
+  if (s.faults.enabled)
+    for (const auto& f : s.faults.signals) by_window[{f.t_on, std::min(f.t_off, s.horizon)}].insert(f.robot);
+  std::vector<PlotSpec::Shade> windows;
+  for (const auto& [w, robots] : by_window) {
+    std::string label = "fault";
+    for (int i : robots) label += fmt::format(" f{}", i);
+    windows.push_back({w.first, w.second, label});
+  }
+  return windows;
+}
 
 void WriteSimulationOutputs(const std::filesystem::path& dir, const Scenario& s,
                             const SimulationResult& r, bool plots) {

@@ -5,8 +5,12 @@
 
 #include "lib/scenario.h"
 #include "lib/simulation.h"
+#include "studies/plots.h"
 
 namespace concord {
+
+// One shaded interval per distinct fault window, labelled with its robots (for every plot).
+std::vector<PlotSpec::Shade> FaultWindowShades(const Scenario& s);
 
 void WriteSimulationOutputs(const std::filesystem::path& dir, const Scenario& s,
                             const SimulationResult& r, bool plots);

@@ -17,15 +17,7 @@
 #include "lib/scenario.h"
 #include "solvers/ode/integrator.h"
 
-// Count heap allocations to check the Jacobian allocates nothing.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/common/count_allocations.h"  // to check the Jacobian allocates nothing
 
 using namespace concord;
 namespace bdata = boost::unit_test::data;
