@@ -85,7 +85,7 @@ int RunSynth(const SynthCommandOptions& o) {
     if (!ok) bad("--algorithm " + o.algorithm, "expected slsqp, mma or cobyla");
     if (o.algorithm == "mma")
       bad("--algorithm mma", "MMA takes no equality constraints (the Cholesky-slack form of the matrix inequalities) "
-                             "and their eigenvalue form is not smooth: use slsqp or cobyla");
+                             "and their eigenvalue form is not smooth: use slsqp, or ipopt");
   }
   std::vector<std::string> backends;
   // Supports() tells NLopt's algorithms apart (COBYLA takes fewer objectives).

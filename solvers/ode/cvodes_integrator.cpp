@@ -374,9 +374,7 @@ IntegrationResult CvodesIntegrator::Integrate(OdeSystem& system, double t0, doub
         AddSegmentStats(cv, has_ls, stats);
         result.t_reached = t_prev;
         return finish(IntegratorStatus::kTooMuchWork,
-                      options_.name + ": more than max_steps = " +
-                          std::to_string(options_.max_steps) + " steps before t = " +
-                          FormatTime(t1) + " (stopped at t = " + FormatTime(t_prev) + ")");
+                      TooMuchWorkMessage(options_.name, options_.max_steps, t1, t_prev));
       }
       realtype tret = t_prev;
       flag = CVode(cv, tb, y.get(), &tret, CV_ONE_STEP);

@@ -77,9 +77,7 @@ IntegrationResult FixedStepIntegrator::Integrate(OdeSystem& system, double t0, d
 
   auto non_finite = [&](double t_fail) {
     return finish(IntegratorStatus::kNonFinite,
-                  options_.name + ": right-hand side or state not finite at t = " +
-                      FormatTime(t_fail) + " (last good state at t = " +
-                      FormatTime(result.t_reached) + ")");
+                  NonFiniteMessage(options_.name, t_fail, result.t_reached));
   };
 
   for (std::size_t s = 0; s + 1 < ends.size(); ++s) {
@@ -98,9 +96,7 @@ IntegrationResult FixedStepIntegrator::Integrate(OdeSystem& system, double t0, d
       const double H = t_b - t_a;
       if (stats.steps >= options_.max_steps) {
         return finish(IntegratorStatus::kTooMuchWork,
-                      options_.name + ": more than max_steps = " +
-                          std::to_string(options_.max_steps) + " steps before t = " +
-                          FormatTime(t1) + " (stopped at t = " + FormatTime(t_a) + ")");
+                      TooMuchWorkMessage(options_.name, options_.max_steps, t1, t_a));
       }
       if (rk4_) {
         const double hh = 0.5 * H;

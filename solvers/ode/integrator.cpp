@@ -91,6 +91,16 @@ std::string FormatTime(double t) {
   return std::string(buf, r.ptr);
 }
 
+std::string NonFiniteMessage(const std::string& name, double t_fail, double t_reached) {
+  return name + ": right-hand side or state not finite at t = " + FormatTime(t_fail) +
+         " (last good state at t = " + FormatTime(t_reached) + ")";
+}
+
+std::string TooMuchWorkMessage(const std::string& name, long max_steps, double t1, double t_stop) {
+  return name + ": more than max_steps = " + std::to_string(max_steps) + " steps before t = " +
+         FormatTime(t1) + " (stopped at t = " + FormatTime(t_stop) + ")";
+}
+
 double TimeTolerance(double t0, double t1) {
   return 1e-12 * std::max({1.0, std::fabs(t0), std::fabs(t1)});
 }

@@ -95,6 +95,10 @@ class Stopwatch {
 // Shortest round-trip text for a time in messages.
 std::string FormatTime(double t);
 
+// The failure messages every backend gives, worded once.
+std::string NonFiniteMessage(const std::string& name, double t_fail, double t_reached);
+std::string TooMuchWorkMessage(const std::string& name, long max_steps, double t1, double t_stop);
+
 std::unique_ptr<Integrator> MakeCvodesIntegrator(const IntegratorOptions& options);
 std::unique_ptr<Integrator> MakeDopri5Integrator(const IntegratorOptions& options);
 std::unique_ptr<Integrator> MakeFixedStepIntegrator(const IntegratorOptions& options);

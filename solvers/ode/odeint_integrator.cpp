@@ -94,9 +94,7 @@ IntegrationResult Dopri5Integrator::Integrate(OdeSystem& system, double t0, doub
 
   auto non_finite = [&](double t_fail) {
     return finish(IntegratorStatus::kNonFinite,
-                  options_.name + ": right-hand side or state not finite at t = " +
-                      FormatTime(t_fail) + " (last good state at t = " +
-                      FormatTime(result.t_reached) + ")");
+                  NonFiniteMessage(options_.name, t_fail, result.t_reached));
   };
 
   for (std::size_t s = 0; s + 1 < ends.size(); ++s) {
@@ -131,9 +129,7 @@ IntegrationResult Dopri5Integrator::Integrate(OdeSystem& system, double t0, doub
     while (true) {
       if (stats.steps >= options_.max_steps) {
         return finish(IntegratorStatus::kTooMuchWork,
-                      options_.name + ": more than max_steps = " +
-                          std::to_string(options_.max_steps) + " steps before t = " +
-                          FormatTime(t1) + " (stopped at t = " + FormatTime(t) + ")");
+                      TooMuchWorkMessage(options_.name, options_.max_steps, t1, t));
       }
       // Never step across tb: shorten a step that would reach or pass it.
       const double proposed = stepper.current_time_step();
