@@ -19,7 +19,7 @@ struct SimulateOptions {
 int RunSimulate(const SimulateOptions& o);
 
 struct ReproduceOptions {
-  std::string what = "table2";  // table2 (more in later versions)
+  std::string what = "all";  // table2 | table3 | figures | all
   std::string scenario;         // default: data/paper/scenario.yaml
   std::string out;
   std::vector<std::string> sets;

@@ -1,12 +1,11 @@
 #include "studies/report_html.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
 #include "studies/common.h"
+#include "studies/html.h"
 #include "studies/output_dir.h"
 #include "studies/plots.h"
 #include "studies/simulate_outputs.h"
@@ -14,46 +13,6 @@
 namespace concord {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-std::string Escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
-
-// The SVG element of a file gnuplot wrote, without its XML prologue, sized by its container.
-std::string InlineSvg(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string svg = ss.str();
-  const auto start = svg.find("<svg");
-  if (start == std::string::npos) return "";
-  svg = svg.substr(start);
-  // Drop fixed pixel sizes so the figure scales with the page; the viewBox keeps its shape.
-  for (const char* attr : {"width=\"", "height=\""}) {
-    const auto a = svg.find(attr);
-    const auto close = svg.find('>');
-    if (a != std::string::npos && a < close) {
-      const auto e = svg.find('"', a + std::string(attr).size());
-      svg.erase(a, e - a + 1);
-    }
-  }
-  return svg;
-}
-
-
-}  // namespace
 
 void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationResult& r,
                      const std::vector<ConditionCheck>& checks, const LyapunovSeries& L, const BoundSeries& B) {
@@ -118,35 +77,27 @@ void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationRes
   int failing = 0;
   for (const auto& c : checks) failing += !c.holds;
   std::string h;
-  h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
-  h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  h += "<title>concord verify: " + Escape(s.file) + "</title>\n<style>\n";
-  h += "body{font-family:sans-serif;max-width:60rem;margin:1rem auto;padding:0 1rem;color:#222;line-height:1.4}\n";
-  h += "table{border-collapse:collapse;width:100%;table-layout:fixed;font-size:.9rem}\n";
-  h += "td,th{border:1px solid #ccc;padding:.25rem .4rem;vertical-align:top;overflow-wrap:anywhere}\n";
-  h += "th{background:#f0f0f0;text-align:left}\n.pass{background:#e3f4e3}.fail{background:#fbe3e3}\n";
-  h += "#verdict{padding:.6rem 1rem;border-radius:.3rem;font-size:1.1rem}\n";
-  h += "figure{margin:1.5rem 0}figure svg{width:100%;height:auto}\ncode{font-size:.9em}\n</style></head><body>\n";
+  h += HtmlHead("concord verify: " + s.file);
   h += "<h1>Verification of Theorem 1's conditions</h1>\n";
   h += fmt::format("<p id=\"verdict\" class=\"{}\"><strong>Verdict:</strong> {} of {} checks hold; {}.</p>\n",
                    failing ? "fail" : "pass", checks.size() - failing, checks.size(),
                    failing ? fmt::format("{} do not", failing) : std::string("every condition holds"));
-  h += "<p>Scenario <code>" + Escape(s.file) + "</code>, gains <code>" + Escape(s.gains_file) + "</code>, law <code>" +
-       Escape(s.law.name) + "</code>, integrator <code>" + Escape(r.integration.options.name) + "</code> (" +
-       Escape(ode::ToString(r.integration.status)) + fmt::format(" at t = {}", r.integration.t_reached) +
-       "). concord " + Escape(ConcordVersion()) + ". The margin is positive where a check holds. The paper's printed "
+  h += "<p>Scenario <code>" + HtmlEscape(s.file) + "</code>, gains <code>" + HtmlEscape(s.gains_file) + "</code>, law <code>" +
+       HtmlEscape(s.law.name) + "</code>, integrator <code>" + HtmlEscape(r.integration.options.name) + "</code> (" +
+       HtmlEscape(ode::ToString(r.integration.status)) + fmt::format(" at t = {}", r.integration.t_reached) +
+       "). concord " + HtmlEscape(ConcordVersion()) + ". The margin is positive where a check holds. The paper's printed "
        "matrices and claims are checked, not assumed.</p>\n";
   h += "<h2>Conditions</h2>\n<table id=\"conditions\"><colgroup><col style=\"width:17%\"><col style=\"width:9%\">"
        "<col style=\"width:8%\"><col style=\"width:11%\"><col style=\"width:35%\"><col style=\"width:20%\"></colgroup>\n";
   h += "<tr><th>check</th><th>scope</th><th>holds</th><th>margin</th><th>detail</th><th>reading</th></tr>\n";
   for (const auto& c : checks)
     h += fmt::format("<tr class=\"check {}\" data-id=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}</td><td>{}</td></tr>\n",
-                     c.holds ? "pass" : "fail", Escape(c.id), Escape(c.id), Escape(c.scope), c.holds ? "yes" : "NO",
-                     c.margin, Escape(c.detail), Escape(c.reading));
+                     c.holds ? "pass" : "fail", HtmlEscape(c.id), HtmlEscape(c.id), HtmlEscape(c.scope), c.holds ? "yes" : "NO",
+                     c.margin, HtmlEscape(c.detail), HtmlEscape(c.reading));
   h += "</table>\n<h2>Along the trajectory</h2>\n<p>Shaded: fault windows (labelled with the faulty robots).</p>\n";
   for (const auto& [name, caption] : figures)
     h += "<figure class=\"plot\" id=\"plot-" + name + "\">" + InlineSvg(plots / (name + ".svg")) +
-         "<figcaption>" + Escape(caption) + "</figcaption></figure>\n";
+         "<figcaption>" + HtmlEscape(caption) + "</figcaption></figure>\n";
   h += "</body></html>\n";
   WriteText(dir / "report.html", h);
 }

@@ -2,26 +2,22 @@
 // Static and dynamic conditions, as report.json and a self-contained report.html.
 #include <iostream>
 
-#include "lib/errors.h"
-
 #include <fmt/format.h>
 
+#include "lib/errors.h"
 #include "lib/scenario.h"
-#include "lib/simulation.h"
 #include "studies/commands.h"
 #include "studies/common.h"
 #include "studies/conditions.h"
 #include "studies/output_dir.h"
 #include "studies/plots.h"
 #include "studies/report_html.h"
+#include "studies/verification.h"
 
 namespace concord {
 
-int RunVerify(const VerifyOptions& o) {
-  const Scenario s = LoadScenario(o.scenario, o.sets, o.gains);
-  if (!GnuplotAvailable())
-    throw InputError("verify", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox): the report needs it");
-  OutputDir out(o.out, o.force);
+VerificationSummary WriteVerification(const std::filesystem::path& dir, const Scenario& s,
+                                      const nlohmann::json& options, std::ostream* table) {
   std::vector<ConditionCheck> checks = StaticConditions(s);
   const SimulationResult sim = Simulate(s);
   const LyapunovSeries lyap = LyapunovAlong(s, sim);
@@ -29,32 +25,38 @@ int RunVerify(const VerifyOptions& o) {
   const auto dynamic = DynamicConditions(s, sim, lyap, bound);
   checks.insert(checks.end(), dynamic.begin(), dynamic.end());
   nlohmann::json conditions = nlohmann::json::array();
-  std::vector<std::string> failing;
-  std::cout << fmt::format("verify: {} with gains {}\n", o.scenario, s.gains_file);
-  std::cout << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", "check", "scope", "holds", "margin", "reading");
+  VerificationSummary summary;
+  summary.checks = checks.size();
+  summary.simulation_ok = sim.ok();
+  if (table)
+    *table << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", "check", "scope", "holds", "margin", "reading");
   for (const auto& c : checks) {
     conditions.push_back({{"id", c.id}, {"scope", c.scope}, {"holds", c.holds}, {"margin", c.margin},
                           {"detail", c.detail}, {"reading", c.reading}});
-    if (!c.holds) failing.push_back(c.id + " (" + c.scope + (c.reading.empty() ? "" : ", " + c.reading) + ")");
-    std::cout << fmt::format("  {:<24} {:<9} {:<6} {:>13.6g}  {}\n", c.id, c.scope, c.holds ? "yes" : "NO", c.margin,
-                             c.reading);
+    if (!c.holds)
+      summary.failing.push_back(c.id + " (" + c.scope + (c.reading.empty() ? "" : ", " + c.reading) + ")");
+    if (table)
+      *table << fmt::format("  {:<24} {:<9} {:<6} {:>13.6g}  {}\n", c.id, c.scope, c.holds ? "yes" : "NO", c.margin,
+                            c.reading);
   }
+  summary.holding = checks.size() - summary.failing.size();
   const nlohmann::json doc = {
       {"schema", "concord.verify/1"},
       {"summary",
-       {{"checks", checks.size()}, {"holding", checks.size() - failing.size()}, {"failing", failing},
-        {"verdict", failing.empty() ? "every static condition holds" : "some conditions of Theorem 1 do not hold"}}},
+       {{"checks", checks.size()}, {"holding", summary.holding}, {"failing", summary.failing},
+        {"verdict", summary.failing.empty() ? "every static condition holds"
+                                            : "some conditions of Theorem 1 do not hold"}}},
       {"conditions", conditions},
       {"html", "report.html"},
       {"series", "series.csv: t, V, V-dot and the terms of (20) on the output grid"},
       {"simulation", {{"status", sim.ok() ? "ok" : "failed"}, {"integrator", IntegrationJson(sim.integration)}}},
       {"gains", s.gains_file},
-      {"options", {{"strict", o.strict}, {"gains", o.gains.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.gains)}}},
+      {"options", options},
       {"scenario", YamlToJson(ToYaml(s))},
-      {"overrides", o.sets},
+      {"overrides", s.overrides},
       {"versions", VersionsJson()}};
-  WriteText(out / "report.json", doc.dump(2) + "\n");
-  WriteVerifyHtml(out.path(), s, sim, checks, lyap, bound);
+  WriteText(dir / "report.json", doc.dump(2) + "\n");
+  WriteVerifyHtml(dir, s, sim, checks, lyap, bound);
   // Every series behind the dynamic checks, on the full output grid.
   fmt::memory_buffer csv;
   fmt::format_to(std::back_inserter(csv), "t,V,Vdot,xi_norm2,qmin_xi2_term,phi_term,R,F,Pi0,margin,step14_norm\n");
@@ -62,11 +64,23 @@ int RunVerify(const VerifyOptions& o) {
     fmt::format_to(std::back_inserter(csv), "{},{},{},{},{},{},{},{},{},{},{}\n", lyap.t[k], lyap.V[k], lyap.Vdot[k],
                    bound.xi_norm2[k], bound.q_term[k], bound.phi_term[k], bound.R[k], bound.F[k], bound.Pi0[k],
                    bound.margin[k], bound.step14[k]);
-  WriteText(out / "series.csv", fmt::to_string(csv));
+  WriteText(dir / "series.csv", fmt::to_string(csv));
+  return summary;
+}
+
+int RunVerify(const VerifyOptions& o) {
+  const Scenario s = LoadScenario(o.scenario, o.sets, o.gains);
+  if (!GnuplotAvailable())
+    throw InputError("verify", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox): the report needs it");
+  OutputDir out(o.out, o.force);
+  std::cout << fmt::format("verify: {} with gains {}\n", o.scenario, s.gains_file);
+  const nlohmann::json options = {
+      {"strict", o.strict}, {"gains", o.gains.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.gains)}};
+  const VerificationSummary v = WriteVerification(out.path(), s, options, &std::cout);
   out.Commit();
-  std::cout << fmt::format("{} of {} checks hold\nreport: {}\n", checks.size() - failing.size(), checks.size(),
+  std::cout << fmt::format("{} of {} checks hold\nreport: {}\n", v.holding, v.checks,
                            (out.final_path() / "report.html").string());
-  return (o.strict && !failing.empty()) ? 1 : 0;
+  return (o.strict && !v.failing.empty()) ? 1 : 0;
 }
 
 }  // namespace concord

@@ -54,8 +54,9 @@ int main(int argc, char** argv) {
 
   concord::ReproduceOptions rep;
   bool rep_no_plots = false;
-  auto* reproduce = app.add_subcommand("reproduce", "Reproduce the paper's tables beside the paper");
-  reproduce->add_option("what", rep.what, "table2")->check(CLI::IsMember({"table2"}));
+  auto* reproduce = app.add_subcommand("reproduce", "Reproduce the paper's tables, figures and claims beside the paper");
+  reproduce->add_option("what", rep.what, "table2 | table3 | figures | all (default: all)")
+      ->check(CLI::IsMember({"table2", "table3", "figures", "all"}));
   reproduce->add_option("--out", rep.out, "Output folder (must not exist, unless --force)")->required();
   reproduce->add_option("--scenario", rep.scenario, "Base scenario (default: data/paper/scenario.yaml)");
   reproduce->add_option("--set", rep.sets, "Override a scenario key in every run: KEY=VALUE");

@@ -1,0 +1,273 @@
+// The qualitative claims of the paper's Section IV, each decided on concord's runs by a criterion
+// written out with the claim. A claim whose runs are not part of the reproduction stays undecided.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "studies/paper_study.h"
+
+namespace concord {
+
+namespace {
+
+constexpr double kNever = std::numeric_limits<double>::infinity();
+
+// Convergence time (absolute t) in the phase that starts at `start`; +inf when the robot does
+// not enter the band for good by the phase's end, or no phase starts there.
+double ConvergedAt(const StudyRun& run, int robot, double start) {
+  for (const auto& m : run.result.robots)
+    if (m.id == robot)
+      for (const auto& c : m.convergence)
+        if (std::abs(c.start - start) < 1e-9) return c.time ? c.start + *c.time : kNever;
+  return kNever;
+}
+
+const RobotMetrics* Metrics(const StudyRun& run, int robot) {
+  for (const auto& m : run.result.robots)
+    if (m.id == robot) return &m;
+  return nullptr;
+}
+
+// Largest |u_x| of robot i on [t0, t1] over the output grid.
+double PeakUx(const StudyRun& run, int robot, double t0, double t1) {
+  const Trajectory& tr = run.result.trajectory;
+  double peak = 0.0;
+  for (std::size_t k = 0; k < tr.size(); ++k)
+    if (tr.t[k] >= t0 && tr.t[k] <= t1) peak = std::max(peak, std::abs(tr.U(k, (robot - 1) * run.result.m)));
+  return peak;
+}
+
+// Value of state column j at the last sample at or before t.
+double At(const StudyRun& run, int column, double t) {
+  const Trajectory& tr = run.result.trajectory;
+  std::size_t k = 0;
+  while (k + 1 < tr.size() && tr.t[k + 1] <= t + 1e-12) ++k;
+  return tr.Y(k, column);
+}
+
+std::string T(double t) { return std::isinf(t) ? std::string("never") : fmt::format("{:.2f} s", t); }
+
+// The time the robot-2 fault window closes (the phase after it), from the scenario.
+double F2Close(const StudyRun& run) {
+  double close = 0.0;
+  for (const auto& f : run.scenario.faults.signals)
+    if (f.robot == 2) close = std::max(close, std::min(f.t_off, run.scenario.horizon));
+  return close;
+}
+
+double FirstFault(const StudyRun& run) {
+  double first = run.scenario.horizon;
+  for (const auto& f : run.scenario.faults.signals) first = std::min(first, f.t_on);
+  return first;
+}
+
+class ClaimBuilder {
+ public:
+  explicit ClaimBuilder(const Study& s) : s_(s) {}
+
+  // Runs the check when every run it needs is present (and simulated to its horizon).
+  template <class Check>
+  void Add(Claim c, const std::vector<std::string>& needs, Check check) {
+    std::vector<const StudyRun*> runs;
+    for (const auto& id : needs) {
+      const StudyRun* r = s_.Find(id);
+      if (!r) {
+        c.evidence = "not decided: run '" + id + "' is not part of this reproduction (use `reproduce all`)";
+        claims_.push_back(c);
+        return;
+      }
+      if (!r->result.ok()) {
+        c.evidence = "not decided: run '" + id + "' failed before its horizon";
+        claims_.push_back(c);
+        return;
+      }
+      runs.push_back(r);
+    }
+    check(c, runs);
+    claims_.push_back(c);
+  }
+  std::vector<Claim> claims_;
+
+ private:
+  const Study& s_;
+};
+
+std::vector<int> Followers(const StudyRun& r, int from = 1) {
+  std::vector<int> ids;
+  for (const auto& m : r.result.robots)
+    if (m.id >= from) ids.push_back(m.id);
+  return ids;
+}
+
+}  // namespace
+
+std::vector<Claim> CheckClaims(const Study& study) {
+  ClaimBuilder b(study);
+
+  b.Add({"no-adaptation-misses-30s", "Section IV, Fig. 5",
+         "the robots were unable to achieve convergence within 30 s [without the adaptive law]",
+         "law none, low severity: no follower's |v_xi - v_x0| is inside the band for good before the first fault "
+         "starts (the first phase's convergence time is empty for every follower)"},
+        {"none-low"}, [](Claim& c, const auto& r) {
+          bool all = true;
+          for (int i : Followers(*r[0])) {
+            const double t = ConvergedAt(*r[0], i, 0.0);
+            c.values[std::to_string(i)] = std::isinf(t) ? nlohmann::json(nullptr) : nlohmann::json(t);
+            c.evidence += fmt::format("robot {}: {}; ", i, T(t));
+            all = all && std::isinf(t);
+          }
+          c.supported = all;
+          c.evidence = fmt::format("first fault at {} s; converged: ", FirstFault(*r[0])) + c.evidence;
+        });
+
+  b.Add({"lv-slower-than-proposed", "Section IV, Figs 7(b) and 8(b)",
+         "the adaptive law proposed in [28] (Lv) has a slower convergence performance than that of the proposed "
+         "adaptive law",
+         "low severity: every follower's first-phase convergence time under Lv's law is later than under the "
+         "proposed law (never converging counts as later)"},
+        {"lv-low", "proposed-low"}, [](Claim& c, const auto& r) {
+          bool all = true;
+          for (int i : Followers(*r[0])) {
+            const double lv = ConvergedAt(*r[0], i, 0.0), pr = ConvergedAt(*r[1], i, 0.0);
+            c.values[std::to_string(i)] = {{"lv", std::isinf(lv) ? nlohmann::json(nullptr) : nlohmann::json(lv)},
+                                           {"proposed", std::isinf(pr) ? nlohmann::json(nullptr) : nlohmann::json(pr)}};
+            c.evidence += fmt::format("robot {}: Lv {}, proposed {}; ", i, T(lv), T(pr));
+            all = all && (lv > pr || (std::isinf(lv) && !std::isinf(pr)));
+          }
+          c.supported = all;
+        });
+
+  auto ise_compare = [](const std::string& a_name, const std::string& b_name, int from) {
+    return [=](Claim& c, const auto& r) {
+      bool all = true;
+      for (int i : Followers(*r[0], from)) {
+        const double a = Metrics(*r[0], i)->ise, bv = Metrics(*r[1], i)->ise;
+        c.values[std::to_string(i)] = {{a_name, a}, {b_name, bv}};
+        c.evidence += fmt::format("robot {}: {} {:.4g}, {} {:.4g}; ", i, a_name, a, b_name, bv);
+        all = all && a < bv;
+      }
+      c.supported = all;
+    };
+  };
+  b.Add({"hu-tracks-better-at-low-severity", "Section IV, Fig. 6(b) and Table 2",
+         "consensus results for [30] (Hu) outweighed the proposed law",
+         "low severity: ISE of v_xi - v_x0 under Hu's law is below the proposed law's for robots 2-5 (Table 2's "
+         "pattern)"},
+        {"hu-low", "proposed-low"}, ise_compare("hu", "proposed", 2));
+  b.Add({"proposed-beats-hu-at-high-severity", "Section IV, Table 2",
+         "the proposed adaptive law outperforms Hu's law [30] for relatively large fault magnitudes",
+         "high severity (10 x f_2): ISE under the proposed law is below Hu's for robots 2-5"},
+        {"proposed-high", "hu-high"}, ise_compare("proposed", "hu", 2));
+  b.Add({"proposed-beats-lv-at-low-severity", "Section IV, Table 2",
+         "[the proposed law] outperforms Lv's law [28] for small fault magnitudes",
+         "low severity: ISE under the proposed law is below Lv's for every follower"},
+        {"proposed-low", "lv-low"}, ise_compare("proposed", "lv", 1));
+
+  b.Add({"hu-twice-slower-at-high-severity", "Section IV, Figs 10 and 11",
+         "with a larger magnitude of f_x2 and f_y2, [30] produces a longer convergence time, more than twice that "
+         "of the proposed adaptive law",
+         "high severity: for robots 2-5, the time from the close of f_2's window to entering the band for good "
+         "(within that phase) under Hu's law exceeds twice the proposed law's; undecidable robots (the proposed "
+         "law not converging) count against the claim"},
+        {"hu-high", "proposed-high"}, [](Claim& c, const auto& r) {
+          const double t0 = F2Close(*r[1]);
+          bool all = true;
+          for (int i : Followers(*r[0], 2)) {
+            const double hu = ConvergedAt(*r[0], i, t0) - t0, pr = ConvergedAt(*r[1], i, t0) - t0;
+            c.values[std::to_string(i)] = {{"hu", std::isinf(hu) ? nlohmann::json(nullptr) : nlohmann::json(hu)},
+                                           {"proposed", std::isinf(pr) ? nlohmann::json(nullptr) : nlohmann::json(pr)}};
+            c.evidence += fmt::format("robot {}: Hu {}, proposed {}; ", i, T(hu), T(pr));
+            all = all && !std::isinf(pr) && hu > 2.0 * pr;
+          }
+          c.supported = all;
+          c.evidence = fmt::format("after t = {} s: ", t0) + c.evidence;
+        });
+
+  b.Add({"proposed-same-convergence-time-at-high-severity", "Section IV, Figs 8(b) and 11(b)",
+         "the proposed adaptive law produces the same convergence time as in the previous results in Fig. 8(b)",
+         "for every follower, the convergence time after f_2's window closes at high severity is within 10 % of "
+         "the low-severity one (both finite)"},
+        {"proposed-high", "proposed-low"}, [](Claim& c, const auto& r) {
+          const double t0 = F2Close(*r[0]);
+          bool all = true;
+          for (int i : Followers(*r[0])) {
+            const double hi = ConvergedAt(*r[0], i, t0) - t0, lo = ConvergedAt(*r[1], i, t0) - t0;
+            c.values[std::to_string(i)] = {{"high", std::isinf(hi) ? nlohmann::json(nullptr) : nlohmann::json(hi)},
+                                           {"low", std::isinf(lo) ? nlohmann::json(nullptr) : nlohmann::json(lo)}};
+            c.evidence += fmt::format("robot {}: high {}, low {}; ", i, T(hi), T(lo));
+            all = all && !std::isinf(hi) && !std::isinf(lo) && std::abs(hi - lo) <= 0.1 * lo;
+          }
+          c.supported = all;
+          c.evidence = fmt::format("after t = {} s: ", t0) + c.evidence;
+        });
+
+  b.Add({"adaptive-gains-settle", "Section IV, Fig. 9",
+         "the coupling gains c_i and beta_i for the proposed law converged to a new finite value",
+         "low severity: over the last 10 % of the run every follower's c_i and beta_i change by less than "
+         "1e-3 x max(1, |final value|)"},
+        {"proposed-low"}, [](Claim& c, const auto& r) {
+          const StudyRun& run = *r[0];
+          const int n = run.result.n, N = run.result.followers;
+          const int na = static_cast<int>(run.result.adaptive_names.size());
+          const double T1 = run.result.trajectory.t.back(), T0 = 0.9 * T1;
+          bool all = true;
+          for (int i = 1; i <= N; ++i)
+            for (int a = 0; a < na; ++a) {
+              const int col = n * (N + 1) + na * (i - 1) + a;
+              const double end = At(run, col, T1), before = At(run, col, T0);
+              const double change = std::abs(end - before);
+              const bool settled = change < 1e-3 * std::max(1.0, std::abs(end));
+              all = all && settled;
+              const std::string name = run.result.adaptive_names[a];
+              c.values[std::to_string(i)][name] = {{"final", end}, {"change_last_10pct", change}};
+              if (!settled) c.evidence += fmt::format("robot {} {}: {:.4g} -> {:.4g}; ", i, name, before, end);
+            }
+          c.supported = all;
+          if (all) c.evidence = "every gain settled";
+          else c.evidence = fmt::format("still moving over [{:.0f}, {:.0f}] s: ", T0, T1) + c.evidence;
+        });
+
+  b.Add({"robot1-unaffected-by-f2", "Section IV, Table 2",
+         "robot 1's indices are the same at low and high severity (0.008551 vs 0.00855)",
+         "under the proposed and Hu's laws robot 1's ISE at high severity equals the low-severity one to 1e-9 "
+         "relative (in the chain robot 1 hears only the leader)"},
+        {"proposed-low", "proposed-high", "hu-low", "hu-high"}, [](Claim& c, const auto& r) {
+          const double p0 = Metrics(*r[0], 1)->ise, p1 = Metrics(*r[1], 1)->ise;
+          const double h0 = Metrics(*r[2], 1)->ise, h1 = Metrics(*r[3], 1)->ise;
+          c.values = {{"proposed", {p0, p1}}, {"hu", {h0, h1}}};
+          c.supported = std::abs(p1 - p0) <= 1e-9 * p0 && std::abs(h1 - h0) <= 1e-9 * h0;
+          c.evidence = fmt::format("proposed {:.6g} / {:.6g}; Hu {:.6g} / {:.6g}", p0, p1, h0, h1);
+        });
+
+  b.Add({"hu-effort-peaks-at-50s", "Section IV, Fig. 12",
+         "Hu's law produced high control effort at 50 s during the fault occurrence period, in contrast to the "
+         "smooth and non-fluctuating control input u_x2 obtained using Lv's law and the proposed law",
+         "low severity: robot 2's peak |u_x2| over [45, 55] s under Hu's law exceeds both Lv's and the proposed "
+         "law's"},
+        {"hu-low", "lv-low", "proposed-low"}, [](Claim& c, const auto& r) {
+          const double hu = PeakUx(*r[0], 2, 45, 55), lv = PeakUx(*r[1], 2, 45, 55), pr = PeakUx(*r[2], 2, 45, 55);
+          c.values = {{"hu", hu}, {"lv", lv}, {"proposed", pr}};
+          c.supported = hu > lv && hu > pr;
+          c.evidence = fmt::format("peak |u_x2| on [45, 55] s: Hu {:.4g}, Lv {:.4g}, proposed {:.4g}", hu, lv, pr);
+        });
+
+  b.Add({"overshoot-at-start", "Section IV, Fig. 12(a) and (c)",
+         "both Hu's law and the proposed law exhibit very high overshoot in the beginning instances",
+         "low severity: the largest |u_xi| over the followers on [0, 5] s under Hu's law and under the proposed "
+         "law each exceed Lv's"},
+        {"hu-low", "lv-low", "proposed-low"}, [](Claim& c, const auto& r) {
+          double peak[3] = {0, 0, 0};
+          for (int k = 0; k < 3; ++k)
+            for (int i : Followers(*r[k])) peak[k] = std::max(peak[k], PeakUx(*r[k], i, 0, 5));
+          c.values = {{"hu", peak[0]}, {"lv", peak[1]}, {"proposed", peak[2]}};
+          c.supported = peak[0] > peak[1] && peak[2] > peak[1];
+          c.evidence = fmt::format("max |u_xi| on [0, 5] s: Hu {:.4g}, Lv {:.4g}, proposed {:.4g}", peak[0], peak[1],
+                                   peak[2]);
+        });
+
+  return b.claims_;
+}
+
+}  // namespace concord
