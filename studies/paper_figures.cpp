@@ -1,10 +1,12 @@
 // The analogues of the paper's Figs 4-15, from concord's runs, as SVG with data and gnuplot script.
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include <fmt/format.h>
 
 #include "studies/paper_study.h"
+#include "studies/output_dir.h"
 #include "studies/plots.h"
 #include "studies/simulate_outputs.h"
 
@@ -106,6 +108,47 @@ class FigureWriter {
   std::filesystem::path dir_;
 };
 
+// A directed graph drawn as SVG: leader and followers on a line, each edge j -> i (i hears j) an
+// arc above the line, arrow at the receiver; edges to the next robot are straight.
+std::string TopologySvg(const Graph& g, const std::string& title) {
+  const int N = g.size();
+  const double dx = 90, y0 = 150, r = 18, w = dx * (N + 1) + 40;
+  std::string svg = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {} 200\" font-family=\"sans-serif\" "
+      "font-size=\"14\">\n<defs><marker id=\"arrow\" viewBox=\"0 0 10 10\" refX=\"10\" refY=\"5\" "
+      "markerWidth=\"7\" markerHeight=\"7\" orient=\"auto-start-reverse\"><path d=\"M0,0 L10,5 L0,10 z\"/>"
+      "</marker></defs>\n<text x=\"10\" y=\"20\">{}</text>\n",
+      w, title);
+  auto x = [&](int i) { return 40 + dx * i; };
+  auto edge = [&](int from, int to) {
+    const double x1 = x(from), x2 = x(to);
+    const double dir = x2 > x1 ? 1.0 : -1.0;
+    if (std::abs(to - from) == 1) {
+      svg += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\" "
+                         "marker-end=\"url(#arrow)\"/>\n",
+                         x1 + dir * r, y0, x2 - dir * r, y0);
+    } else {
+      const double h = 30.0 * std::abs(to - from);
+      svg += fmt::format("<path d=\"M{},{} C{},{} {},{} {},{}\" fill=\"none\" stroke=\"#c00\" "
+                         "stroke-dasharray=\"6 4\" marker-end=\"url(#arrow)\"/>\n",
+                         x1, y0 - r, x1, y0 - r - h, x2, y0 - r - h, x2, y0 - r);
+    }
+  };
+  for (int i = 1; i <= N; ++i) {
+    if (g.g(i) > 0) edge(0, i);
+    for (const auto& nb : g.InNeighbours(i)) edge(nb.j, i);
+  }
+  for (int i = 0; i <= N; ++i) {
+    const bool removed = i > 0 && g.removed(i);
+    svg += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"{}\" stroke=\"black\"/>"
+                       "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n",
+                       x(i), y0, r, i == 0 ? "#ddd" : removed ? "#fbe3e3" : "white", x(i), y0 + 5, i);
+  }
+  svg += fmt::format("<text x=\"10\" y=\"195\" font-size=\"12\">0: leader; an arrow j &#8594; i: robot i "
+                     "hears robot j (a_ij &gt; 0); dashed: links skipping a robot</text>\n</svg>\n");
+  return svg;
+}
+
 }  // namespace
 
 std::vector<StudyFigure> WriteStudyFigures(const std::filesystem::path& dir, const Study& study) {
@@ -113,7 +156,12 @@ std::vector<StudyFigure> WriteStudyFigures(const std::filesystem::path& dir, con
   auto with = [&](const std::string& id, auto f) {
     if (const StudyRun* r = study.Find(id)) f(*r);
   };
-  with("proposed-low", [&](const StudyRun& r) { w.Faults(r); });
+  with("proposed-low", [&](const StudyRun& r) {
+    WriteText(dir / "fig03_topology.svg", TopologySvg(r.scenario.graph, "Fig. 3 (assumed): " + r.scenario.topology));
+    w.figures_.push_back({"fig03_topology", "Fig. 3", "the communication graph of the runs (assumed: the paper does "
+                                                      "not print it)"});
+    w.Faults(r);
+  });
   with("none-low", [&](const StudyRun& r) { w.Positions(r, "Fig. 5", "fig05"); });
   with("hu-low", [&](const StudyRun& r) { w.Positions(r, "Fig. 6", "fig06"); });
   with("lv-low", [&](const StudyRun& r) { w.Positions(r, "Fig. 7", "fig07"); });
@@ -129,6 +177,8 @@ std::vector<StudyFigure> WriteStudyFigures(const std::filesystem::path& dir, con
   with("proposed-low", [&](const StudyRun& r) { w.InputX(r, "fig12c_ux_proposed", "Fig. 12(c)"); });
   with("isolation-fig3", [&](const StudyRun& r) { w.Positions(r, "Fig. 13", "fig13"); });
   with("isolation-fig14", [&](const StudyRun& r) {
+    WriteText(dir / "fig14_topology.svg", TopologySvg(r.scenario.graph, "Fig. 14: " + r.scenario.topology));
+    w.figures_.push_back({"fig14_topology", "Fig. 14", "the modified topology: Fig. 3 plus the link 1 -> 3"});
     w.Positions(r, "Fig. 15", "fig15");
     w.Gain(r, "c", "fig15c_c", "Fig. 15(c)");
     w.Gain(r, "beta", "fig15d_beta", "Fig. 15(d)");

@@ -104,8 +104,11 @@ std::string IndexHtml(const Study& st, const std::vector<StudyTable>& tables, co
     for (const auto& f : figures)
       h += "<figure class=\"plot\" id=\"" + f.name + "\">" + InlineSvg(root / "figures" / (f.name + ".svg")) +
            "<figcaption>" + HtmlEscape(f.paper) + ": " + HtmlEscape(f.caption) + " (<a href=\"figures/" + f.name +
-           ".svg\">svg</a>, <a href=\"figures/" + f.name + ".dat\">data</a>, <a href=\"figures/" + f.name +
-           ".gp\">gnuplot</a>)</figcaption></figure>\n";
+           ".svg\">svg</a>" +
+           (fs::exists(root / "figures" / (f.name + ".dat"))
+                ? ", <a href=\"figures/" + f.name + ".dat\">data</a>, <a href=\"figures/" + f.name + ".gp\">gnuplot</a>"
+                : std::string()) +
+           ")</figcaption></figure>\n";
   }
 
   h += "<h2 id=\"assumptions\">What the paper leaves out</h2>\n<p>The value each run used, and why "
