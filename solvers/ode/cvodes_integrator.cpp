@@ -62,13 +62,14 @@ std::string FlagName(int flag) {
   return s;
 }
 
-enum class FailureKind { kNone, kRhs, kQuadrature, kJacobian };
+enum class FailureKind { kNone, kRhs, kQuadrature, kJacobian, kRoots };
 
 // Everything the C callbacks need; passed to CVODES as user data.
 struct CallbackData {
   OdeSystem* system = nullptr;
   int n = 0;
   int nq = 0;
+  int nr = 0;  // root functions
   FailureTracker tracker;
   FailureKind failure = FailureKind::kNone;
   std::string last_error;  // last error CVODES reported (it would print it otherwise)
@@ -101,6 +102,13 @@ int QuadratureCallback(realtype t, N_Vector y, N_Vector qdot, void* user_data) {
   double* out = N_VGetArrayPointer(qdot);
   if (d->system->QuadratureRhs(t, N_VGetArrayPointer(y), out) && AllFinite(out, d->nq)) return 0;
   return d->Failure(t, FailureKind::kQuadrature);
+}
+
+int RootCallback(realtype t, N_Vector y, realtype* gout, void* user_data) {
+  auto* d = static_cast<CallbackData*>(user_data);
+  if (d->system->Roots(t, N_VGetArrayPointer(y), gout) && AllFinite(gout, d->nr)) return 0;
+  d->failure = FailureKind::kRoots;
+  return -1;
 }
 
 int JacobianCallback(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* user_data,
@@ -241,7 +249,10 @@ IntegrationResult CvodesIntegrator::Integrate(OdeSystem& system, double t0, doub
 
   const std::vector<double> ends = SegmentEnds(system, t0, t1);
   const double seg_tol = TimeTolerance(t0, t1);
-  OutputGrid grid(t0, t1, options_.output_dt);
+  OutputGrid grid(options_, t0, t1);
+  const int nr = system.RootCount();
+  if (nr < 0) throw std::invalid_argument("ODE system root count must be >= 0, got " + std::to_string(nr));
+  data.nr = nr;
 
   system.BeginSegment(t0, ends.size() > 1 ? ends[1] : t1);
   {
@@ -252,6 +263,8 @@ IntegrationResult CvodesIntegrator::Integrate(OdeSystem& system, double t0, doub
     }
   }
   if (ends.size() == 1) {
+    result.y_end = y0;
+    result.q_end.assign(nq, 0.0);
     result.stats.wall_time_s = clock.Seconds();
     return result;
   }
@@ -348,6 +361,21 @@ IntegrationResult CvodesIntegrator::Integrate(OdeSystem& system, double t0, doub
     flag = CVodeSetQuadErrCon(cv, options_.quadrature_error_control ? SUNTRUE : SUNFALSE);
     if (flag != CV_SUCCESS) return setup_failed("CVodeSetQuadErrCon", flag);
   }
+  std::vector<int> root_dirs(nr), roots_found(nr);
+  if (nr > 0) {
+    // CVODES' own root finding (Illinois to 100 epsilons of t); it survives CVodeReInit, and a
+    // root exactly zero at a (re)start is inactive until it leaves zero.
+    flag = CVodeRootInit(cv, nr, RootCallback);
+    if (flag != CV_SUCCESS) return setup_failed("CVodeRootInit", flag);
+    for (int k = 0; k < nr; ++k) {
+      const int d = system.RootDirection(k);
+      root_dirs[k] = d > 0 ? 1 : (d < 0 ? -1 : 0);
+    }
+    flag = CVodeSetRootDirection(cv, root_dirs.data());
+    if (flag != CV_SUCCESS) return setup_failed("CVodeSetRootDirection", flag);
+    flag = CVodeSetNoInactiveRootWarn(cv);
+    if (flag != CV_SUCCESS) return setup_failed("CVodeSetNoInactiveRootWarn", flag);
+  }
 
   const bool has_ls = bdf;
   long steps_taken = 0;
@@ -428,6 +456,10 @@ IntegrationResult CvodesIntegrator::Integrate(OdeSystem& system, double t0, doub
             what = "Jacobian not finite";
             status = IntegratorStatus::kNonFinite;  // a Jacobian failure surfaces as LSETUP_FAIL
             break;
+          case FailureKind::kRoots:
+            what = "root functions not finite";
+            status = IntegratorStatus::kNonFinite;
+            break;
           case FailureKind::kNone:
             break;
         }
@@ -436,6 +468,40 @@ IntegrationResult CvodesIntegrator::Integrate(OdeSystem& system, double t0, doub
         if (!what.empty()) message += ": " + what + " at t = " + FormatTime(data.tracker.FailureTime());
         if (!data.last_error.empty()) message += " (" + data.last_error + ")";
         return finish(status, message);
+      }
+      if (flag == CV_ROOT_RETURN) {
+        // y holds y(tret) at the root; outputs up to it, then stop there.
+        StateEvent ev;
+        ev.t = tret;
+        ev.roots.assign(nr, 0);
+        CVodeGetRootInfo(cv, roots_found.data());
+        for (int k = 0; k < nr; ++k) ev.roots[k] = roots_found[k];
+        data.tracker.Accepted(tret);
+        system.OnStep(tret, yv);
+        if (nq > 0) {
+          realtype tq = 0.0;
+          CVodeGetQuad(cv, &tq, q.get());
+        }
+        const double bound = tret + OutputGrid::BoundaryTolerance(options_.output_dt, tret);
+        while (!grid.Done() && grid.Next() <= bound) {
+          const double t = grid.Next();
+          if (t >= tret || Coincide(t, tret, tret - t_prev)) {
+            output(t, yv, qv);
+          } else {
+            if (CVodeGetDky(cv, t, 0, y_out.get()) != CV_SUCCESS) std::copy(yv, yv + n, yov);
+            if (nq > 0 && CVodeGetQuadDky(cv, t, 0, q_out.get()) != CV_SUCCESS) {
+              std::copy(qv, qv + nq, qov);
+            }
+            output(t, yov, qov);
+          }
+          grid.Advance();
+        }
+        AddSegmentStats(cv, has_ls, stats);
+        result.t_reached = tret;
+        result.event = std::move(ev);
+        result.y_end.assign(yv, yv + n);
+        result.q_end.assign(qv, qv + nq);
+        return finish(IntegratorStatus::kOk, "");
       }
       ++steps_taken;
       reached = flag == CV_TSTOP_RETURN || tret >= tb;
@@ -477,6 +543,8 @@ IntegrationResult CvodesIntegrator::Integrate(OdeSystem& system, double t0, doub
     if (s + 2 < ends.size()) system.AtBreakpoint(tb, yv);
   }
   result.t_reached = t1;
+  result.y_end.assign(yv, yv + n);
+  result.q_end.assign(qv, qv + nq);  // q(tb) of the last segment
   return finish(IntegratorStatus::kOk, "");
 }
 

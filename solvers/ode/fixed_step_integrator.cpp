@@ -67,13 +67,38 @@ IntegrationResult FixedStepIntegrator::Integrate(OdeSystem& system, double t0, d
 
   const std::vector<double> ends = SegmentEnds(system, t0, t1);
   const double seg_tol = TimeTolerance(t0, t1);
-  OutputGrid grid(t0, t1, options_.output_dt);
+  OutputGrid grid(options_, t0, t1);
+  RootTracker roots(system);
+  auto done = [&](double t_end, const std::vector<double>& xv) {
+    result.t_reached = t_end;
+    result.y_end.assign(xv.begin(), xv.begin() + n);
+    result.q_end.assign(xv.begin() + n, xv.begin() + ne);
+    return finish(IntegratorStatus::kOk, "");
+  };
 
   system.BeginSegment(t0, ends.size() > 1 ? ends[1] : t1);
   while (!grid.Done() && grid.Next() <= t0 + seg_tol) {
     output(grid.Next(), x.data(), x.data() + n);
     grid.Advance();
   }
+  if (ends.size() == 1) return done(t0, x);
+  std::vector<double> xe(roots.count() > 0 ? ne + 1 : 0, 0.0);  // the state at an event
+  // One step of the method from (t_a, x) with slope f, of length H, into out.
+  auto step = [&](double t_a, double H, double* out) {
+    if (rk4_) {
+      const double hh = 0.5 * H;
+      for (int i = 0; i < ne; ++i) tmp[i] = x[i] + hh * f[i];
+      if (!rhs(t_a + hh, tmp.data(), k2.data())) return false;
+      for (int i = 0; i < ne; ++i) tmp[i] = x[i] + hh * k2[i];
+      if (!rhs(t_a + hh, tmp.data(), k3.data())) return false;
+      for (int i = 0; i < ne; ++i) tmp[i] = x[i] + H * k3[i];
+      if (!rhs(t_a + H, tmp.data(), k4.data())) return false;
+      for (int i = 0; i < ne; ++i) out[i] = x[i] + (H / 6.0) * (f[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    } else {
+      for (int i = 0; i < ne; ++i) out[i] = x[i] + H * f[i];
+    }
+    return true;
+  };
 
   auto non_finite = [&](double t_fail) {
     return finish(IntegratorStatus::kNonFinite,
@@ -88,12 +113,13 @@ IntegrationResult FixedStepIntegrator::Integrate(OdeSystem& system, double t0, d
       ++stats.restarts;
     }
     if (!rhs(ta, x.data(), f.data())) return non_finite(ta);
+    if (!roots.Reset(ta, x.data())) return non_finite(ta);
     // Uniform steps from ta; the last one lands exactly on tb.
     const long steps = std::max(1L, static_cast<long>(std::ceil((tb - ta) / h - 1e-9)));
     for (long k = 1; k <= steps; ++k) {
       const double t_a = ta + static_cast<double>(k - 1) * h;
-      const double t_b = k == steps ? tb : ta + static_cast<double>(k) * h;
-      const double H = t_b - t_a;
+      double t_b = k == steps ? tb : ta + static_cast<double>(k) * h;
+      double H = t_b - t_a;
       if (stats.steps >= options_.max_steps) {
         return finish(IntegratorStatus::kTooMuchWork,
                       TooMuchWorkMessage(options_.name, options_.max_steps, t1, t_a));
@@ -114,12 +140,38 @@ IntegrationResult FixedStepIntegrator::Integrate(OdeSystem& system, double t0, d
       }
       if (!AllFinite(xn.data(), ne)) return non_finite(t_b);
       ++stats.steps;
+      const RootTracker::Check crossed = roots.Step(t_b, xn.data());
+      if (crossed == RootTracker::Check::kNonFinite) return non_finite(t_b);
+      bool at_event = false;
+      if (crossed == RootTracker::Check::kCrossed) {
+        // Refine on the method itself: the state at s is one step of length s - t_a from t_a,
+        // so the event has the method's local accuracy (O(H^5) for rk4, O(H^2) for euler).
+        bool step_ok = true;
+        auto state_at = [&](double s_, double* out) {
+          if (s_ >= t_b) {
+            std::copy(xn.begin(), xn.begin() + ne, out);
+          } else if (!step(t_a, s_ - t_a, out)) {
+            step_ok = false;
+            std::copy(xn.begin(), xn.begin() + ne, out);
+          }
+        };
+        StateEvent ev;
+        if (!roots.Locate(t_a, t_b, state_at, xe.data(), ev.t, ev.roots) || !step_ok ||
+            !AllFinite(xe.data(), ne)) {
+          return non_finite(t_b);
+        }
+        std::copy(xe.begin(), xe.begin() + ne, xn.begin());
+        t_b = ev.t;
+        H = t_b - t_a;
+        result.event = std::move(ev);
+        at_event = true;
+      }
       result.t_reached = t_b;
       system.OnStep(t_b, xn.data());
 
       // The slope at the step end starts the next step; at the segment end it is only needed
       // when an output lies inside this step.
-      const bool last = k == steps;
+      const bool last = k == steps || at_event;
       const bool interior_output = !grid.Done() && grid.Next() < t_b && !Coincide(grid.Next(), t_b, H);
       bool have_fn = false;
       bool fn_failed = false;
@@ -127,9 +179,11 @@ IntegrationResult FixedStepIntegrator::Integrate(OdeSystem& system, double t0, d
         have_fn = rhs(t_b, xn.data(), fn.data());
         fn_failed = !have_fn;
       }
+      const double bound =
+          at_event ? t_b + OutputGrid::BoundaryTolerance(options_.output_dt, t_b) : tb + seg_tol;
       while (!grid.Done()) {
         const double t = grid.Next();
-        if (!(t <= t_b || (last && t <= tb + seg_tol))) break;
+        if (!(t <= t_b || (last && t <= bound))) break;
         if (t >= t_b || Coincide(t, t_b, H)) {
           output(t, xn.data(), xn.data() + n);
         } else {
@@ -155,11 +209,11 @@ IntegrationResult FixedStepIntegrator::Integrate(OdeSystem& system, double t0, d
       if (fn_failed) return non_finite(t_b);
       std::swap(x, xn);
       if (have_fn) std::swap(f, fn);
+      if (at_event) return done(t_b, x);
     }
     if (s + 2 < ends.size()) system.AtBreakpoint(tb, x.data());
   }
-  result.t_reached = t1;
-  return finish(IntegratorStatus::kOk, "");
+  return done(t1, x);
 }
 
 }  // namespace

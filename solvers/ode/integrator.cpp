@@ -139,22 +139,85 @@ std::vector<double> SegmentEnds(const OdeSystem& system, double t0, double t1) {
   return ends;
 }
 
-OutputGrid::OutputGrid(double t0, double t1, double dt) : t0_(t0), t1_(t1), dt_(dt) {
+OutputGrid::OutputGrid(double origin, double t0, double t1, double dt, bool at_t0, bool at_t1)
+    : origin_(origin), dt_(dt) {
   const double tol = std::max(1e-9 * dt, TimeTolerance(t0, t1));
   const double last = t1 - tol;  // regular points lie strictly below this
-  if (!(t0 < last)) {
-    regular_ = 0;
-    return;
-  }
-  const double estimate = std::floor((last - t0) / dt) + 1.0;
-  if (estimate > 1e15) {
+  const double first = at_t0 ? t0 - tol : t0 + BoundaryTolerance(dt, t0);  // and at or above this
+  const double span = (std::max(std::fabs(t0 - origin), std::fabs(t1 - origin))) / dt;
+  if (span > 1e15) {
     throw std::invalid_argument("output grid too fine: output_dt " + FormatTime(dt) +
                                 " over [" + FormatTime(t0) + ", " + FormatTime(t1) + "]");
   }
-  regular_ = static_cast<long>(estimate);
-  // The estimate can be off by one through rounding; settle it with the same formula Next() uses.
-  while (regular_ > 1 && !(t0_ + static_cast<double>(regular_ - 1) * dt_ < last)) --regular_;
-  while (t0_ + static_cast<double>(regular_) * dt_ < last) ++regular_;
+  auto at = [&](long k) { return origin_ + static_cast<double>(k) * dt_; };
+  // Estimates can be off by one through rounding; settle them with the formula Next() uses.
+  long k0 = static_cast<long>(std::ceil((first - origin) / dt));
+  // At t0 inclusive; above a restart's boundary strictly (the run before gave points up to it).
+  auto inside = [&](long k) { return at_t0 ? at(k) >= first : at(k) > first; };
+  while (inside(k0 - 1)) --k0;
+  while (!inside(k0)) ++k0;
+  long k1 = static_cast<long>(std::floor((last - origin) / dt)) + 1;
+  while (k1 > k0 && !(at(k1 - 1) < last)) --k1;
+  while (at(k1) < last) ++k1;
+  if (k1 < k0) k1 = k0;
+  k_ = k0;
+  end_ = k1;
+  if (at_t1) {
+    has_final_ = at_t0 || t1 > t0 + tol;
+    final_ = t1;
+  } else if (at(k1) <= t1 + tol && inside(k1)) {
+    has_final_ = true;  // the grid point at t1, stamped with its grid time
+    final_ = at(k1);
+  }
+}
+
+RootTracker::RootTracker(OdeSystem& system) : system_(system), count_(system.RootCount()) {
+  if (count_ < 0) {
+    throw std::invalid_argument("ODE system root count must be >= 0, got " +
+                                std::to_string(count_));
+  }
+  dir_.resize(count_);
+  for (int k = 0; k < count_; ++k) {
+    const int d = system.RootDirection(k);
+    dir_[k] = d > 0 ? 1 : (d < 0 ? -1 : 0);
+  }
+  ref_sign_.assign(count_, 0);
+  g_ref_.assign(count_, 0.0);
+  g_now_ = g_lo_ = g_hi_ = g_mid_ = g_ref_;
+}
+
+bool RootTracker::Eval(double t, const double* y, std::vector<double>& g) {
+  ++evaluations_;
+  return system_.Roots(t, y, g.data()) && AllFinite(g.data(), count_);
+}
+
+bool RootTracker::Reset(double t, const double* y) {
+  if (count_ == 0) return true;
+  if (!Eval(t, y, g_ref_)) return false;
+  for (int k = 0; k < count_; ++k) ref_sign_[k] = g_ref_[k] > 0 ? 1 : (g_ref_[k] < 0 ? -1 : 0);
+  return true;
+}
+
+int RootTracker::Crossing(int k, double g) const {
+  if (ref_sign_[k] == 0) return 0;
+  const int s = g > 0 ? 1 : (g < 0 ? -1 : 0);
+  if (s == ref_sign_[k]) return 0;
+  const int d = s > ref_sign_[k] ? 1 : -1;
+  return (dir_[k] == 0 || dir_[k] == d) ? d : 0;
+}
+
+RootTracker::Check RootTracker::Step(double t, const double* y) {
+  if (count_ == 0) return Check::kNone;
+  if (!Eval(t, y, g_now_)) return Check::kNonFinite;
+  for (int k = 0; k < count_; ++k)
+    if (Crossing(k, g_now_[k]) != 0) return Check::kCrossed;
+  // No event: this point is the new reference (wrong-direction changes move it along).
+  for (int k = 0; k < count_; ++k) {
+    const int s = g_now_[k] > 0 ? 1 : (g_now_[k] < 0 ? -1 : 0);
+    if (s != 0) ref_sign_[k] = s;
+    g_ref_[k] = g_now_[k];
+  }
+  return Check::kNone;
 }
 
 }  // namespace detail

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,17 @@ class OdeSystem {
 
   // Called after every accepted internal step with the state at its end (peaks over steps).
   virtual void OnStep(double t, const double* y) {}
+
+  // State events: root functions g_k(t, y), k = 0 .. RootCount() - 1, continuous along a solution.
+  // The integrator stops at the first sign change in the direction RootDirection(k) admits (+1:
+  // from negative to positive only, -1: the reverse, 0: either), located to about 100 machine
+  // epsilons of t, and returns there with the state just past the crossing (IntegrationResult::
+  // event). A g_k exactly zero at the start of a segment counts from where it first leaves zero, so
+  // a caller restarting at an event does not find the same event again. Roots returns false when
+  // a value is not finite (the integrator then stops with kNonFinite).
+  virtual int RootCount() const { return 0; }
+  virtual int RootDirection(int k) const { return 0; }
+  virtual bool Roots(double t, const double* y, double* g) { return true; }
 };
 
 struct IntegratorOptions {
@@ -48,6 +61,12 @@ struct IntegratorOptions {
   double atol = 1e-10;
   double step = 1e-3;       // fixed-step methods (euler, rk4)
   double output_dt = 0.01;  // uniform output grid, independent of internal steps
+  // The grid is output_origin + k * output_dt (NaN: the origin is t0). A caller that restarts at an
+  // event keeps the first run's origin and sets output_at_t0 = false: the samples of all its runs
+  // then lie on one grid, none repeated (the run that stopped at t0 gave the grid point at t0).
+  double output_origin = std::numeric_limits<double>::quiet_NaN();
+  bool output_at_t0 = true;  // the grid point at t0, when t0 is one
+  bool output_at_t1 = true;  // t1 itself even when it is off the grid (a grid point at t1 always)
   long max_steps = 5'000'000;  // over the whole run
   std::string linear_solver = "dense";  // cvode-bdf: dense | klu | spgmr
   // CVODES: quadratures in the error test. On by default: off, the metrics are integrated with
@@ -77,17 +96,31 @@ struct IntegratorStats {
   double wall_time_s = 0.0;
 };
 
+// Where an integration stopped at a state event.
+struct StateEvent {
+  double t = 0.0;
+  // Per root function: +1 rose through zero, -1 fell through zero, 0 no crossing at t.
+  std::vector<int> roots;
+  bool Found(int k) const { return roots.at(k) != 0; }
+};
+
 struct IntegrationResult {
   IntegratorStatus status = IntegratorStatus::kOk;
   std::string message;  // empty when kOk
   double t_reached = 0.0;
+  // Set when the run stopped early, still kOk, at a state event: t_reached == event->t.
+  std::optional<StateEvent> event;
+  // State and quadratures at t_reached (to restart from); empty when the integration failed.
+  std::vector<double> y_end, q_end;
   IntegratorStats stats;
   IntegratorOptions options;
   bool ok() const { return status == IntegratorStatus::kOk; }
+  bool stopped_at_event() const { return event.has_value(); }
 };
 
-// Called at each output time t0, t0 + dt, ..., t1 (t0 + k*dt, never accumulated; t1 always
-// included) with the state and quadratures there.
+// Called at each output time origin + k*dt in [t0, t1] (never accumulated; see output_at_t0 and
+// output_at_t1 for the ends), and at t1, with the state and quadratures there. A run stopped at
+// an event gives the grid points up to the event time only.
 using OutputFn = std::function<void(double t, const double* y, const double* q)>;
 
 class Integrator {

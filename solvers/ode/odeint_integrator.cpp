@@ -78,14 +78,22 @@ IntegrationResult Dopri5Integrator::Integrate(OdeSystem& system, double t0, doub
 
   const std::vector<double> ends = SegmentEnds(system, t0, t1);
   const double seg_tol = TimeTolerance(t0, t1);
-  OutputGrid grid(t0, t1, options_.output_dt);
+  OutputGrid grid(options_, t0, t1);
+  RootTracker roots(system);
+  auto done = [&](double t_end) {
+    result.t_reached = t_end;
+    result.y_end.assign(x.begin(), x.begin() + n);
+    result.q_end.assign(x.begin() + n, x.end());
+    return finish(IntegratorStatus::kOk, "");
+  };
 
   system.BeginSegment(t0, ends.size() > 1 ? ends[1] : t1);
   while (!grid.Done() && grid.Next() <= t0 + seg_tol) {
     output(grid.Next(), x.data(), qptr(x));
     grid.Advance();
   }
-  if (ends.size() == 1) return finish(IntegratorStatus::kOk, "");
+  if (ends.size() == 1) return done(t0);
+  State xe(roots.count() > 0 ? ne : 0, 0.0);  // the state at an event
 
   DenseStepper stepper =
       odeint::make_dense_output(options_.atol, options_.rtol, options_.max_step, Stepper());
@@ -105,6 +113,10 @@ IntegrationResult Dopri5Integrator::Integrate(OdeSystem& system, double t0, doub
       ++stats.restarts;
     }
     tracker.Accepted(ta);
+    if (!roots.Reset(ta, x.data())) {
+      return finish(IntegratorStatus::kNonFinite,
+                    NonFiniteMessage(options_.name, ta, result.t_reached));
+    }
     try {
       if (s == 0) {
         // Initial step from the scaled sizes of y and f (Hairer, Norsett & Wanner, II.4), in
@@ -169,10 +181,44 @@ IntegrationResult Dopri5Integrator::Integrate(OdeSystem& system, double t0, doub
                       options_.name + ": step size underflow at t = " + FormatTime(t));
       }
       ++stats.steps;
-      const bool reached = t_new >= tb - seg_tol;
-      const double t_end = reached ? tb : t_new;
+      bool reached = t_new >= tb - seg_tol;
+      double t_end = reached ? tb : t_new;
       const double h = t_new - t;
       std::copy(xc.begin(), xc.end(), x.begin());
+      const RootTracker::Check crossed = roots.Step(t_end, x.data());
+      if (crossed == RootTracker::Check::kNonFinite) return non_finite(t_end);
+      if (crossed == RootTracker::Check::kCrossed) {
+        // Refine on odeint's dense output over this step, then stop there.
+        const double t_step_end = t_end;
+        auto state_at = [&](double s_, double* out) {
+          if (s_ >= t_step_end) {
+            std::copy(x.begin(), x.end(), out);
+          } else {
+            stepper.calc_state(s_, xo);
+            std::copy(xo.begin(), xo.end(), out);
+          }
+        };
+        StateEvent ev;
+        if (!roots.Locate(t, t_step_end, state_at, xe.data(), ev.t, ev.roots) ||
+            !AllFinite(xe.data(), ne)) {
+          return non_finite(t_step_end);
+        }
+        system.OnStep(ev.t, xe.data());
+        const double bound = ev.t + OutputGrid::BoundaryTolerance(options_.output_dt, ev.t);
+        while (!grid.Done() && grid.Next() <= bound) {
+          const double to = grid.Next();
+          if (to >= ev.t || Coincide(to, ev.t, h)) {
+            output(to, xe.data(), qptr(xe));
+          } else {
+            stepper.calc_state(to, xo);
+            output(to, xo.data(), qptr(xo));
+          }
+          grid.Advance();
+        }
+        x = xe;
+        result.event = std::move(ev);
+        return done(result.event->t);
+      }
       tracker.Accepted(t_end);
       result.t_reached = t_end;
       system.OnStep(t_end, x.data());
@@ -195,8 +241,7 @@ IntegrationResult Dopri5Integrator::Integrate(OdeSystem& system, double t0, doub
     dt_next = std::max(stepper.current_time_step(), dt_cut);
     if (s + 2 < ends.size()) system.AtBreakpoint(tb, x.data());
   }
-  result.t_reached = t1;
-  return finish(IntegratorStatus::kOk, "");
+  return done(t1);
 }
 
 }  // namespace
