@@ -24,6 +24,9 @@ PlatoonSystem::PlatoonSystem(const Platoon& platoon, ControlLaw& law)
   zdot_.assign(N_ * na_, 0.0);
   last_y_.assign(size_, 0.0);
   peak_u_.assign(N_, 0.0);
+  mode_.resize(N_);
+  for (int i = 1; i <= N_; ++i) mode_[i - 1] = p_.mode(i);
+  zero_a_ = Eigen::MatrixXd::Zero(n_, n_);
   law_.Prepare(p_.followers, p_.leader);
   BuildJacobian();
 }
@@ -69,6 +72,12 @@ void PlatoonSystem::Evaluate(double t, const double* y) {
     }
   }
   for (int i = 1; i <= N_; ++i) {
+    if (mode_[i - 1] != Participation::kActive) {
+      // Withdrawn: no control, adaptation frozen.
+      std::fill(u_.begin() + (i - 1) * m_, u_.begin() + i * m_, 0.0);
+      std::fill(zdot_.begin() + (i - 1) * na_, zdot_.begin() + i * na_, 0.0);
+      continue;
+    }
     law_.Evaluate(Context(i, y), y + AdaptiveOffset(i), u_.data() + (i - 1) * m_,
                   zdot_.data() + (i - 1) * na_);
   }
@@ -106,6 +115,10 @@ bool PlatoonSystem::Rhs(double t, const double* y, double* ydot) {
     Eigen::Map<const Eigen::VectorXd> x(y + RobotOffset(i), n_);
     Eigen::Map<const Eigen::VectorXd> u(u_.data() + (i - 1) * m_, m_);
     Eigen::Map<Eigen::VectorXd> xdot(ydot + RobotOffset(i), n_);
+    if (mode_[i - 1] == Participation::kStopped) {
+      xdot.setZero();  // braked to rest: it stays put
+      continue;
+    }
     xdot.noalias() = a.A * x;
     xdot.noalias() += a.B * u;
     faults_.AddTo(i, t, ydot + RobotOffset(i));
@@ -149,6 +162,38 @@ void PlatoonSystem::OnStep(double t, const double* y) {
     const double nu = std::sqrt(uu);
     if (std::isfinite(nu) && nu > peak_u_[i]) peak_u_[i] = nu;
   }
+}
+
+int PlatoonSystem::RootDirection(int k) const {
+  return monitors_.at(k).kind == RootMonitor::Kind::kBand ? 0 : 1;
+}
+
+double PlatoonSystem::MonitorSignal(int k, double t, const double* y) {
+  const RootMonitor& mon = monitors_[k];
+  const Agent& a = p_.followers[mon.robot - 1];
+  const double vx = y[RobotOffset(mon.robot) + a.vx_index];
+  switch (mon.kind) {
+    case RootMonitor::Kind::kBand:
+      return std::abs(vx - y[a.vx_index]);
+    case RootMonitor::Kind::kVxAbove:
+      return std::abs(vx);
+    case RootMonitor::Kind::kUAbove: {
+      Evaluate(t, y);
+      double uu = 0.0;
+      for (int j = 0; j < m_; ++j) uu += u_[(mon.robot - 1) * m_ + j] * u_[(mon.robot - 1) * m_ + j];
+      return std::sqrt(uu);
+    }
+  }
+  return 0.0;
+}
+
+bool PlatoonSystem::Roots(double t, const double* y, double* g) {
+  for (std::size_t k = 0; k < monitors_.size(); ++k) {
+    const double v = MonitorSignal(static_cast<int>(k), t, y);
+    g[k] = monitors_[k].kind == RootMonitor::Kind::kBand ? monitors_[k].level - v : v - monitors_[k].level;
+    if (!std::isfinite(g[k])) return false;
+  }
+  return true;
 }
 
 int PlatoonSystem::StripWidth(int i) const {
@@ -262,9 +307,11 @@ bool PlatoonSystem::Jacobian(double t, const double* y, double* values) {
     LawJacobian& J = law_jac_[i - 1];
     assert(J.dzdot_drel.size() == p_.graph.InNeighbours(i).size());  // graph fixed since construction
     J.SetZero();
-    law_.Jacobian(Context(i, y), y + AdaptiveOffset(i), J);
+    const Participation mode = mode_[i - 1];
+    if (mode == Participation::kActive) law_.Jacobian(Context(i, y), y + AdaptiveOffset(i), J);
     const Agent& a = p_.followers[i - 1];
-    AssembleStrip(i, J, a.A, a.B, -1.0, strips_.data() + strip_offset_[i]);
+    AssembleStrip(i, J, mode == Participation::kStopped ? zero_a_ : a.A, a.B, -1.0,
+                  strips_.data() + strip_offset_[i]);
   }
   bool finite = true;
   for (std::size_t k = 0; k < source_.size(); ++k) {

@@ -1,6 +1,7 @@
 // The closed loop of a platoon as one ODE: leader, followers, adaptive states, metric quadratures.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "lib/agent.h"
@@ -12,6 +13,11 @@
 
 namespace concord {
 
+// How a follower takes part. A withdrawn robot (isolation) computes no control: u_i = 0 and its
+// adaptive states and metric quadratures are frozen. kStopped: its whole state is frozen (it was
+// braked to rest and stays put); kCoasting: it drifts under its own dynamics and faults.
+enum class Participation : char { kActive, kStopped, kCoasting };
+
 struct Platoon {
   Agent leader;                 // id 0; leader_u is its constant input
   Eigen::VectorXd leader_u;
@@ -19,6 +25,22 @@ struct Platoon {
   Graph graph;
   GainSet gains;                // completed (K, Gamma filled)
   FaultModel faults;
+  std::vector<Participation> participation;  // per follower; empty: every robot active
+  Participation mode(int i) const {
+    return participation.empty() ? Participation::kActive : participation[i - 1];
+  }
+};
+
+// A state event the network can watch (root function of the closed loop).
+struct RootMonitor {
+  enum class Kind {
+    kBand,     // g = level - |v_xi - v_x0|: positive inside the band; either direction
+    kVxAbove,  // g = |v_xi| - level: rising only
+    kUAbove,   // g = ||u_i|| - level: rising only
+  };
+  Kind kind = Kind::kBand;
+  int robot = 1;
+  double level = 0.0;
 };
 
 // Per-robot metric quadratures, in this order.
@@ -38,6 +60,15 @@ class PlatoonSystem final : public ode::OdeSystem {
   bool Rhs(double t, const double* y, double* ydot) override;
   bool QuadratureRhs(double t, const double* y, double* qdot) override;
   void OnStep(double t, const double* y) override;
+
+  // Root functions: the monitors set (none by default). Allocation-free.
+  void SetMonitors(std::vector<RootMonitor> monitors) { monitors_ = std::move(monitors); }
+  const std::vector<RootMonitor>& monitors() const { return monitors_; }
+  int RootCount() const override { return static_cast<int>(monitors_.size()); }
+  int RootDirection(int k) const override;
+  bool Roots(double t, const double* y, double* g) override;
+  // The watched signal of monitor k at (t, y): |v_xi - v_x0|, |v_xi| or ||u_i||.
+  double MonitorSignal(int k, double t, const double* y);
 
   // Analytic df/dy (when the law has one), for sparse direct solvers. The pattern follows the
   // graph at construction: O(N + edges) blocks, each holding the entries that can be nonzero.
@@ -79,6 +110,9 @@ class PlatoonSystem final : public ode::OdeSystem {
   double last_t_ = 0.0;
   bool cached_ = false;
   std::vector<double> peak_u_;
+  std::vector<Participation> mode_;  // per follower, fixed at construction
+  std::vector<RootMonitor> monitors_;
+  Eigen::MatrixXd zero_a_;           // the drift of a stopped robot (Jacobian)
 
   // Jacobian: per-robot law partials, the strips (leader's d x_0'/d x_0 = A_0 first, written
   // once), and the pattern, whose k-th nonzero is strips_[source_[k]].

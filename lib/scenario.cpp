@@ -208,6 +208,56 @@ FaultSpec ReadFaultSignal(const YAML::Node& node, std::shared_ptr<const YamlSour
   return f;
 }
 
+std::vector<TopologyEdit> ReadTopologyEdits(YamlReader& top, int N, double horizon) {
+  std::vector<TopologyEdit> edits;
+  if (!top.Has("topology_edits")) return edits;
+  const YAML::Node list = top.Node("topology_edits");
+  if (list.IsNull()) return edits;
+  if (!list.IsSequence())
+    top.Fail("topology_edits", "expected a list of {t, add: [[i, j], ...], remove: [[i, j], ...]}");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    YamlReader r(list[k], top.source(), fmt::format("topology_edits[{}]", k + 1));
+    if (!list[k].IsMap()) top.Fail("topology_edits", fmt::format("entry {} is not a map {{t, add, remove}}", k + 1));
+    TopologyEdit e;
+    if (!r.Has("t")) r.Fail("t", "required: the time of the edit, s");
+    e.t = r.Number("t");
+    if (!(e.t > 0.0 && e.t < horizon))
+      r.Fail("t", fmt::format("expected a time inside the horizon, 0 < t < {}, found {}", horizon, e.t));
+    auto edges = [&](const std::string& key, bool weighted) {
+      std::vector<TopologyEdit::Edge> out;
+      if (!r.Has(key)) return out;
+      const YAML::Node n = r.Node(key);
+      if (n.IsNull()) return out;
+      const std::string what = weighted ? "[i, j] or [i, j, weight]" : "[i, j]";
+      if (!n.IsSequence()) r.Fail(key, "expected a list of " + what + " (robot i receives robot j; j = 0: the leader)");
+      for (std::size_t q = 0; q < n.size(); ++q) {
+        const std::string field = fmt::format("{}[{}]", r.Field(key), q + 1);
+        const std::string where = r.Where(key);
+        const YAML::Node en = n[q];
+        if (!en.IsSequence() || en.size() < 2 || en.size() > (weighted ? 3u : 2u))
+          throw InputError(where, field, "expected " + what + ": robot i receives robot j (j = 0: the leader)");
+        const double i = AsNumber(en[0], where, field), j = AsNumber(en[1], where, field);
+        const double w = en.size() == 3 ? AsNumber(en[2], where, field) : 1.0;
+        if (i != std::floor(i) || i < 1 || i > N)
+          throw InputError(where, field, fmt::format("robot {} does not exist: receivers are 1..{}", i, N));
+        if (j != std::floor(j) || j < 0 || j > N)
+          throw InputError(where, field, fmt::format("robot {} does not exist: senders are 0 (the leader)..{}", j, N));
+        if (i == j) throw InputError(where, field, "a robot cannot hear itself");
+        if (!(w > 0) || !std::isfinite(w)) throw InputError(where, field, fmt::format("weights are > 0, found {}", w));
+        out.push_back({static_cast<int>(i), static_cast<int>(j), w});
+      }
+      return out;
+    };
+    e.remove = edges("remove", false);
+    e.add = edges("add", true);
+    r.Finish();
+    if (e.add.empty() && e.remove.empty()) r.Fail("add", "an edit needs at least one edge to add or remove");
+    edits.push_back(std::move(e));
+  }
+  std::stable_sort(edits.begin(), edits.end(), [](const TopologyEdit& a, const TopologyEdit& b) { return a.t < b.t; });
+  return edits;
+}
+
 YAML::Node PerRobotYaml(const PerRobot& p) {
   if (p.by_robot.empty()) return YAML::Node(p.all);
   YAML::Node n(YAML::NodeType::Map);
@@ -404,6 +454,18 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file,
   s.metrics.band = met.Positive("band", 0.01);
   met.Finish();
 
+  YamlReader iso = top.Map("isolation");
+  s.isolation.enabled = iso.Bool("enabled", false);
+  s.isolation.signal = iso.Choice("signal", "vx", {"vx", "u"});
+  s.isolation.threshold = ReadPerRobot(iso, "threshold", DefaultIsolationThreshold(s.isolation.signal), N, true);
+  s.isolation.reading = iso.Choice("reading", "cut", {"cut", "stopped_broadcast"});
+  s.isolation.braking = iso.Choice("braking", "instant", {"instant", "coast"});
+  s.isolation.dwell = iso.Number("dwell", 1.0);
+  if (!(s.isolation.dwell >= 0.0) || !std::isfinite(s.isolation.dwell))
+    iso.Fail("dwell", fmt::format("expected a finite time >= 0, s, found {}", s.isolation.dwell));
+  iso.Finish();
+  s.topology_edits = ReadTopologyEdits(top, N, s.horizon);
+
   top.String("name", "");
   top.String("description", "");
   top.Finish();
@@ -411,6 +473,14 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file,
 }
 
 }  // namespace
+
+double DefaultIsolationThreshold(const std::string& signal) {
+  // No paper value (docs/isolation.md): 1.5 m/s is 1.5 times the leader's cruise speed, above
+  // every |v_xi| of the paper's low-severity run after convergence (at most 1.38) and below the
+  // high-severity peaks (1.86 to 1.90); 50 for ||u_i|| lies above robots 3-5 (at most 30 at high
+  // severity) and robot 2 at low severity (27.5), below robot 2 at high severity (282).
+  return signal == "u" ? 50.0 : 1.5;
+}
 
 Scenario ParseScenario(const YAML::Node& root, const std::string& file,
                        const std::vector<std::string>& overrides, const std::string& gains_override) {
@@ -593,6 +663,35 @@ YAML::Node ToYaml(const Scenario& s) {
   YAML::Node met(YAML::NodeType::Map);
   met["band"] = s.metrics.band;
   n["metrics"] = met;
+  YAML::Node iso(YAML::NodeType::Map);
+  iso["enabled"] = s.isolation.enabled;
+  iso["signal"] = s.isolation.signal;
+  iso["threshold"] = PerRobotYaml(s.isolation.threshold);
+  iso["reading"] = s.isolation.reading;
+  iso["braking"] = s.isolation.braking;
+  iso["dwell"] = s.isolation.dwell;
+  n["isolation"] = iso;
+  YAML::Node edits(YAML::NodeType::Sequence);
+  for (const auto& e : s.topology_edits) {
+    YAML::Node en(YAML::NodeType::Map);
+    en["t"] = e.t;
+    auto list = [](const std::vector<TopologyEdit::Edge>& v, bool weighted) {
+      YAML::Node l(YAML::NodeType::Sequence);
+      for (const auto& x : v) {
+        YAML::Node p(YAML::NodeType::Sequence);
+        p.push_back(x.i);
+        p.push_back(x.j);
+        if (weighted) p.push_back(x.w);
+        p.SetStyle(YAML::EmitterStyle::Flow);
+        l.push_back(p);
+      }
+      return l;
+    };
+    en["remove"] = list(e.remove, false);
+    en["add"] = list(e.add, true);
+    edits.push_back(en);
+  }
+  n["topology_edits"] = edits;
   return n;
 }
 

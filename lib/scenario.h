@@ -54,6 +54,30 @@ struct MetricsOptions {
   double band = 0.01;  // convergence band of |v_xi - v_x0|, m/s
 };
 
+// isolation.* (DESIGN.md, "Fault isolation"; docs/isolation.md). Armed after the first consensus
+// convergence: every follower's |v_xi - v_x0| inside metrics.band for dwell seconds.
+struct IsolationOptions {
+  bool enabled = false;
+  std::string signal = "vx";        // vx: |v_xi| | u: ||u_i||
+  PerRobot threshold = 1.5;         // > 0; default 1.5 m/s for vx, 50 for u (the paper gives none)
+  std::string reading = "cut";      // cut: every edge leaving the robot removed | stopped_broadcast
+  std::string braking = "instant";  // instant: v = 0 and the state frozen | coast: u = 0
+  double dwell = 1.0;               // s, >= 0
+};
+double DefaultIsolationThreshold(const std::string& signal);
+
+// A planned reconfiguration at time t (0 < t < horizon): removals first, then additions.
+// [i, j] means robot i receives robot j; j = 0 is the leader (the pinning g_i).
+struct TopologyEdit {
+  double t = 0.0;
+  struct Edge {
+    int i = 0, j = 0;
+    double w = 1.0;
+  };
+  std::vector<Edge> add;
+  std::vector<Edge> remove;
+};
+
 struct Scenario {
   std::string file;   // where it was read from ("" if built in code)
   std::vector<std::string> overrides;  // --set assignments applied, in order
@@ -69,6 +93,8 @@ struct Scenario {
   FaultOptions faults;
   LyapunovOptions lyapunov;
   MetricsOptions metrics;
+  IsolationOptions isolation;
+  std::vector<TopologyEdit> topology_edits;  // sorted by t (file order within one t)
   ode::IntegratorOptions integrator;
   std::vector<std::string> warnings;  // e.g. an uncontrollable robot, an allowed graph without tree
 

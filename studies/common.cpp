@@ -1,6 +1,9 @@
 #include "studies/common.h"
 
 #include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "solvers/versions.h"
 
@@ -71,6 +74,46 @@ nlohmann::json IntegrationJson(const ode::IntegrationResult& r) {
             {"wall_time_s", st.wall_time_s}}}};
 }
 
+namespace {
+
+nlohmann::json Optional(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json EventsJson(const Scenario& s, const SimulationResult& r) {
+  const EventLog& ev = r.events;
+  nlohmann::json thresholds = nlohmann::json::object();
+  for (int i = 1; i <= r.followers; ++i) thresholds[std::to_string(i)] = ev.options.threshold.at(i);
+  nlohmann::json isolations = nlohmann::json::array();
+  for (const auto& x : ev.isolations)
+    isolations.push_back({{"robot", x.robot}, {"t", x.t}, {"signal", x.signal}, {"threshold", x.threshold},
+                          {"spanning_tree", x.spanning_tree}, {"unreachable", x.unreachable}});
+  nlohmann::json edits = nlohmann::json::array();
+  for (const auto& x : ev.edits)
+    edits.push_back({{"t", x.t}, {"applied", x.applied}, {"skipped", x.skipped},
+                     {"spanning_tree", x.spanning_tree}, {"unreachable", x.unreachable}});
+  nlohmann::json pieces = nlohmann::json::array();
+  for (const auto& x : ev.pieces)
+    pieces.push_back({{"t0", x.t0}, {"t1", x.t1}, {"end", x.end}, {"steps", x.steps},
+                      {"withdrawn", x.withdrawn}, {"spanning_tree", x.spanning_tree}});
+  return {{"enabled", ev.options.enabled},
+          {"signal", ev.options.signal},
+          {"threshold", thresholds},
+          {"reading", ev.options.reading},
+          {"braking", ev.options.braking},
+          {"dwell", ev.options.dwell},
+          {"band", s.metrics.band},
+          {"piecewise", ev.piecewise},
+          {"converged_at", Optional(ev.converged_at)},
+          {"armed_at", Optional(ev.armed_at)},
+          {"isolations", isolations},
+          {"topology_edits", edits},
+          {"spanning_tree_lost_at", Optional(ev.spanning_tree_lost_at)},
+          {"pieces", pieces}};
+}
+
+}  // namespace
+
 nlohmann::json MetricsJson(const Scenario& s, const SimulationResult& r) {
   nlohmann::json robots = nlohmann::json::array();
   for (const auto& m : r.robots) {
@@ -80,8 +123,16 @@ nlohmann::json MetricsJson(const Scenario& s, const SimulationResult& r) {
                       {"time", c.time ? nlohmann::json(*c.time) : nlohmann::json(nullptr)}});
     robots.push_back({{"id", m.id}, {"ise", m.ise}, {"iae", m.iae}, {"ise_position", m.ise_p},
                       {"iae_position", m.iae_p}, {"control_energy", m.energy},
-                      {"peak_u", m.peak_u}, {"convergence", conv}});
+                      {"peak_u", m.peak_u}, {"convergence", conv},
+                      {"ise_to_horizon", m.ise_horizon}, {"iae_to_horizon", m.iae_horizon},
+                      {"isolated", m.isolated_at.has_value()}, {"isolated_at", Optional(m.isolated_at)},
+                      {"fault_class",
+                       {{"windows", m.fault.windows}, {"steady_state", m.fault.steady_state},
+                        {"steady_state_from", Optional(m.fault.from)}, {"peak_signal", m.fault.peak_signal},
+                        {"peak_error", m.fault.peak_error}}}});
   }
+  std::vector<std::string> warnings = s.warnings;
+  warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
   nlohmann::json readings = nlohmann::json::object();
   for (const auto& [k, v] : r.readings) readings[k] = v;
   return {{"schema", "concord.simulate/1"},
@@ -100,9 +151,19 @@ nlohmann::json MetricsJson(const Scenario& s, const SimulationResult& r) {
             {"convergence", "per phase (t = 0 and each fault window close, to the next window "
                             "event): time until |v_xi - v_x0| <= band for good; null: not by the "
                             "phase's end"},
+            {"ise_to_horizon", "ise over the whole run, after a withdrawal included (the stopped "
+                               "robot's error is -v_x0)"},
+            {"iae_to_horizon", "iae likewise"},
+            {"isolated_at", "time robot i withdrew (isolation); its integrals stop there (the "
+                            "paper's n/a after it); null: it took part to the end"},
+            {"fault_class", "Section II.C: windows (permanent if a window never closes, else "
+                            "intermittent) and steady_state (from the first convergence: "
+                            "permanent if the monitored signal reached the threshold, "
+                            "intermittent if the error left the band below it, none)"},
             {"band", s.metrics.band}}},
           {"robots", robots},
-          {"warnings", s.warnings},
+          {"isolation", EventsJson(s, r)},
+          {"warnings", warnings},
           {"scenario", YamlToJson(ToYaml(s))},
           {"overrides", s.overrides},
           {"versions", VersionsJson()}};
