@@ -414,6 +414,7 @@ SimulationResult Simulate(const Scenario& s) {
     PiecewiseRun run(s, platoon, *law, r);
     run.Run(y0, q_total, peak_u, record);
   }
+  r.events.graph_end = platoon.graph;
 
   // Phases: t = 0 and every window close; each ends at the next window event or the horizon.
   const double t_end = tr.t.empty() ? 0.0 : tr.t.back();

@@ -94,6 +94,7 @@ struct EventLog {
   std::vector<GraphEditRecord> edits;
   std::vector<PieceRecord> pieces;
   std::optional<double> spanning_tree_lost_at;
+  Graph graph_end;  // the graph at the end of the run, every edit and withdrawal applied
 };
 
 struct SimulationResult {
