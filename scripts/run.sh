@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# scripts/run.sh main: set up, build, run the main job (the paper study: Table 2, then the
-# conditions of Theorem 1 for the printed gains, ending with the report's path).
+# scripts/run.sh main: set up, build, run the main job (the paper study: Tables 2 and 3, the
+# figures, the claims of Section IV and the conditions of Theorem 1 for the printed gains, ending
+# with the path of one HTML index page).
 # scripts/run.sh test: set up, build, run every test (ctest).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -13,9 +14,10 @@ esac
 CONCORD_BUILD_DIR="$build" "$root/scripts/setup.sh"
 if [ "$job" = main ]; then
   out="${CONCORD_OUT:-$root/out}"
-  "$build/concord" reproduce table2 --out "$out/table2" --force
-  "$build/concord" verify "$root/data/paper/scenario.yaml" --out "$out/verify" --force
-  echo "main job: Table 2 in $out/table2/table2.txt; conditions of Theorem 1: $out/verify/report.html"
+  # reproduce all runs the tables' and figures' runs, then verifies the paper scenario into
+  # $out/paper/verify; index.html links all of it.
+  "$build/concord" reproduce all --out "$out/paper" --force
+  echo "main job: open $out/paper/index.html"
 else
   cd "$build"
   ctest --output-on-failure -j2

@@ -267,6 +267,82 @@ std::vector<Claim> CheckClaims(const Study& study) {
                                    peak[2]);
         });
 
+  // Isolation (Section IV, Figs 13-15, Table 3).
+  auto withdrew = [](const StudyRun& r, int robot) { return Metrics(r, robot) && Metrics(r, robot)->isolated_at; };
+  // |v_xi - v_x0| at the horizon; a withdrawn robot counts as outside the band.
+  auto final_error = [](const StudyRun& r, int robot) {
+    const int n = r.result.n, vx = r.scenario.leader.vx_index;
+    const double t = r.result.trajectory.t.back();
+    return std::abs(At(r, n * robot + vx, t) - At(r, vx, t));
+  };
+  b.Add({"isolated-robot-stops", "Section IV, Fig. 13",
+         "robot 2 automatically initiates self-removal from the MRS and stops moving",
+         "in both isolation runs robot 2 withdraws (its monitored signal crosses the threshold) and its v_x is 0 "
+         "at the horizon"},
+        {"isolation-fig3", "isolation-fig14"}, [&](Claim& c, const auto& r) {
+          bool all = true;
+          for (const StudyRun* run : r) {
+            const auto* m = Metrics(*run, 2);
+            const double v = At(*run, run->result.n * 2 + run->scenario.leader.vx_index, run->result.trajectory.t.back());
+            c.values[run->id] = {{"isolated_at", m && m->isolated_at ? nlohmann::json(*m->isolated_at) : nlohmann::json(nullptr)},
+                                 {"final_vx", v}};
+            c.evidence += m && m->isolated_at ? fmt::format("{}: withdrew at {:.4f} s, final v_x2 = {:.3g}; ", run->id,
+                                                            *m->isolated_at, v)
+                                              : fmt::format("{}: robot 2 never withdrew; ", run->id);
+            all = all && m && m->isolated_at && v == 0.0;
+          }
+          c.supported = all;
+        });
+  b.Add({"chain-isolation-cascades", "Section IV, Fig. 13 and Table 3",
+         "the ejection of robot 2 [in the chain] ... a cascading effect on the remaining robots that are indirectly "
+         "connected to robot 2 leads to a failed mission",
+         "isolation in the Fig. 3 chain: robot 2 withdraws and each of robots 3-5 ends outside the band "
+         "(|v_xi - v_x0| > metrics.band at the horizon, or withdrawn too)"},
+        {"isolation-fig3"}, [&](Claim& c, const auto& r) {
+          const StudyRun& run = *r[0];
+          bool all = withdrew(run, 2);
+          for (int i : Followers(run, 3)) {
+            const bool out = withdrew(run, i) || final_error(run, i) > run.scenario.metrics.band;
+            c.values[std::to_string(i)] = {{"withdrew", withdrew(run, i)}, {"final_error", final_error(run, i)}};
+            c.evidence += withdrew(run, i) ? fmt::format("robot {}: withdrew at {:.4f} s; ", i, *Metrics(run, i)->isolated_at)
+                                           : fmt::format("robot {}: final |v_x error| {:.3g}; ", i, final_error(run, i));
+            all = all && out;
+          }
+          c.supported = all;
+        });
+  b.Add({"added-link-spares-the-others", "Section IV, Fig. 15",
+         "with the additional communication link, the isolated faulty robot 2 does not affect the remaining healthy "
+         "robots",
+         "isolation in the Fig. 14 topology: robot 2 withdraws, none of robots 3-5 withdraws, and each ends inside "
+         "the band"},
+        {"isolation-fig14"}, [&](Claim& c, const auto& r) {
+          const StudyRun& run = *r[0];
+          bool all = withdrew(run, 2);
+          for (int i : Followers(run, 3)) {
+            const bool in = !withdrew(run, i) && final_error(run, i) <= run.scenario.metrics.band;
+            c.values[std::to_string(i)] = {{"withdrew", withdrew(run, i)}, {"final_error", final_error(run, i)}};
+            c.evidence += withdrew(run, i) ? fmt::format("robot {}: withdrew; ", i)
+                                           : fmt::format("robot {}: final |v_x error| {:.3g}; ", i, final_error(run, i));
+            all = all && in;
+          }
+          c.supported = all;
+        });
+  b.Add({"isolation-with-added-link-beats-before-isolation", "Section IV, Table 3",
+         "the proposed adaptive law with modified topology is much more acceptable for efficient and robust "
+         "fault-tolerant control (Table 3: robots 3-5 lower ISE after isolation with Fig. 14 than before isolation)",
+         "ISE over the run of robots 3-5 in the Fig. 14 isolation run is below their ISE in the low-severity run "
+         "without isolation (Table 3's 'before isolation')"},
+        {"isolation-fig14", "proposed-low"}, [&](Claim& c, const auto& r) {
+          bool all = true;
+          for (int i : Followers(*r[0], 3)) {
+            const double after = Metrics(*r[0], i)->ise_horizon, before = Metrics(*r[1], i)->ise;
+            c.values[std::to_string(i)] = {{"isolation_fig14", after}, {"before_isolation", before}};
+            c.evidence += fmt::format("robot {}: {:.4g} vs {:.4g}; ", i, after, before);
+            all = all && after < before;
+          }
+          c.supported = all;
+        });
+
   return b.claims_;
 }
 

@@ -175,13 +175,22 @@ std::vector<StudyFigure> WriteStudyFigures(const std::filesystem::path& dir, con
   with("hu-low", [&](const StudyRun& r) { w.InputX(r, "fig12a_ux_hu", "Fig. 12(a)"); });
   with("lv-low", [&](const StudyRun& r) { w.InputX(r, "fig12b_ux_lv", "Fig. 12(b)"); });
   with("proposed-low", [&](const StudyRun& r) { w.InputX(r, "fig12c_ux_proposed", "Fig. 12(c)"); });
-  with("isolation-fig3", [&](const StudyRun& r) { w.Positions(r, "Fig. 13", "fig13"); });
+  // The graph each isolation run ends with (withdrawn robots shaded, their links gone under `cut`).
+  auto graph_end = [&](const StudyRun& r, const std::string& name, const std::string& paper) {
+    WriteText(dir / (name + ".svg"), TopologySvg(r.result.events.graph_end, "after the run: " + r.title));
+    w.figures_.push_back({name, paper, "the graph at the end of the run (shaded: withdrawn robots): " + r.title});
+  };
+  with("isolation-fig3", [&](const StudyRun& r) {
+    w.Positions(r, "Fig. 13", "fig13");
+    graph_end(r, "fig13c_graph_end", "Fig. 13 (graph)");
+  });
   with("isolation-fig14", [&](const StudyRun& r) {
     WriteText(dir / "fig14_topology.svg", TopologySvg(r.scenario.graph, "Fig. 14: " + r.scenario.topology));
     w.figures_.push_back({"fig14_topology", "Fig. 14", "the modified topology: Fig. 3 plus the link 1 -> 3"});
     w.Positions(r, "Fig. 15", "fig15");
     w.Gain(r, "c", "fig15c_c", "Fig. 15(c)");
     w.Gain(r, "beta", "fig15d_beta", "Fig. 15(d)");
+    graph_end(r, "fig15e_graph_end", "Fig. 15 (graph)");
   });
   return w.figures_;
 }

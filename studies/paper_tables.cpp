@@ -167,21 +167,44 @@ StudyTable Table2(const Study& study) {
   return Render("table2", {"law", "severity"}, rows, doc);
 }
 
-// Until isolation lands: the before-isolation case only.
+// Table 3's values are over the whole run: a robot that withdraws (stops) keeps accumulating its
+// error -v_x0 (the paper's 68 for the chain's robots 3-5 is about 1 (m/s)^2 times the ~68 s they
+// stand still). The robot the paper marks n/a gets n/a here too.
 StudyTable Table3(const Study& study) {
   std::vector<Row> rows;
-  if (const StudyRun* run = study.Find("proposed-low"))
+  nlohmann::json runs = nlohmann::json::object();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"before_isolation", "proposed-low"}, {"isolation_fig3", "isolation-fig3"}, {"isolation_fig14", "isolation-fig14"}};
+  for (const auto& [name, id] : cases) {
+    const StudyRun* run = study.Find(id);
+    if (!run) continue;
+    runs[name] = {{"run", id}, {"overrides", run->scenario.overrides}, {"status", RunStatus(*run)}};
     for (const auto& m : run->result.robots) {
       Row r;
-      r.keys = {"before_isolation"};
+      r.keys = {name};
       r.robot = m.id;
-      r.ise = m.ise;
-      r.iae = m.iae;
-      r.paper = PaperAt(study.table3_paper, {"cases", "before_isolation", std::to_string(m.id)});
+      r.paper = PaperAt(study.table3_paper, {"cases", name, std::to_string(m.id)});
+      const bool paper_na = !r.paper.present && study.table3_paper["cases"][name];
+      if (!paper_na) {
+        r.ise = m.ise_horizon;
+        r.iae = m.iae_horizon;
+      }
       r.status = RunStatus(*run);
+      if (m.isolated_at)
+        r.status += fmt::format("; withdrew at t = {:.4f} s{}", *m.isolated_at,
+                                paper_na ? fmt::format(" (ISE {:.4g}, IAE {:.4g} until then)", m.ise, m.iae) : "");
       rows.push_back(r);
     }
-  return Render("table3", {"case"}, rows, {{"schema", "concord.reproduce.table3/1"}, {"paper_table", study.table3_file}});
+  }
+  nlohmann::json doc = {
+      {"schema", "concord.reproduce.table3/1"},
+      {"paper_table", study.table3_file},
+      {"scenario", study.base},
+      {"runs", runs},
+      {"note", "ISE and IAE of v_xi - v_x0 over the whole run; a withdrawn robot stands still and keeps its error "
+               "-v_x0 (ise_to_horizon of metrics.json). The robot the paper marks n/a is n/a here, with its values "
+               "until its withdrawal in the status. Isolation runs: data/paper/table3.yaml, runs."}};
+  return Render("table3", {"case"}, rows, doc);
 }
 
 }  // namespace concord

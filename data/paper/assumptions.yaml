@@ -45,3 +45,21 @@ assumptions:
   - key: integrator.name
     what: the integrator
     why: the paper's T = 0.001 s is its simulation step; concord integrates the continuous-time model at rtol 1e-8 and stops at every discontinuity
+  - key: isolation.enabled
+    what: whether robots may withdraw (Table 3, Figs 13-15 only)
+    why: on in the isolation runs only; Table 2's runs have no isolation
+  - key: isolation.threshold
+    what: the isolation threshold v-bar_xi on |v_xi|
+    why: the paper gives none; 1.5 m/s, 50 % above the leader's cruising speed of 1 m/s
+  - key: isolation.reading
+    what: what withdrawing does to the graph
+    why: "cut: every edge leaving the robot is removed (\"cutting off communication\", which Fig. 14's recovery needs)"
+  - key: isolation.braking
+    what: how a withdrawn robot stops
+    why: "instant: its velocity is set to zero and it stays put (\"stops moving\", Fig. 13)"
+  - key: isolation.dwell
+    what: how long every follower must stay inside the band before isolation is armed ("after the first consensus convergence")
+    why: not given by the paper; 1 s
+  - key: faults.robot_scale
+    what: the fault that triggers the isolation of robot 2
+    why: "the paper does not say; the isolation runs use the high severity (10 x f_2), the fault magnitude its isolation discussion follows"

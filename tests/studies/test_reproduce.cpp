@@ -1,8 +1,12 @@
 #define BOOST_TEST_MODULE reproduce
 #include <boost/test/unit_test.hpp>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <set>
+
+#include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
 
@@ -115,11 +119,66 @@ BOOST_AUTO_TEST_CASE(table2_on_a_shortened_horizon_matches_its_answer_file) {
   for (const auto& a : as)
     if (a["key"] == "law.phi") phi = a["value"] == 1;
   BOOST_TEST(phi);
-  // The index is self-contained.
+  // Claims that need the isolation runs are not decided by table2 alone.
+  int undecided = 0;
+  for (const auto& c : claims) undecided += c["supported"].is_null();
+  BOOST_TEST(undecided >= 3);
+  BOOST_TEST(Slurp(out / "index.html").find("<table class=\"paper-table\" id=\"table2\">") != std::string::npos);
+}
+
+// Nothing in a page is fetched from elsewhere: no external src, href, url() or import (SVG's
+// xmlns attribute names a namespace, it fetches nothing).
+void ExpectSelfContained(const std::string& html) {
+  for (const char* bad : {"src=\"http", "href=\"http", "url(http", "@import", "<script src", "<link "})
+    BOOST_TEST(html.find(bad) == std::string::npos, "found " << bad);
+}
+
+BOOST_AUTO_TEST_CASE(all_on_a_shortened_horizon_matches_its_answer_file) {
+  const fs::path out = Scratch("reproduce", "all");
+  const Run r = Reproduce("all --set horizon=60 --out " + out.string());
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  BOOST_TEST(r.out.find("index: " + out.string() + "/index.html") != std::string::npos, r.out);
+  CheckAgainstAnswers(Collect(out, {"table2", "table3"}), "reproduce_all_h60");
+
+  // Table 3: the isolated robot is n/a as in the paper, with its withdrawal time in the status.
+  bool na = false;
+  for (const auto& row : ReadCsv(out / "table3.csv"))
+    if (row.at("case") == "isolation_fig3" && row.at("robot") == "2")
+      na = row.at("ise_concord").empty() && row.at("status").find("withdrew at t = ") != std::string::npos;
+  BOOST_TEST(na);
+
+  // Figures: every analogue the runs allow, each with data and script (topology drawings aside).
+  const auto doc = nlohmann::json::parse(Slurp(out / "reproduce.json"));
+  std::set<std::string> papers;
+  for (const auto& f : doc["figures"]) {
+    const std::string name = f["name"];
+    // "Fig. 9(a)" -> "Fig. 9"
+    const std::string paper = f["paper"];
+    std::size_t e = 5;
+    while (e < paper.size() && std::isdigit(static_cast<unsigned char>(paper[e]))) ++e;
+    papers.insert(paper.substr(0, e));
+    BOOST_TEST(fs::file_size(out / "figures" / (name + ".svg")) > 1000u, name);
+    if (name.find("topology") == std::string::npos && name.find("graph") == std::string::npos) {
+      BOOST_TEST(fs::exists(out / "figures" / (name + ".dat")), name);
+      BOOST_TEST(fs::exists(out / "figures" / (name + ".gp")), name);
+    }
+  }
+  for (int k = 3; k <= 15; ++k) BOOST_TEST(papers.count(fmt::format("Fig. {}", k)) == 1u, "Fig. " << k);
+
+  // Every claim decided; the verification report is linked and written.
+  for (const auto& c : doc["claims"]) BOOST_TEST(!c["supported"].is_null(), c["id"]);
+  BOOST_TEST(fs::exists(out / "verify/report.html"));
+  BOOST_TEST(doc["verification"]["checks"].get<int>() > 0);
   const std::string html = Slurp(out / "index.html");
-  BOOST_TEST(html.find("http://") == std::string::npos);
-  BOOST_TEST(html.find("https://") == std::string::npos);
-  BOOST_TEST(html.find("<table class=\"paper-table\" id=\"table2\">") != std::string::npos);
+  BOOST_TEST(html.find("href=\"verify/report.html\"") != std::string::npos);
+  ExpectSelfContained(html);
+  BOOST_TEST(html.find("<figure class=\"plot\" id=\"fig13b_vx\"><svg") != std::string::npos);
+
+  // The assumptions list the isolation threshold the runs used.
+  bool threshold = false;
+  for (const auto& a : doc["assumptions"])
+    if (a["key"] == "isolation.threshold") threshold = a.contains("value_per_run") || a.contains("value");
+  BOOST_TEST(threshold);
 }
 
 BOOST_AUTO_TEST_CASE(bad_input_exits_2_and_writes_nothing) {
