@@ -47,6 +47,15 @@ double At(const StudyRun& run, int column, double t) {
   return tr.Y(k, column);
 }
 
+// First time |v_xi - v_x0| <= band on the output grid (context for "for good" times); +inf if never.
+double FirstEntry(const StudyRun& run, int robot) {
+  const Trajectory& tr = run.result.trajectory;
+  const int n = run.result.n, vx = run.scenario.leader.vx_index;
+  for (std::size_t k = 1; k < tr.size(); ++k)
+    if (std::abs(tr.Y(k, n * robot + vx) - tr.Y(k, vx)) <= run.scenario.metrics.band) return tr.t[k];
+  return kNever;
+}
+
 std::string T(double t) { return std::isinf(t) ? std::string("never") : fmt::format("{:.2f} s", t); }
 
 // The time the robot-2 fault window closes (the phase after it), from the scenario.
@@ -122,22 +131,40 @@ std::vector<Claim> CheckClaims(const Study& study) {
           c.evidence = fmt::format("first fault at {} s; converged: ", FirstFault(*r[0])) + c.evidence;
         });
 
+  // Lv against the others: "for good" convergence in the first phase decides; the first entry
+  // into the band is listed beside it as context.
+  auto lv_slower = [](std::vector<std::string> others) {
+    return [others](Claim& c, const auto& r) {
+      bool all = true;
+      for (int i : Followers(*r[0])) {
+        const double lv = ConvergedAt(*r[0], i, 0.0);
+        nlohmann::json v = {{"lv", std::isinf(lv) ? nlohmann::json(nullptr) : nlohmann::json(lv)},
+                            {"lv_first_entry", std::isinf(FirstEntry(*r[0], i)) ? nlohmann::json(nullptr)
+                                                                                 : nlohmann::json(FirstEntry(*r[0], i))}};
+        c.evidence += fmt::format("robot {}: Lv {} (first entry {})", i, T(lv), T(FirstEntry(*r[0], i)));
+        for (std::size_t k = 0; k < others.size(); ++k) {
+          const double o = ConvergedAt(*r[k + 1], i, 0.0);
+          v[others[k]] = std::isinf(o) ? nlohmann::json(nullptr) : nlohmann::json(o);
+          c.evidence += fmt::format(", {} {} (first entry {})", others[k], T(o), T(FirstEntry(*r[k + 1], i)));
+          all = all && (lv > o || (std::isinf(lv) && !std::isinf(o)));
+        }
+        c.evidence += "; ";
+        c.values[std::to_string(i)] = v;
+      }
+      c.supported = all;
+    };
+  };
   b.Add({"lv-slower-than-proposed", "Section IV, Figs 7(b) and 8(b)",
          "the adaptive law proposed in [28] (Lv) has a slower convergence performance than that of the proposed "
          "adaptive law",
-         "low severity: every follower's first-phase convergence time under Lv's law is later than under the "
-         "proposed law (never converging counts as later)"},
-        {"lv-low", "proposed-low"}, [](Claim& c, const auto& r) {
-          bool all = true;
-          for (int i : Followers(*r[0])) {
-            const double lv = ConvergedAt(*r[0], i, 0.0), pr = ConvergedAt(*r[1], i, 0.0);
-            c.values[std::to_string(i)] = {{"lv", std::isinf(lv) ? nlohmann::json(nullptr) : nlohmann::json(lv)},
-                                           {"proposed", std::isinf(pr) ? nlohmann::json(nullptr) : nlohmann::json(pr)}};
-            c.evidence += fmt::format("robot {}: Lv {}, proposed {}; ", i, T(lv), T(pr));
-            all = all && (lv > pr || (std::isinf(lv) && !std::isinf(pr)));
-          }
-          c.supported = all;
-        });
+         "low severity: every follower's first-phase convergence time (inside the band for good) under Lv's law is "
+         "later than under the proposed law (never converging counts as later; both never: not later)"},
+        {"lv-low", "proposed-low"}, lv_slower({"proposed"}));
+  b.Add({"lv-slowest-to-converge", "Section IV, Figs 6(b), 7(b) and 8(b)",
+         "Lv's law is the slowest of the three to converge (slower than the proposed law, which Hu's outweighs)",
+         "low severity: every follower's first-phase convergence time under Lv's law is later than under both the "
+         "proposed law and Hu's (never converging counts as later; both never: not later)"},
+        {"lv-low", "proposed-low", "hu-low"}, lv_slower({"proposed", "hu"}));
 
   auto ise_compare = [](const std::string& a_name, const std::string& b_name, int from) {
     return [=](Claim& c, const auto& r) {
