@@ -267,6 +267,14 @@ void PiecewiseRun::Run(std::vector<double> y, std::vector<double>& q_total, std:
       t_stop = *all_in_since_ + iso.dwell;
       end = "armed";
     }
+    // One step budget for the whole run, as for a single integration.
+    opt.max_steps = s_.integrator.max_steps - total.stats.steps;
+    if (opt.max_steps < 1 || r_.events.pieces.size() >= 1'000'000) {
+      total.status = ode::IntegratorStatus::kTooMuchWork;
+      total.message = fmt::format("{}: more than max_steps = {} steps (or 1e6 pieces) before t = {} (stopped at "
+                                  "t = {})", s_.integrator.name, s_.integrator.max_steps, horizon, t);
+      return;
+    }
     PlatoonSystem system(p_, law_);
     system.SetMonitors(Monitors());
     PlatoonSystem observer(p_, law_);

@@ -156,18 +156,19 @@ OutputGrid::OutputGrid(double origin, double t0, double t1, double dt, bool at_t
   auto inside = [&](long k) { return at_t0 ? at(k) >= first : at(k) > first; };
   while (inside(k0 - 1)) --k0;
   while (!inside(k0)) ++k0;
-  long k1 = static_cast<long>(std::floor((last - origin) / dt)) + 1;
-  while (k1 > k0 && !(at(k1 - 1) < last)) --k1;
-  while (at(k1) < last) ++k1;
+  // With at_t1 the regular points stop below t1 - tol and t1 follows; without, they run up to
+  // t1 + BoundaryTolerance, where a restart at t1 takes over.
+  const double stop = at_t1 ? last : t1 + BoundaryTolerance(dt, t1);
+  auto before_stop = [&](long k) { return at_t1 ? at(k) < stop : at(k) <= stop; };
+  long k1 = static_cast<long>(std::floor((stop - origin) / dt)) + 1;
+  while (k1 > k0 && !before_stop(k1 - 1)) --k1;
+  while (before_stop(k1)) ++k1;
   if (k1 < k0) k1 = k0;
   k_ = k0;
   end_ = k1;
   if (at_t1) {
     has_final_ = at_t0 || t1 > t0 + tol;
     final_ = t1;
-  } else if (at(k1) <= t1 + tol && inside(k1)) {
-    has_final_ = true;  // the grid point at t1, stamped with its grid time
-    final_ = at(k1);
   }
 }
 
