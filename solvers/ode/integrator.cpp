@@ -69,6 +69,10 @@ std::unique_ptr<Integrator> MakeIntegrator(const IntegratorOptions& options) {
         "integrator option 'max_step' must be a finite number >= 0 (0: no limit), got " +
         detail::FormatTime(options.max_step));
   }
+  if (std::isinf(options.output_origin)) {
+    throw std::invalid_argument("integrator option 'output_origin' must be finite (or NaN: t0), got " +
+                                detail::FormatTime(options.output_origin));
+  }
   if (options.name == "cvode-bdf") {
     const auto& ls = options.linear_solver;
     if (ls != "dense" && ls != "klu" && ls != "spgmr") {

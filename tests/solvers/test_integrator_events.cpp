@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -227,4 +229,10 @@ BOOST_AUTO_TEST_CASE(non_finite_root_is_a_failure) {
     const IntegrationResult r = MakeIntegrator(Tight(name))->Integrate(sys, 0.0, 1.0, {0.0}, [](double, const double*, const double*) {});
     BOOST_TEST(ToString(r.status) == "non_finite", name << ": " << ToString(r.status) << " " << r.message);
   }
+}
+
+BOOST_AUTO_TEST_CASE(infinite_output_origin_is_refused) {
+  IntegratorOptions o;
+  o.output_origin = std::numeric_limits<double>::infinity();
+  BOOST_CHECK_THROW(MakeIntegrator(o), std::invalid_argument);
 }
