@@ -59,6 +59,27 @@ BOOST_AUTO_TEST_CASE(isolation_time_to_the_integrator_tolerance) {
   BOOST_TEST(two->t < 32.0);
 }
 
+BOOST_AUTO_TEST_CASE(isolation_time_matches_a_dense_scan_without_isolation) {
+  // Independent of the event machinery: the run with isolation off is the same trajectory up to
+  // the withdrawal; scan it on a fine grid for |v_x2| = 1.5 after the arming time.
+  const SimulationResult r = Simulate(LoadScenario(kPaper, HighSeverity()));
+  const IsolationRecord* two = Find(r, 2);
+  BOOST_TEST_REQUIRE(two != nullptr);
+  const SimulationResult off = Simulate(LoadScenario(
+      kPaper, {"horizon=31.3", "faults.robot_scale.2=10", "faults.noise_sigma=0", "output.dt=0.0005",
+               "integrator.rtol=1e-12", "integrator.atol=1e-14"}));
+  BOOST_TEST_REQUIRE(off.ok());
+  const Trajectory& tr = off.trajectory;
+  std::optional<double> crossing;
+  for (std::size_t k = 1; k < tr.size() && !crossing; ++k) {
+    if (tr.t[k] < *r.events.armed_at) continue;
+    const double a = std::abs(tr.Y(k - 1, 8 + 2)) - 1.5, b = std::abs(tr.Y(k, 8 + 2)) - 1.5;
+    if (a < 0 && b >= 0) crossing = tr.t[k - 1] + (tr.t[k] - tr.t[k - 1]) * a / (a - b);
+  }
+  BOOST_TEST_REQUIRE(crossing.has_value());
+  BOOST_TEST(std::abs(*crossing - two->t) < 1e-6, *crossing << " vs " << two->t);
+}
+
 BOOST_AUTO_TEST_CASE(instant_braking_stops_the_robot) {
   const SimulationResult r = Simulate(LoadScenario(kPaper, HighSeverity()));
   BOOST_TEST_REQUIRE(r.ok());
