@@ -244,9 +244,8 @@ void PiecewiseRun::Run(std::vector<double> y, std::vector<double>& q_total, std:
     if (inside_now(sys, y, 0.0)) all_in_since_ = 0.0;
   }
 
-  bool first = true;
-  while (t < horizon - tol) {
-    // Time events due now: arming, planned edits.
+  // Time events due at t: the arming (dwell seconds after the last band entry), planned edits.
+  auto time_events = [&]() {
     if (iso.enabled && !armed_ && all_in_since_ && *all_in_since_ + iso.dwell <= t + tol) {
       armed_ = true;
       r_.events.converged_at = all_in_since_;
@@ -257,6 +256,11 @@ void PiecewiseRun::Run(std::vector<double> y, std::vector<double>& q_total, std:
       ApplyEdits(t);
       if (armed_) WithdrawAbove(t, y);
     }
+  };
+  time_events();  // a zero dwell can arm at t = 0
+
+  bool first = true;
+  while (t < horizon - tol) {
     double t_stop = horizon;
     std::string end = "horizon";
     if (next_edit_ < s_.topology_edits.size() && s_.topology_edits[next_edit_].t < t_stop) {
@@ -314,7 +318,6 @@ void PiecewiseRun::Run(std::vector<double> y, std::vector<double>& q_total, std:
     y = res.y_end;
     for (int k = 0; k < Q; ++k) q_total[k] += res.q_end[k];
     t = res.t_reached;
-    withdrawn_now_.clear();
     if (res.stopped_at_event()) {
       const auto& found = res.event->roots;
       if (!armed_) {
@@ -339,7 +342,9 @@ void PiecewiseRun::Run(std::vector<double> y, std::vector<double>& q_total, std:
       piece.end = end;
       if (end == "horizon") t = horizon;
     }
+    time_events();
     piece.withdrawn = withdrawn_now_;
+    withdrawn_now_.clear();
     piece.spanning_tree = Unreachable(p_).empty();
     r_.events.pieces.push_back(piece);
   }

@@ -81,7 +81,7 @@ struct PieceRecord {
   double t0 = 0.0, t1 = 0.0;
   std::string end;  // horizon | isolation | band | armed | edit | failed
   long steps = 0;
-  std::vector<int> withdrawn;  // robots withdrawn during the piece
+  std::vector<int> withdrawn;  // robots withdrawn at its end (t1)
   bool spanning_tree = true;
 };
 

@@ -193,6 +193,24 @@ BOOST_DATA_TEST_CASE(every_backend_gives_the_same_isolation_time,
   BOOST_TEST(std::abs(*r.events.converged_at - *ref.events.converged_at) < 1e-5);
 }
 
+BOOST_AUTO_TEST_CASE(pieces_record_what_ended_them) {
+  const SimulationResult r = Simulate(LoadScenario(kPaper, HighSeverity({"isolation.dwell=0"})));
+  BOOST_TEST_REQUIRE(r.ok());
+  BOOST_TEST(*r.events.armed_at == *r.events.converged_at);  // no dwell: armed at the entry
+  int isolations = 0;
+  for (std::size_t k = 0; k < r.events.pieces.size(); ++k) {
+    const PieceRecord& p = r.events.pieces[k];
+    if (k > 0) BOOST_TEST(p.t0 == r.events.pieces[k - 1].t1);  // contiguous
+    if (p.end == "isolation") {
+      BOOST_TEST(!p.withdrawn.empty());
+      ++isolations;
+    }
+  }
+  BOOST_TEST(isolations >= 1);
+  BOOST_TEST(r.events.pieces.back().end == "horizon");
+  BOOST_TEST(r.events.pieces.back().t1 == 34.0);
+}
+
 BOOST_AUTO_TEST_CASE(low_severity_isolates_nobody) {
   const SimulationResult r = Simulate(LoadScenario(
       kPaper, {"horizon=60", "faults.noise_sigma=0", "isolation.enabled=true"}));
