@@ -184,6 +184,7 @@ std::vector<StudyFigure> WriteStudyFigures(const std::filesystem::path& dir, con
     w.Positions(r, "Fig. 13", "fig13");
     graph_end(r, "fig13c_graph_end", "Fig. 13 (graph)");
   });
+  with("isolation-fig3-stopped-broadcast", [&](const StudyRun& r) { w.Positions(r, "Fig. 13", "fig13sb"); });
   with("isolation-fig14", [&](const StudyRun& r) {
     WriteText(dir / "fig14_topology.svg", TopologySvg(r.scenario.graph, "Fig. 14: " + r.scenario.topology));
     w.figures_.push_back({"fig14_topology", "Fig. 14", "the modified topology: Fig. 3 plus the link 1 -> 3"});

@@ -113,6 +113,9 @@ Study PlanStudy(const std::string& what, const std::string& base, const std::vec
       for (auto& c : id)
         if (c == '_') c = '-';
       add(id, title, s, why);
+      StudyRun& run = st.runs.back();
+      run.table3_case = name;
+      run.paper_case = c["paper_case"] ? c["paper_case"].as<std::string>() : name;
     }
   }
   return st;

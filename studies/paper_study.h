@@ -21,6 +21,8 @@ struct StudyRun {
   std::string title;  // e.g. "proposed law, low severity"
   std::vector<std::string> sets;  // applied to the base scenario, after the user's
   std::string why;                // where the run's setup comes from
+  std::string table3_case;        // its case of Table 3 (table3.yaml runs), empty for Table 2's runs
+  std::string paper_case;         // the paper's case it is compared with (default: table3_case)
   Scenario scenario;
   SimulationResult result;
 };

@@ -1,6 +1,7 @@
 // Tables 2 and 3: concord's runs beside the paper's printed values, per robot.
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -173,18 +174,22 @@ StudyTable Table2(const Study& study) {
 StudyTable Table3(const Study& study) {
   std::vector<Row> rows;
   nlohmann::json runs = nlohmann::json::object();
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {"before_isolation", "proposed-low"}, {"isolation_fig3", "isolation-fig3"}, {"isolation_fig14", "isolation-fig14"}};
-  for (const auto& [name, id] : cases) {
+  // The paper's "before isolation" case, then every isolation run of table3.yaml in its order.
+  std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"before_isolation", "proposed-low", "before_isolation"}};
+  for (const auto& r : study.runs)
+    if (!r.table3_case.empty()) cases.emplace_back(r.table3_case, r.id, r.paper_case);
+  for (const auto& [name, id, paper_case] : cases) {
     const StudyRun* run = study.Find(id);
     if (!run) continue;
-    runs[name] = {{"run", id}, {"overrides", run->scenario.overrides}, {"status", RunStatus(*run)}};
+    runs[name] = {{"run", id}, {"paper_case", paper_case}, {"overrides", run->scenario.overrides},
+                  {"status", RunStatus(*run)}};
     for (const auto& m : run->result.robots) {
       Row r;
       r.keys = {name};
       r.robot = m.id;
-      r.paper = PaperAt(study.table3_paper, {"cases", name, std::to_string(m.id)});
-      const bool paper_na = !r.paper.present && study.table3_paper["cases"][name];
+      r.paper = PaperAt(study.table3_paper, {"cases", paper_case, std::to_string(m.id)});
+      const bool paper_na = !r.paper.present && study.table3_paper["cases"][paper_case];
       if (!paper_na) {
         r.ise = m.ise_horizon;
         r.iae = m.iae_horizon;

@@ -23,3 +23,8 @@ runs:
     title: "isolation of robot 2, Fig. 14 topology"
     sets: ["isolation.enabled=true", "faults.robot_scale.2=10", "topology=fig14"]
     why: "Table 3 and Fig. 15: as isolation_fig3 with the added link 1 -> 3"
+  isolation_fig3_stopped_broadcast:
+    title: "isolation of robot 2, Fig. 3 chain, stopped_broadcast reading"
+    sets: ["isolation.enabled=true", "faults.robot_scale.2=10", "topology=fig3", "isolation.reading=stopped_broadcast"]
+    paper_case: isolation_fig3
+    why: "the other reading of 'cutting off communication': robot 3 keeps hearing robot 2's stopped state (compared with the paper's chain row)"
