@@ -38,6 +38,25 @@ int RunSimulate(const SimulateOptions& o) {
     for (const auto& m : r.robots)
       std::cout << fmt::format("{:>6} {:>14.6g} {:>14.6g} {:>14.6g} {:>12.6g}\n", m.id, m.ise, m.iae,
                                m.energy, m.peak_u);
+    // Withdrawals and planned edits change who follows whom: say so beside the numbers.
+    const EventLog& ev = r.events;
+    if (ev.options.enabled)
+      std::cout << (ev.armed_at ? fmt::format("isolation: armed at t = {:.4f} s (every follower in the band from {:.4f} s)\n",
+                                              *ev.armed_at, ev.converged_at.value_or(0.0))
+                                : std::string("isolation: never armed (the followers never were all inside the band for the dwell)\n"));
+    for (const auto& iso : ev.isolations) {
+      std::string lost;
+      for (int j : iso.unreachable) lost += (lost.empty() ? "" : ", ") + std::to_string(j);
+      std::cout << fmt::format("isolation: robot {} withdrew at t = {:.6f} s (signal {:.4g} >= threshold {:.4g}){}\n",
+                               iso.robot, iso.t, iso.signal, iso.threshold,
+                               iso.spanning_tree ? "" : "; the leader no longer reaches robots " + lost);
+    }
+    for (const auto& e : ev.edits) {
+      std::string applied;
+      for (const auto& a : e.applied) applied += (applied.empty() ? "" : ", ") + a;
+      std::cout << fmt::format("topology edit at t = {}: {}{}\n", e.t, applied.empty() ? "nothing applied" : applied,
+                               e.spanning_tree ? "" : " (spanning tree lost)");
+    }
     std::cout << "outputs: " << out.final_path().string() << "\n";
   }
   if (!r.ok()) {

@@ -291,3 +291,15 @@ BOOST_AUTO_TEST_CASE(verify_bad_gains_exit_2_naming_robot_and_matrix) {
     ExpectNothingWritten(out);
   }
 }
+
+BOOST_AUTO_TEST_CASE(simulate_reports_isolation_beside_the_numbers) {
+  const fs::path out = Scratch("isolation");
+  const Run r = Concord("simulate " + kPaper + " --out " + out.string() +
+                        " --no-plots --set horizon=40 --set isolation.enabled=true --set faults.robot_scale.2=10");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  BOOST_TEST(r.out.find("isolation: robot 2 withdrew at t = 31.1") != std::string::npos, r.out);
+  BOOST_TEST(r.out.find("the leader no longer reaches robots 3, 4, 5") != std::string::npos, r.out);
+  const auto m = nlohmann::json::parse(Slurp(out / "metrics.json"));
+  BOOST_TEST(m["isolation"]["isolations"][0]["robot"] == 2);
+  BOOST_TEST(m["robots"][1]["isolated"] == true);
+}
