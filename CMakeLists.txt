@@ -10,6 +10,7 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CONCORD_BUILD_TESTS "Build the Boost.Test suites" ON)
+option(CONCORD_WITH_MPI "Distributed sweeps over Open MPI ranks, when MPI is found" ON)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -22,6 +23,16 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+# Optional: `mpirun -np K concord sweep` (Open MPI: libopenmpi-dev, openmpi-bin). Without it,
+# concord sweep runs in threads and refuses an mpirun launch with a clear message.
+if(CONCORD_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+  message(STATUS "concord: distributed sweeps with MPI ${MPI_CXX_VERSION}")
+else()
+  message(STATUS "concord: MPI not found (or CONCORD_WITH_MPI=OFF): concord sweep runs in threads only")
+endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 

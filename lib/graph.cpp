@@ -287,6 +287,35 @@ Graph Fig14Topology() {
   return g;
 }
 
+Graph RingTopology(int followers) {
+  Graph g = ChainTopology(followers);
+  if (followers >= 2) g.SetEdge(1, followers, 1.0);
+  return g;
+}
+
+Graph RandomTopology(int followers, std::uint64_t seed) {
+  auto uniform = [seed](std::uint64_t i, std::uint64_t j) {
+    std::uint64_t x = seed ^ (i * 0x9E3779B97F4A7C15ull) ^ (j * 0xC2B2AE3D27D4EB4Full);
+    for (int k = 0; k < 2; ++k) {  // splitmix64 finaliser, twice
+      x += 0x9E3779B97F4A7C15ull;
+      x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+      x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+      x ^= x >> 31;
+    }
+    return static_cast<double>(x >> 11) * 0x1.0p-53;
+  };
+  Graph g(followers);
+  for (int i = 1; i <= followers; ++i) {
+    const int parent = std::min(i - 1, static_cast<int>(uniform(i, 0) * i));  // 0..i-1
+    if (parent == 0) g.SetPinning(i, 1.0);
+    else g.SetEdge(i, parent, 1.0);
+  }
+  for (int i = 1; i <= followers; ++i)
+    for (int j = 1; j <= followers; ++j)
+      if (i != j && g.a(i, j) == 0.0 && uniform(i, j + 1000) < 0.25) g.SetEdge(i, j, 1.0);
+  return g;
+}
+
 const std::vector<std::string>& TopologyNames() {
   static const std::vector<std::string> names = {"fig3", "fig14"};
   return names;

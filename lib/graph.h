@@ -1,6 +1,7 @@
 // Directed communication graph of a leader (0) and followers 1..N.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,11 @@ class Graph {
 Graph ChainTopology(int followers);
 Graph Fig3Topology();
 Graph Fig14Topology();
+// A directed ring: leader -> 1 -> 2 -> ... -> N -> 1.
+Graph RingTopology(int followers);
+// Seeded: each robot i hears one robot of 0..i-1 (0: the leader), so there is a spanning tree
+// rooted at the leader, plus each other ordered pair with probability 1/4; a function of the seed only.
+Graph RandomTopology(int followers, std::uint64_t seed);
 // "fig3" | "fig14"; throws std::invalid_argument naming the known names.
 Graph NamedTopology(const std::string& name);
 const std::vector<std::string>& TopologyNames();

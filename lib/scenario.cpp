@@ -98,9 +98,17 @@ void ReadAgentDynamics(YamlReader& r, Agent& a, int n, int m, bool is_leader) {
 
 Graph ReadTopology(YamlReader& top, int N, std::string& name, std::vector<std::string>& warnings) {
   std::vector<std::string> names = TopologyNames();
-  names.insert(names.begin(), "chain");
+  names.insert(names.begin(), {"chain", "ring", "random"});
+  std::uint64_t seed = 1;
   if (!top.Has("topology")) {
     name = "chain";
+  } else if (top.Node("topology").IsScalar() && top.Node("topology").Scalar().rfind("random:", 0) == 0) {
+    // random:SEED, a seeded random graph with a spanning tree rooted at the leader
+    name = top.Node("topology").Scalar();
+    const std::string digits = name.substr(7);
+    if (digits.empty() || digits.size() > 19 || digits.find_first_not_of("0123456789") != std::string::npos)
+      top.Fail("topology", fmt::format("'{}': expected random or random:SEED with SEED an integer >= 0", name));
+    seed = std::stoull(digits);
   } else if (top.Node("topology").IsScalar()) {
     name = top.Choice("topology", "chain", names);
   } else {
@@ -109,6 +117,10 @@ Graph ReadTopology(YamlReader& top, int N, std::string& name, std::vector<std::s
   Graph g;
   if (name == "chain") {
     g = ChainTopology(N);  // leader -> 1 -> 2 -> ... -> N, for any N
+  } else if (name == "ring") {
+    g = RingTopology(N);  // the chain closed: 1 also hears N
+  } else if (name == "random" || name.rfind("random:", 0) == 0) {
+    g = RandomTopology(N, seed);
   } else if (name != "inline") {
     g = NamedTopology(name);
     if (g.size() != N)

@@ -13,6 +13,7 @@ packages=(
   libboost-dev libboost-test-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   gnuplot-nox
+  libopenmpi-dev openmpi-bin
   chromium
 )
 

@@ -3,9 +3,17 @@ file(GLOB CONCORD_STUDIES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(concord_studies STATIC ${CONCORD_STUDIES_SOURCES})
 add_library(concord::studies ALIAS concord_studies)
 target_include_directories(concord_studies PUBLIC ${PROJECT_SOURCE_DIR})
+# MPI before Ipopt (reached through concord::synthesis) on every link line: Ipopt's sequential
+# MUMPS exports dummy MPI symbols that must not shadow Open MPI's.
+if(MPI_CXX_FOUND)
+  target_link_libraries(concord_studies PUBLIC MPI::MPI_CXX)
+endif()
 target_link_libraries(concord_studies PUBLIC concord::synthesis nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(concord_studies PRIVATE CONCORD_VERSION="${PROJECT_VERSION}"
   CONCORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(MPI_CXX_FOUND)
+  target_compile_definitions(concord_studies PRIVATE CONCORD_HAVE_MPI=1)
+endif()
 
 add_executable(concord cli/main.cpp)
 target_link_libraries(concord PRIVATE concord::studies CLI11::CLI11)

@@ -55,6 +55,17 @@ struct VerifyOptions {
 };
 int RunVerify(const VerifyOptions& o);
 
+struct SweepOptions {
+  std::string spec;   // the sweep spec (YAML)
+  std::string out;
+  int jobs = 1;       // points in parallel threads (per MPI rank)
+  bool resume = false;  // continue the interrupted sweep of DIR (its journal beside DIR)
+  bool force = false;   // replace DIR; discard an interrupted sweep's journal (without --resume)
+  bool plots = true;    // heat maps (SVG through gnuplot)
+  bool quiet = false;   // no progress
+};
+int RunSweep(const SweepOptions& o);
+
 std::string VersionText();
 
 }  // namespace concord

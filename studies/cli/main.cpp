@@ -89,6 +89,18 @@ int main(int argc, char** argv) {
   verify->add_flag("--strict", ver.strict, "Exit 1 when a condition fails");
   verify->add_flag("--force", ver.force, "Replace an existing output folder");
 
+  concord::SweepOptions swp;
+  bool swp_no_plots = false;
+  auto* sweep = app.add_subcommand(
+      "sweep", "Run every point of a sweep spec (threads, MPI ranks under mpirun), resumable; results.csv, heat maps");
+  sweep->add_option("spec", swp.spec, "Sweep spec YAML file")->required();
+  sweep->add_option("--out", swp.out, "Output folder (must not exist, unless --force)")->required();
+  sweep->add_option("--jobs,-j", swp.jobs, "Points in parallel threads (per MPI rank)");
+  sweep->add_flag("--resume", swp.resume, "Continue the interrupted sweep of --out (its journal beside it)");
+  sweep->add_flag("--force", swp.force, "Replace an existing output folder; without --resume, discard an interrupted sweep");
+  sweep->add_flag("--no-plots", swp_no_plots, "Skip the SVG heat maps");
+  sweep->add_flag("--quiet", swp.quiet, "No progress and no summary line");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -113,6 +125,10 @@ int main(int argc, char** argv) {
     if (*reproduce) {
       rep.plots = !rep_no_plots;
       return concord::RunReproduce(rep);
+    }
+    if (*sweep) {
+      swp.plots = !swp_no_plots;
+      return concord::RunSweep(swp);
     }
     std::cout << app.help();
     return 2;

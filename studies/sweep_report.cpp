@@ -1,0 +1,265 @@
+#include "studies/sweep_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "studies/common.h"
+#include "studies/output_dir.h"
+
+namespace concord {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Html(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
+
+std::string GpQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+double Value(const std::string& cell) {
+  if (cell.empty()) return NAN;
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size() ? v : NAN;
+}
+
+// gnuplot's SVG without its prologue and fixed pixel size, so it scales with the page.
+std::string InlineSvg(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string svg = ss.str();
+  const auto start = svg.find("<svg");
+  if (start == std::string::npos) return "";
+  svg = svg.substr(start);
+  const auto close = svg.find('>');
+  for (const std::string attr : {"width=\"", "height=\""}) {
+    const auto a = svg.find(attr);
+    if (a == std::string::npos || a > close) continue;
+    const auto e = svg.find('"', a + attr.size());
+    svg.erase(a, e - a + 1);
+  }
+  return svg;
+}
+
+struct HeatmapOutcome {
+  std::string name, caption, svg, note;
+};
+
+HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const std::vector<std::string>& columns,
+                            const std::vector<SweepPointResult>& results, const SweepHeatmap& h, std::size_t k) {
+  HeatmapOutcome out;
+  auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+  };
+  const std::string law = h.law.empty() ? spec.laws.front() : h.law;
+  auto sanitize = [](std::string s) {
+    for (char& c : s)
+      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    return s;
+  };
+  out.name = fmt::format("heatmap{}_{}_{}_{}", k + 1, sanitize(h.value), sanitize(h.x), sanitize(h.y));
+  const SweepAxis* ax = nullptr;
+  const SweepAxis* ay = nullptr;
+  std::string fixed;
+  std::map<std::size_t, std::string> others;  // other grid axes held at their first value
+  for (const auto& a : spec.axes) {
+    if (a.key == h.x) ax = &a;
+    else if (a.key == h.y) ay = &a;
+    else if (a.kind != "sampled") {
+      others[col(a.key)] = a.values.front();
+      fixed += fmt::format(", {} = {}", a.key, a.values.front());
+    }
+  }
+  const bool scatter = ax->kind == "sampled" || ay->kind == "sampled";
+  const std::size_t cx = col(h.x), cy = col(h.y), cv = col(h.value), claw = col("law");
+  const std::size_t cb = h.boundary.empty() ? columns.size() : col(h.boundary);
+  std::vector<const SweepPointResult*> sel;
+  for (const auto& r : results) {
+    if (r.cells[claw] != law) continue;
+    bool keep = true;
+    for (const auto& [c, v] : others) keep = keep && r.cells[c] == v;
+    if (keep) sel.push_back(&r);
+  }
+  out.caption = fmt::format("{} over {} and {} (law {}{}){}", h.value, h.x, h.y, law, fixed,
+                            h.boundary.empty() ? "" : fmt::format("; black line: {} = {:g}, where the condition "
+                                                                  "stops holding", h.boundary, h.level));
+  std::string data = fmt::format("# {}\t{}\t{}\t{}\n", h.x, h.y, h.value, h.boundary.empty() ? "-" : h.boundary);
+  if (scatter) {
+    for (const auto* r : sel)
+      data += fmt::format("{}\t{}\t{}\t{}\n", r->cells[cx], r->cells[cy], ExactNumber(Value(r->cells[cv])),
+                          cb < columns.size() ? ExactNumber(Value(r->cells[cb])) : "NaN");
+  } else {
+    if (ax->values.size() < 2 || ay->values.size() < 2) {
+      out.note = "a heat map needs at least two values on each axis";
+      return out;
+    }
+    // Grid blocks: one per x value, y varying inside (gnuplot's grid format for pm3d and contours).
+    std::map<std::pair<std::string, std::string>, const SweepPointResult*> at;
+    for (const auto* r : sel) at[{r->cells[cx], r->cells[cy]}] = r;
+    for (const auto& xv : ax->values) {
+      for (const auto& yv : ay->values) {
+        auto it = at.find({xv, yv});
+        const double v = it == at.end() ? NAN : Value(it->second->cells[cv]);
+        const double b = it == at.end() || cb >= columns.size() ? NAN : Value(it->second->cells[cb]);
+        data += fmt::format("{}\t{}\t{}\t{}\n", xv, yv, std::isfinite(v) ? ExactNumber(v) : "NaN",
+                            std::isfinite(b) ? ExactNumber(b) : "NaN");
+      }
+      data += "\n";
+    }
+  }
+  WriteText(dir / (out.name + ".dat"), data);
+  std::string gp = "# concord sweep heat map: edit and run `gnuplot " + out.name + ".gp` in this folder.\n";
+  gp += "set terminal svg size 900,680 dynamic enhanced font 'sans,13' background rgb 'white'\n";
+  gp += "set output " + GpQuote(out.name + ".svg") + "\n";
+  gp += "set title " + GpQuote(fmt::format("{} (law {}{})", h.value, law, fixed)) + " noenhanced\n";
+  gp += "set xlabel " + GpQuote(h.x) + " noenhanced\nset ylabel " + GpQuote(h.y) + " noenhanced\n";
+  gp += "set datafile missing 'NaN'\nset key below noenhanced\n";
+  gp += "set palette defined (0 '#2c7bb6', 0.5 '#ffffbf', 1 '#d7191c')\n";
+  if (ax->scale == "log") gp += "set logscale x\n";
+  if (ay->scale == "log") gp += "set logscale y\n";
+  if (scatter) {
+    gp += fmt::format("plot {} using 1:2:3 with points pt 7 ps 1.3 palette title {}\n", GpQuote(out.name + ".dat"),
+                      GpQuote(h.value + " (sampled points)"));
+    if (!h.boundary.empty()) out.note = "sampled axes: no boundary line (the points are not on a grid)";
+  } else {
+    const std::string bfile = out.name + ".boundary.dat";
+    if (!h.boundary.empty()) {
+      gp += "# The boundary: the level set of the boundary column (4th), traced by gnuplot's contour.\n";
+      gp += "set contour base\nunset surface\nset cntrparam linear\n";
+      gp += fmt::format("set cntrparam levels discrete {}\n", ExactNumber(h.level));
+      gp += "set table " + GpQuote(bfile) + "\n";
+      gp += "splot " + GpQuote(out.name + ".dat") + " using 1:2:4 notitle\n";
+      gp += "unset table\nunset contour\nset surface\n";
+    }
+    gp += "set view map\nset pm3d map corners2color mean\nset colorbox\n";
+    gp += "splot " + GpQuote(out.name + ".dat") + " using 1:2:3 with pm3d title " + GpQuote(h.value);
+    gp += ", \\\n      " + GpQuote(out.name + ".dat") + " using 1:2:(0) with points pt 7 ps 0.35 lc rgb '#444444' title 'points'";
+    if (!h.boundary.empty())
+      gp += ", \\\n      " + GpQuote(bfile) +
+            fmt::format(" using 1:2:(0) with lines lw 3 lc rgb 'black' title {}",
+                        GpQuote(fmt::format("{} = {:g}", h.boundary, h.level)));
+    gp += "\n";
+  }
+  WriteText(dir / (out.name + ".gp"), gp);
+  const std::string cmd = fmt::format("cd {} && gnuplot {} >{} 2>&1", GpQuote(dir.string()), GpQuote(out.name + ".gp"),
+                                      GpQuote(out.name + ".gnuplot.log"));
+  if (std::system(cmd.c_str()) != 0) {
+    std::ifstream log(dir / (out.name + ".gnuplot.log"));
+    std::string msg((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    throw std::runtime_error("gnuplot failed on " + (dir / (out.name + ".gp")).string() + ": " + msg);
+  }
+  fs::remove(dir / (out.name + ".gnuplot.log"));
+  out.svg = InlineSvg(dir / (out.name + ".svg"));
+  return out;
+}
+
+}  // namespace
+
+void WriteSweepReport(const fs::path& dir, const SweepSpec& spec, const std::vector<std::string>& columns,
+                      const std::vector<SweepPointResult>& results, bool plots) {
+  std::vector<HeatmapOutcome> maps;
+  if (plots) {
+    fs::create_directories(dir / "heatmaps");
+    for (std::size_t k = 0; k < spec.heatmaps.size(); ++k)
+      maps.push_back(WriteHeatmap(dir / "heatmaps", spec, columns, results, spec.heatmaps[k], k));
+  }
+  auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+  };
+  std::map<std::string, std::map<std::string, int>> by_law;  // law -> status -> count
+  std::map<std::string, int> certified, vdot_ok;
+  for (const auto& r : results) {
+    const std::string& law = r.cells[col("law")];
+    by_law[law][r.status] += 1;
+    certified[law] += Value(r.cells[col("margin_min")]) > 0;
+    vdot_ok[law] += Value(r.cells[col("vdot_nonpositive_fraction")]) == 1.0;
+  }
+  std::string h;
+  h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
+  h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  h += "<title>concord sweep: " + Html(spec.name) + "</title>\n<style>\n";
+  h += "body{font-family:sans-serif;max-width:1100px;margin:1.5em auto;padding:0 1em;color:#222}\n";
+  h += "table{border-collapse:collapse;margin:0.8em 0;font-size:0.9em}td,th{border:1px solid #ccc;padding:3px 7px;text-align:right}\n";
+  h += "th{background:#f0f0f0}td.l,th.l{text-align:left}.ok{background:#e3f4e3}.diverged{background:#fde2c8}.failed{background:#f8d0d0}\n";
+  h += "figure{margin:1em 0}figure svg{width:100%;height:auto}figcaption{font-size:0.9em;color:#444}\n";
+  h += ".wrap{overflow-x:auto}\n</style></head><body>\n";
+  h += "<h1>Sweep " + Html(spec.name) + "</h1>\n";
+  if (!spec.description.empty()) h += "<p>" + Html(spec.description) + "</p>\n";
+  h += fmt::format("<p>{} points on base scenario <code>{}</code>; gains {}; seed {}. Files: "
+                   "<code>results.csv</code>, <code>results.jsonl</code>, <code>timings.csv</code>, "
+                   "<code>sweep.json</code>, <code>heatmaps/</code>.</p>\n",
+                   results.size(), Html(spec.base), Html(spec.gains), spec.seed);
+  h += "<h2>Axes</h2>\n<table><tr><th class=l>key</th><th class=l>kind</th><th class=l>values</th></tr>\n";
+  for (const auto& a : spec.axes) {
+    std::string vals;
+    if (a.kind == "sampled") vals = fmt::format("{} samples ({}, {} scale) in [{}, {}]", spec.samples.n, spec.samples.method, a.scale, a.from, a.to);
+    else
+      for (std::size_t k = 0; k < a.values.size() && k < 12; ++k) vals += (k ? ", " : "") + a.values[k];
+    if (a.kind != "sampled" && a.values.size() > 12) vals += fmt::format(", ... ({} values)", a.values.size());
+    h += "<tr><td class=l><code>" + Html(a.key) + "</code></td><td class=l>" + Html(a.kind + (a.kind == "range" ? " (" + a.scale + ")" : "")) +
+         "</td><td class=l>" + Html(vals) + "</td></tr>\n";
+  }
+  h += "</table>\n<h2>Outcome per law</h2>\n<table><tr><th class=l>law</th><th>ok</th><th>diverged</th><th>failed</th>"
+       "<th>margin of (20) &gt; 0 throughout</th><th>V&#775; &le; 0 throughout</th></tr>\n";
+  for (auto& [law, c] : by_law)
+    h += fmt::format("<tr><td class=l>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", Html(law),
+                     c["ok"], c["diverged"], c["failed"], certified[law], vdot_ok[law]);
+  h += "</table>\n";
+  if (!spec.heatmaps.empty()) {
+    h += "<h2>Heat maps</h2>\n";
+    if (!plots) h += "<p>Not drawn (--no-plots).</p>\n";
+    for (const auto& m : maps) {
+      h += "<figure>" + m.svg + "<figcaption>" + Html(m.caption) + (m.note.empty() ? "" : " (" + Html(m.note) + ")") +
+           (m.svg.empty() ? "" : " &mdash; data and script: <code>heatmaps/" + Html(m.name) + ".dat</code>, <code>.gp</code>") +
+           "</figcaption></figure>\n";
+    }
+  }
+  // The points (the first 500; results.csv holds them all).
+  std::vector<std::string> show = {"index", "law"};
+  for (const auto& a : spec.axes) show.push_back(a.key);
+  for (const char* c : {"status", "diverged_time", "margin_min", "vdot_nonpositive_fraction", "ise_sum", "peak_u_max",
+                        "static_holds", "r_LG_eig_margin", "reason"})
+    show.push_back(c);
+  h += fmt::format("<h2>Points</h2>\n<p>{}</p>\n<div class=wrap><table><tr>",
+                   results.size() > 500 ? "The first 500 points; results.csv holds every one." : "Every point.");
+  for (const auto& c : show) h += "<th" + std::string(c == "reason" ? " class=l" : "") + ">" + Html(c) + "</th>";
+  h += "</tr>\n";
+  for (std::size_t k = 0; k < results.size() && k < 500; ++k) {
+    const auto& r = results[k];
+    h += "<tr class=" + Html(r.status) + ">";
+    for (const auto& c : show) {
+      std::string v = r.cells[col(c)];
+      const double d = Value(v);
+      if (std::isfinite(d) && c != "index" && v.size() > 10) v = fmt::format("{:.6g}", d);
+      h += "<td" + std::string(c == "reason" || c == "law" ? " class=l" : "") + ">" + Html(v) + "</td>";
+    }
+    h += "</tr>\n";
+  }
+  h += "</table></div>\n<p style=\"font-size:0.85em;color:#666\">concord " + Html(ConcordVersion()) +
+       ". Margin of (20): the negated right-hand side of the bound, positive where it certifies V&#775; &le; 0 "
+       "(README, verify).</p>\n</body></html>\n";
+  WriteText(dir / "summary.html", h);
+}
+
+}  // namespace concord

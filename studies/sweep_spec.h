@@ -1,0 +1,88 @@
+// A sweep specification (YAML): a base scenario, the laws, axes over any scenario key, the gains
+// policy and overrides for every point; and its expansion into points, each a list of --set
+// assignments on the base scenario. README.md, "Sweeps", documents the format.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace concord {
+
+// One axis: a list of values, a range (linear or log, n points, ends included), or bounds that
+// the spec's samples (random or Latin hypercube) draw from.
+struct SweepAxis {
+  std::string key;                  // a scenario key, e.g. law.r, faults.robot_scale.2, topology
+  std::string kind = "values";      // values | range | sampled
+  std::vector<std::string> values;  // kind values: as written (YAML scalars)
+  double from = 0.0, to = 0.0;      // range; sampled: the bounds
+  int n = 0;                        // range: number of points
+  std::string scale = "linear";     // linear | log
+  bool numeric = true;              // every value a number (heat maps need numbers)
+};
+
+struct SweepSamples {
+  std::string method = "lhs";  // lhs | random
+  int n = 0;                   // number of samples (0: no sampled axes)
+};
+
+struct SweepSynthesis {
+  std::string form = "proof";
+  std::string objective = "min-trace";
+  double qmin = 1.0;
+  double epsilon = 1e-6;
+  bool normalise = false;
+  std::string backend = "ipopt";  // ipopt | nlopt | care
+  std::string gain_convention = "paper";
+};
+
+struct SweepHeatmap {
+  std::string x, y;                 // axis keys
+  std::string value;                // a results.csv column
+  std::string boundary;             // a column whose level set is drawn ("" : none)
+  double level = 0.0;               // the level of that column where the condition stops holding
+  std::string law;                  // which law's points ("": the first law)
+};
+
+struct SweepSpec {
+  std::string file;             // the spec's path
+  std::string name;
+  std::string description;
+  std::string base;             // the base scenario (absolute; relative to the spec in the file)
+  std::vector<std::string> laws;
+  std::vector<std::string> sets;  // KEY=VALUE applied to every point, before the axes
+  std::vector<SweepAxis> axes;    // in spec order; grid axes first vary slowest
+  SweepSamples samples;
+  std::uint64_t seed = 1;
+  std::string gains = "fixed";  // fixed | resynthesise
+  SweepSynthesis synthesis;
+  double divergence_threshold = 1e8;  // |state| above it: diverged
+  std::vector<SweepHeatmap> heatmaps;
+  YAML::Node yaml;  // as read (written back into sweep.json)
+};
+
+struct SweepPoint {
+  int index = 0;
+  std::string law;
+  std::vector<std::string> values;  // per axis, the value as applied (text)
+  std::vector<std::string> sets;    // every --set of this point: spec sets, law, axes
+};
+
+// Reads and validates a spec; InputError (file:line, field, what) for anything wrong, including
+// an axis key the scenario schema does not know and a base scenario that does not load.
+SweepSpec LoadSweepSpec(const std::string& path);
+
+// Every point, in index order: laws vary slowest, then the grid axes in spec order (the last
+// fastest), then the samples. A sampled value depends only on the seed, the axis and the sample
+// index (counter-based), and for lhs on the number of samples.
+std::vector<SweepPoint> ExpandPoints(const SweepSpec& spec);
+
+// Uniform [0, 1) from a counter: a function of (seed, stream, index) only.
+double CounterUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t index);
+
+// "{:.17g}": every double written so that it reads back to the same bits.
+std::string ExactNumber(double v);
+
+}  // namespace concord
