@@ -112,6 +112,38 @@ void Resynthesise(const SweepSpec& spec, Scenario& s) {
   s.gains = gains;
 }
 
+// Every k-th output sample (and the last), k = round(dt / output_dt); empty when k <= 1.
+SimulationResult Decimate(const SimulationResult& r, double dt, double output_dt) {
+  SimulationResult out;
+  const long k = output_dt > 0 ? std::lround(dt / output_dt) : 0;
+  if (k <= 1 || r.trajectory.size() < 3) return out;
+  out.integration = r.integration;  // everything but the trajectory, which is thinned
+  out.robots = r.robots;
+  out.adaptive_names = r.adaptive_names;
+  out.readings = r.readings;
+  out.n = r.n;
+  out.m = r.m;
+  out.followers = r.followers;
+  const Trajectory& a = r.trajectory;
+  Trajectory& b = out.trajectory;
+  b.state_size = a.state_size;
+  b.inputs = a.inputs;
+  b.quadratures = a.quadratures;
+  const std::size_t n = a.size(), kept = n / static_cast<std::size_t>(k) + 2;
+  b.t.reserve(kept);
+  b.y.reserve(kept * a.state_size);
+  b.u.reserve(kept * a.inputs);
+  b.q.reserve(kept * a.quadratures);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i % static_cast<std::size_t>(k) != 0 && i + 1 != n) continue;
+    b.t.push_back(a.t[i]);
+    b.y.insert(b.y.end(), a.y.begin() + i * a.state_size, a.y.begin() + (i + 1) * a.state_size);
+    if (a.inputs) b.u.insert(b.u.end(), a.u.begin() + i * a.inputs, a.u.begin() + (i + 1) * a.inputs);
+    if (a.quadratures) b.q.insert(b.q.end(), a.q.begin() + i * a.quadratures, a.q.begin() + (i + 1) * a.quadratures);
+  }
+  return out;
+}
+
 const ConditionCheck* Find(const std::vector<ConditionCheck>& v, const std::string& id, const std::string& reading = "") {
   for (const auto& c : v)
     if (c.id == id && (reading.empty() || c.reading == reading)) return &c;
@@ -293,9 +325,11 @@ SweepPointResult RunSweepPoint(SweepContext& ctx, const SweepPoint& p) {
                      {"r_LG_sym_margin", sym ? JNum(sym->margin) : nlohmann::json(nullptr)},
                      {"lmi_proof_min", JNum(lmi_proof)}, {"lmi_form8_min", JNum(lmi_form8)}};
     if (res.status == "ok") {
-      const LyapunovSeries L = LyapunovAlong(s, sim);
-      const BoundSeries B = BoundAlong(s, sim, ProofQbarMin(s));
-      const auto dyn = DynamicConditions(s, sim, L, B);
+      const SimulationResult coarse = Decimate(sim, spec.analysis_dt, s.integrator.output_dt);
+      const SimulationResult& an = coarse.trajectory.size() ? coarse : sim;
+      const LyapunovSeries L = LyapunovAlong(s, an);
+      const BoundSeries B = BoundAlong(s, an, ProofQbarMin(s));
+      const auto dyn = DynamicConditions(s, an, L, B);
       std::size_t nonpos = 0, mpos = 0, s14 = 0;
       double vmax = -INFINITY, mmin = INFINITY, tmin = kNaN;
       for (std::size_t k = 0; k < L.t.size(); ++k) {

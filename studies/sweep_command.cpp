@@ -68,7 +68,7 @@ std::uint64_t Fnv1a(const std::string& text, std::uint64_t h = 14695981039346656
 // What identifies a sweep's results: its points, columns, policies and the base's files.
 std::string Fingerprint(const SweepSpec& spec, const std::vector<SweepPoint>& points,
                         const std::vector<std::string>& columns, const std::string& gains_file) {
-  std::string text = spec.gains + "|" + ExactNumber(spec.divergence_threshold) + "|" + spec.synthesis.form + "|" +
+  std::string text = spec.gains + "|" + ExactNumber(spec.divergence_threshold) + "|" + ExactNumber(spec.analysis_dt) + "|" + spec.synthesis.form + "|" +
                      spec.synthesis.objective + "|" + ExactNumber(spec.synthesis.qmin) + "|" +
                      ExactNumber(spec.synthesis.epsilon) + "|" + spec.synthesis.backend + "|" +
                      spec.synthesis.gain_convention + (spec.synthesis.normalise ? "|n" : "|-");
@@ -376,6 +376,7 @@ int RunSweep(const SweepOptions& o) {
         {"epsilon", spec.synthesis.epsilon}, {"normalise", spec.synthesis.normalise},
         {"backend", spec.synthesis.backend}, {"gain_convention", spec.synthesis.gain_convention}}},
       {"divergence_threshold", spec.divergence_threshold},
+      {"analysis_dt", spec.analysis_dt},
       {"points", points.size()},
       {"status_counts", counts},
       {"columns", columns},

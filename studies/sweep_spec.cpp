@@ -168,6 +168,9 @@ SweepSpec LoadSweepSpec(const std::string& path) {
                                     spec.synthesis.objective, spec.synthesis.form));
   syn.Finish();
   spec.divergence_threshold = top.Positive("divergence_threshold", 1e8);
+  spec.analysis_dt = top.Number("analysis_dt", 0.1);
+  if (!(spec.analysis_dt >= 0) || !std::isfinite(spec.analysis_dt))
+    top.Fail("analysis_dt", fmt::format("expected a time >= 0 (0: the output grid), found {}", spec.analysis_dt));
 
   // Axes.
   bool any_sampled = false;

@@ -1,0 +1,301 @@
+#define BOOST_TEST_MODULE sweep
+#include <boost/test/unit_test.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "studies/sweep_spec.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kConcord = std::string(CONCORD_BINARY_DIR) + "/concord";
+const std::string kPaper = std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml";
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path Scratch() {
+  static const fs::path d = [] {
+    const fs::path p = fs::temp_directory_path() / ("concord_test_sweep_" + std::to_string(getpid()));
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+Run Shell(const std::string& cmd) {
+  const fs::path o = Scratch() / "stdout", e = Scratch() / "stderr";
+  const int status = std::system((cmd + " >" + o.string() + " 2>" + e.string()).c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = Slurp(o);
+  r.err = Slurp(e);
+  return r;
+}
+
+Run Concord(const std::string& args) { return Shell(kConcord + " " + args); }
+
+// A spec file in the scratch folder; base is the paper scenario unless the text names another.
+fs::path Spec(const std::string& name, const std::string& text) {
+  const fs::path p = Scratch() / (name + ".yaml");
+  std::ofstream(p) << "base: " << kPaper << "\n" << text;
+  return p;
+}
+
+// A tiny sweep: 2 x 3 = 6 points of 6 s, noise off.
+const std::string kSmall = R"(laws: [proposed]
+set: {horizon: 6, faults.noise_sigma: 0}
+axes:
+  - {key: law.r, values: [1, 5]}
+  - {key: lyapunov.gamma2, range: {from: 0.5, to: 2, n: 3, scale: log}}
+heatmaps:
+  - {x: law.r, y: lyapunov.gamma2, value: margin_min, boundary: margin_min, level: 0}
+)";
+
+// Long enough to be killed mid-run: 16 points of 10 s.
+const std::string kLonger = R"(laws: [proposed]
+set: {horizon: 10, faults.noise_sigma: 0}
+axes:
+  - {key: law.r, range: {from: 1, to: 10, n: 4}}
+  - {key: law.phi, values: [0.5, 1, 2, 4]}
+)";
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> v;
+  std::stringstream ss(text);
+  for (std::string l; std::getline(ss, l);) v.push_back(l);
+  return v;
+}
+
+void ExpectNothingWritten(const fs::path& dir) {
+  BOOST_TEST(!fs::exists(dir), dir << " was written");
+  for (const auto& e : fs::directory_iterator(dir.parent_path())) {
+    const std::string f = e.path().filename().string();
+    BOOST_TEST(f.find("." + dir.filename().string() + ".") == std::string::npos, "left behind: " << e.path());
+  }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(counter_based_samples_depend_on_seed_and_index_only) {
+  const double a = concord::CounterUniform(7, 0, 3), b = concord::CounterUniform(7, 0, 3);
+  BOOST_TEST(a == b);
+  BOOST_TEST(a >= 0.0);
+  BOOST_TEST(a < 1.0);
+  BOOST_TEST(concord::CounterUniform(7, 0, 4) != a);
+  BOOST_TEST(concord::CounterUniform(8, 0, 3) != a);
+  // Latin hypercube: one sample per stratum on each axis.
+  const fs::path spec = Spec("lhs", R"(seed: 3
+samples: {method: lhs, n: 10}
+axes:
+  - {key: law.r, bounds: [0, 10]}
+  - {key: law.phi, bounds: [0.1, 10], scale: log}
+)");
+  const auto s = concord::LoadSweepSpec(spec.string());
+  const auto points = concord::ExpandPoints(s);
+  BOOST_REQUIRE(points.size() == 10u);
+  std::vector<int> strata(10, 0);
+  for (const auto& p : points) strata[static_cast<int>(std::stod(p.values[0]))] += 1;
+  for (int k = 0; k < 10; ++k) BOOST_TEST(strata[k] == 1, "stratum " << k);
+  BOOST_TEST(concord::ExpandPoints(s)[4].values[1] == points[4].values[1]);
+}
+
+BOOST_AUTO_TEST_CASE(jobs_1_and_jobs_2_give_identical_results) {
+  const fs::path spec = Spec("small", kSmall);
+  const fs::path a = Scratch() / "small-j1", b = Scratch() / "small-j2";
+  const Run r1 = Concord("sweep " + spec.string() + " --out " + a.string() + " --jobs 1");
+  BOOST_REQUIRE_MESSAGE(r1.code == 0, r1.err);
+  const Run r2 = Concord("sweep " + spec.string() + " --out " + b.string() + " --jobs 2");
+  BOOST_REQUIRE_MESSAGE(r2.code == 0, r2.err);
+  const std::string csv = Slurp(a / "results.csv");
+  BOOST_TEST(csv == Slurp(b / "results.csv"));
+  BOOST_TEST(Slurp(a / "results.jsonl") == Slurp(b / "results.jsonl"));
+  const auto lines = Lines(csv);
+  BOOST_REQUIRE(lines.size() == 7u);  // header and 6 points
+  BOOST_TEST(lines[0].rfind("index,law,law.r,lyapunov.gamma2,status,diverged_time,reason,", 0) == 0u);
+  BOOST_TEST(lines[1].rfind("0,proposed,1,0.5,ok,,,", 0) == 0u, lines[1]);
+  BOOST_TEST(lines[6].rfind("5,proposed,5,2,ok,,,", 0) == 0u, lines[6]);
+  for (const char* col : {"margin_min", "vdot_nonpositive_fraction", "static_holds", "ise_1", "peak_u_5"})
+    BOOST_TEST(lines[0].find(col) != std::string::npos, "missing column " << col);
+  const auto doc = nlohmann::json::parse(Slurp(a / "sweep.json"));
+  BOOST_TEST(doc["schema"] == "concord.sweep/1");
+  BOOST_TEST(doc["points"] == 6);
+  BOOST_TEST(doc["base_scenario"]["horizon"].get<double>() == 6.0);
+  BOOST_TEST(doc["versions"]["concord"].is_string());
+  BOOST_TEST(Lines(Slurp(a / "timings.csv")).size() == 7u);
+  const auto first = nlohmann::json::parse(Lines(Slurp(a / "results.jsonl"))[0]);
+  BOOST_TEST(first["status"] == "ok");
+  BOOST_TEST(first["params"]["law.r"].get<double>() == 1.0);
+  BOOST_TEST(first["metrics"]["robots"].size() == 5u);
+  BOOST_TEST(first["lyapunov"]["vdot_nonpositive_fraction"].is_number());
+  // The heat map with its data, script and boundary; the page fetches nothing.
+  BOOST_TEST(fs::exists(a / "heatmaps" / "heatmap1_margin_min_law_r_lyapunov_gamma2.svg"));
+  BOOST_TEST(fs::exists(a / "heatmaps" / "heatmap1_margin_min_law_r_lyapunov_gamma2.gp"));
+  BOOST_TEST(fs::exists(a / "heatmaps" / "heatmap1_margin_min_law_r_lyapunov_gamma2.dat"));
+  const std::string html = Slurp(a / "summary.html");
+  BOOST_TEST(html.find("<svg") != std::string::npos);
+  BOOST_TEST(html.find("src=\"http") == std::string::npos);
+  BOOST_TEST(html.find("href=\"http") == std::string::npos);
+  // An existing DIR is refused without --force.
+  const Run again = Concord("sweep " + spec.string() + " --out " + a.string());
+  BOOST_TEST(again.code == 2);
+}
+
+BOOST_AUTO_TEST_CASE(resume_after_a_kill_gives_the_same_results) {
+  const fs::path spec = Spec("longer", kLonger);
+  const fs::path whole = Scratch() / "longer-whole", cut = Scratch() / "longer-cut";
+  const Run full = Concord("sweep " + spec.string() + " --out " + whole.string() + " --jobs 2");
+  BOOST_REQUIRE_MESSAGE(full.code == 0, full.err);
+
+  const fs::path journal = Scratch() / ".longer-cut.sweep-partial" / "journal.jsonl";
+  std::fflush(nullptr);  // the child must not flush the parent's buffered output
+  const pid_t pid = fork();
+  BOOST_REQUIRE(pid >= 0);
+  if (pid == 0) {
+    const std::string s = spec.string(), o = cut.string();
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execl(kConcord.c_str(), kConcord.c_str(), "sweep", s.c_str(), "--out", o.c_str(), "--jobs", "2", (char*)nullptr);
+    _exit(127);
+  }
+  // Kill it once a few points are journalled (header plus at least 3 lines), before the end.
+  bool killed = false;
+  for (int k = 0; k < 6000; ++k) {
+    if (fs::exists(journal) && Lines(Slurp(journal)).size() >= 4) {
+      killed = kill(pid, SIGKILL) == 0;
+      break;
+    }
+    int st = 0;
+    if (waitpid(pid, &st, WNOHANG) == pid) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  int st = 0;
+  waitpid(pid, &st, 0);
+  BOOST_REQUIRE_MESSAGE(killed && WIFSIGNALED(st), "the sweep ended before it could be killed");
+  BOOST_TEST(!fs::exists(cut));
+  const auto before = Lines(Slurp(journal)).size() - 1;
+  BOOST_TEST_MESSAGE("killed with " << before << " of 16 points journalled");
+  BOOST_TEST(before < 16u);
+  // A torn last line, as a kill in the middle of a write would leave.
+  std::ofstream(journal, std::ios::app) << R"({"index":15,"status":"ok","cells":["15","pro)";
+  // Without --resume the interrupted sweep is not silently discarded.
+  const Run refused = Concord("sweep " + spec.string() + " --out " + cut.string());
+  BOOST_TEST(refused.code == 2);
+  BOOST_TEST(refused.err.find("--resume") != std::string::npos, refused.err);
+  const Run resumed = Concord("sweep " + spec.string() + " --out " + cut.string() + " --resume --jobs 2");
+  BOOST_REQUIRE_MESSAGE(resumed.code == 0, resumed.err);
+  BOOST_TEST(Slurp(cut / "results.csv") == Slurp(whole / "results.csv"));
+  BOOST_TEST(Slurp(cut / "results.jsonl") == Slurp(whole / "results.jsonl"));
+  BOOST_TEST(!fs::exists(journal.parent_path()), "the journal folder is removed once the outputs are in place");
+}
+
+BOOST_AUTO_TEST_CASE(mpirun_with_2_ranks_gives_the_local_results) {
+  if (Shell("command -v mpirun").code != 0) {
+    BOOST_TEST_MESSAGE("SKIPPED: mpirun is not installed (scripts/setup.sh installs openmpi-bin)");
+    return;
+  }
+  const Run version = Concord("--version");
+  const fs::path spec = Spec("mpi", kSmall);
+  const fs::path local = Scratch() / "mpi-local", dist = Scratch() / "mpi-2ranks";
+  const Run r1 = Concord("sweep " + spec.string() + " --out " + local.string() + " --no-plots");
+  BOOST_REQUIRE_MESSAGE(r1.code == 0, r1.err);
+  const std::string root = geteuid() == 0 ? " --allow-run-as-root" : "";
+  const Run r2 = Shell("OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun" + root + " --oversubscribe -np 2 " +
+                       kConcord + " sweep " + spec.string() + " --out " + dist.string() + " --no-plots --jobs 1");
+  BOOST_REQUIRE_MESSAGE(r2.code == 0, r2.out + r2.err);
+  BOOST_TEST(Slurp(local / "results.csv") == Slurp(dist / "results.csv"));
+  const auto doc = nlohmann::json::parse(Slurp(dist / "sweep.json"));
+  BOOST_TEST(doc["options"]["ranks"] == 2, "not distributed: " << doc["options"]);
+  // Both ranks computed points.
+  bool rank1 = false;
+  for (const auto& l : Lines(Slurp(dist / "timings.csv"))) rank1 = rank1 || (l.size() > 2 && l.substr(l.size() - 2) == ",1");
+  BOOST_TEST(rank1, "rank 1 ran no point");
+}
+
+BOOST_AUTO_TEST_CASE(a_diverging_point_is_recorded_and_the_sweep_goes_on) {
+  // Euler at 0.4 s is unstable for the leader's mass 0.1 (|1 - 0.4 / 0.1| = 3): it blows up. A law.phi
+  // that is not a number is that point's failure.
+  const fs::path spec = Spec("diverge", R"(laws: [proposed]
+set: {horizon: 10, faults.noise_sigma: 0, integrator.name: euler}
+axes:
+  - {key: integrator.step, values: [0.002, 0.4]}
+  - {key: law.phi, values: [1, oops]}
+)");
+  const fs::path out = Scratch() / "diverge";
+  const Run r = Concord("sweep " + spec.string() + " --out " + out.string());
+  BOOST_REQUIRE_MESSAGE(r.code == 0, r.err);
+  const auto lines = Lines(Slurp(out / "results.jsonl"));
+  BOOST_REQUIRE(lines.size() == 4u);
+  const auto p0 = nlohmann::json::parse(lines[0]), p1 = nlohmann::json::parse(lines[1]),
+             p2 = nlohmann::json::parse(lines[2]), p3 = nlohmann::json::parse(lines[3]);
+  BOOST_TEST(p0["status"] == "ok");
+  BOOST_TEST(p1["status"] == "failed");
+  BOOST_TEST(p1["reason"].get<std::string>().find("law.phi") != std::string::npos, p1["reason"]);
+  BOOST_TEST(p2["status"] == "diverged");
+  BOOST_TEST(p2["diverged_time"].get<double>() > 0.0);
+  BOOST_TEST(p2["diverged_time"].get<double>() < 10.0);
+  BOOST_TEST(!p2["reason"].get<std::string>().empty());
+  BOOST_TEST(p3["status"] == "failed");
+  const auto csv = Lines(Slurp(out / "results.csv"));
+  BOOST_TEST(csv[3].find(",diverged,") != std::string::npos, csv[3]);
+}
+
+BOOST_AUTO_TEST_CASE(bad_specs_exit_2_and_write_nothing) {
+  struct Case {
+    std::string name, text, expect;
+  };
+  const std::vector<Case> cases = {
+      {"unknown_key", "axis:\n  - {key: law.r, values: [1]}\n", "did you mean 'axes'"},
+      {"unknown_axis_key", "axes:\n  - {key: law.rr, values: [1, 2]}\n", "axes[1].key"},
+      {"bad_range", "axes:\n  - {key: law.r, range: {from: -1, to: 5, n: 3, scale: log}}\n", "log range"},
+      {"no_points", "axes:\n  - {key: law.r, range: {from: 1, to: 5, n: 0}}\n", "axes[1].range.n"},
+      {"two_kinds", "axes:\n  - {key: law.r, values: [1], bounds: [0, 1]}\n", "exactly one of"},
+      {"bad_heatmap", "axes:\n  - {key: law.r, values: [1, 2]}\n  - {key: law.phi, values: [1, 2]}\n"
+                      "heatmaps:\n  - {x: law.r, y: law.phi, value: margn_min}\n", "did you mean 'margin_min'"},
+  };
+  for (const auto& c : cases) {
+    const fs::path spec = Spec(c.name, c.text);
+    const fs::path out = Scratch() / ("bad-" + c.name);
+    const Run r = Concord("sweep " + spec.string() + " --out " + out.string());
+    BOOST_TEST(r.code == 2, c.name << ": exit " << r.code << " " << r.err);
+    BOOST_TEST(r.err.find(c.expect) != std::string::npos, c.name << ": " << r.err);
+    BOOST_TEST(r.err.find(spec.string()) != std::string::npos, c.name << " does not name the spec: " << r.err);
+    ExpectNothingWritten(out);
+  }
+  // A missing base scenario.
+  const fs::path spec = Scratch() / "nobase.yaml";
+  std::ofstream(spec) << "base: no_such_scenario.yaml\naxes:\n  - {key: law.r, values: [1]}\n";
+  const fs::path out = Scratch() / "bad-nobase";
+  const Run r = Concord("sweep " + spec.string() + " --out " + out.string());
+  BOOST_TEST(r.code == 2);
+  BOOST_TEST(r.err.find("no_such_scenario.yaml") != std::string::npos, r.err);
+  BOOST_TEST(r.err.find("base") != std::string::npos, r.err);
+  ExpectNothingWritten(out);
+  // A missing spec, and --jobs 0.
+  BOOST_TEST(Concord("sweep " + (Scratch() / "none.yaml").string() + " --out " + out.string()).code == 2);
+  ExpectNothingWritten(out);
+  BOOST_TEST(Concord("sweep " + Spec("ok", kSmall).string() + " --out " + out.string() + " --jobs 0").code == 2);
+  ExpectNothingWritten(out);
+}
