@@ -78,7 +78,10 @@ nlohmann::json ValueJson(const std::string& v) {
 void AppendMatrix(std::string& key, const Eigen::MatrixXd& M) {
   key += fmt::format("[{}x{}", M.rows(), M.cols());
   for (int i = 0; i < M.rows(); ++i)
-    for (int j = 0; j < M.cols(); ++j) key += "," + ExactNumber(M(i, j));
+    for (int j = 0; j < M.cols(); ++j) {
+      key += ',';
+      key += ExactNumber(M(i, j));
+    }
   key += "]";
 }
 

@@ -73,10 +73,17 @@ std::string Fingerprint(const SweepSpec& spec, const std::vector<SweepPoint>& po
                      ExactNumber(spec.synthesis.epsilon) + "|" + spec.synthesis.backend + "|" +
                      spec.synthesis.gain_convention + (spec.synthesis.normalise ? "|n" : "|-");
   for (const auto& p : points) {
-    text += "\n" + std::to_string(p.index);
-    for (const auto& s : p.sets) text += "\t" + s;
+    text += '\n';
+    text += std::to_string(p.index);
+    for (const auto& s : p.sets) {
+      text += '\t';
+      text += s;
+    }
   }
-  for (const auto& c : columns) text += "," + c;
+  for (const auto& c : columns) {
+    text += ',';
+    text += c;
+  }
   text += Slurp(spec.base) + Slurp(gains_file);
   return fmt::format("{:016x}", Fnv1a(text));
 }

@@ -134,16 +134,42 @@ HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const st
   gp += "set output " + GpQuote(out.name + ".svg") + "\n";
   gp += "set title " + GpQuote(fmt::format("{} (law {}{})", h.value, law, fixed)) + " noenhanced\n";
   gp += "set xlabel " + GpQuote(h.x) + " noenhanced\nset ylabel " + GpQuote(h.y) + " noenhanced\n";
-  gp += "set datafile missing 'NaN'\nset key below noenhanced\n";
+  gp += "set datafile missing 'NaN'\nset key outside top center horizontal noenhanced\n";
   gp += "set palette defined (0 '#2c7bb6', 0.5 '#ffffbf', 1 '#d7191c')\n";
   if (ax->scale == "log") gp += "set logscale x\n";
   if (ay->scale == "log") gp += "set logscale y\n";
+  auto bounds = [](const SweepAxis& a) {
+    if (a.kind == "sampled") return std::make_pair(a.from, a.to);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& v : a.values) {
+      lo = std::min(lo, Value(v));
+      hi = std::max(hi, Value(v));
+    }
+    return std::make_pair(lo, hi);
+  };
+  const auto [x0, x1] = bounds(*ax);
+  const auto [y0, y1] = bounds(*ay);
+  if (x0 < x1) gp += fmt::format("set xrange [{}:{}]\n", ExactNumber(x0), ExactNumber(x1));
+  if (y0 < y1) gp += fmt::format("set yrange [{}:{}]\n", ExactNumber(y0), ExactNumber(y1));
   if (scatter) {
     gp += fmt::format("plot {} using 1:2:3 with points pt 7 ps 1.3 palette title {}\n", GpQuote(out.name + ".dat"),
                       GpQuote(h.value + " (sampled points)"));
     if (!h.boundary.empty()) out.note = "sampled axes: no boundary line (the points are not on a grid)";
   } else {
     const std::string bfile = out.name + ".boundary.dat";
+    if (!h.boundary.empty()) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto* r : sel) {
+        const double b = Value(r->cells[cb]);
+        if (std::isfinite(b)) {
+          lo = std::min(lo, b);
+          hi = std::max(hi, b);
+        }
+      }
+      if (!(lo <= h.level && h.level <= hi))
+        out.note = fmt::format("{} is in [{:.6g}, {:.6g}] on this grid, {} the level {:g} everywhere: no boundary to draw",
+                               h.boundary, lo, hi, hi < h.level ? "below" : "above", h.level);
+    }
     if (!h.boundary.empty()) {
       gp += "# The boundary: the level set of the boundary column (4th), traced by gnuplot's contour.\n";
       gp += "set contour base\nunset surface\nset cntrparam linear\n";
@@ -153,8 +179,8 @@ HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const st
       gp += "unset table\nunset contour\nset surface\n";
     }
     gp += "set view map\nset pm3d map corners2color mean\nset colorbox\n";
-    gp += "splot " + GpQuote(out.name + ".dat") + " using 1:2:3 with pm3d title " + GpQuote(h.value);
-    gp += ", \\\n      " + GpQuote(out.name + ".dat") + " using 1:2:(0) with points pt 7 ps 0.35 lc rgb '#444444' title 'points'";
+    gp += "splot " + GpQuote(out.name + ".dat") + " using 1:2:3 with pm3d notitle";
+    gp += ", \\\n      " + GpQuote(out.name + ".dat") + " using 1:2:(0) with points pt 7 ps 0.35 lc rgb '#444444' title 'sweep points'";
     if (!h.boundary.empty())
       gp += ", \\\n      " + GpQuote(bfile) +
             fmt::format(" using 1:2:(0) with lines lw 3 lc rgb 'black' title {}",

@@ -15,5 +15,5 @@ axes:
     range: {from: 0.1, to: 10, n: 8, scale: log}
 heatmaps:
   - {x: law.r, y: lyapunov.gamma2, value: margin_min, boundary: margin_min, level: 0}
-  - {x: law.r, y: lyapunov.gamma2, value: vdot_nonpositive_fraction, boundary: vdot_nonpositive_fraction, level: 0.99}
+  - {x: law.r, y: lyapunov.gamma2, value: vdot_nonpositive_fraction, boundary: vdot_nonpositive_fraction, level: 0.5}
   - {x: law.r, y: lyapunov.gamma2, value: ise_sum}
