@@ -1,5 +1,6 @@
 #include "studies/cluster.h"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include <fmt/format.h>
@@ -16,9 +17,18 @@ namespace concord {
 
 namespace {
 
+// The number of ranks a launcher started, 0 when none did: Open MPI's mpirun sets
+// OMPI_COMM_WORLD_SIZE; a direct launch by Slurm's srun (--mpi=pmix or pmi2) sets PMIX_RANK or
+// PMI_SIZE before MPI_Init, and the step's task count.
 int LauncherSize() {
-  const char* v = std::getenv("OMPI_COMM_WORLD_SIZE");
-  return v ? std::atoi(v) : 0;
+  auto number = [](const char* name) {
+    const char* v = std::getenv(name);
+    return v ? std::max(1, std::atoi(v)) : 0;
+  };
+  if (const int n = number("OMPI_COMM_WORLD_SIZE")) return n;
+  if (const int n = number("PMI_SIZE")) return n;
+  if (std::getenv("PMIX_RANK")) return std::max(1, number("SLURM_STEP_NUM_TASKS"));
+  return 0;
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The MPI ranks a sweep runs on (Open MPI), behind a small interface so that a build without MPI
-// still compiles. MPI is initialised only when the process was started by mpirun/srun under
-// Open MPI (OMPI_COMM_WORLD_SIZE set): a plain run is one process, never an MPI singleton.
+// still compiles. MPI is initialised only when a launcher started the process (Open MPI's mpirun:
+// OMPI_COMM_WORLD_SIZE; Slurm's srun with PMIx or PMI2: PMIX_RANK or PMI_SIZE): a plain run is one
+// process, never an MPI singleton.
 #pragma once
 
 #include <string>

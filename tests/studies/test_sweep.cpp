@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lib/graph.h"
 #include "studies/sweep_spec.h"
 
 namespace fs = std::filesystem;
@@ -120,6 +121,17 @@ axes:
   for (const auto& p : points) strata[static_cast<int>(std::stod(p.values[0]))] += 1;
   for (int k = 0; k < 10; ++k) BOOST_TEST(strata[k] == 1, "stratum " << k);
   BOOST_TEST(concord::ExpandPoints(s)[4].values[1] == points[4].values[1]);
+}
+
+BOOST_AUTO_TEST_CASE(ring_and_random_topologies_have_a_spanning_tree) {
+  BOOST_TEST(concord::RingTopology(5).HasSpanningTreeFromLeader());
+  BOOST_TEST(concord::RingTopology(5).a(1, 5) == 1.0);
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const concord::Graph g = concord::RandomTopology(7, seed);
+    BOOST_TEST(g.HasSpanningTreeFromLeader(), "seed " << seed);
+    BOOST_TEST((g.Adjacency() - concord::RandomTopology(7, seed).Adjacency()).norm() == 0.0);  // the seed decides
+  }
+  BOOST_TEST((concord::RandomTopology(7, 1).Adjacency() - concord::RandomTopology(7, 2).Adjacency()).norm() > 0.0);
 }
 
 BOOST_AUTO_TEST_CASE(jobs_1_and_jobs_2_give_identical_results) {
