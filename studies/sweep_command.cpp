@@ -162,8 +162,25 @@ void RemoveStaleTemporaries(const fs::path& parent, const std::string& name) {
 
 }  // namespace
 
+namespace {
+
+int RunSweepOn(const Cluster& cluster, const SweepOptions& o);
+
+}  // namespace
+
 int RunSweep(const SweepOptions& o) {
-  Cluster cluster;  // MPI_Init only under mpirun
+  Cluster cluster;  // MPI_Init only under a launcher
+  if (cluster.rank() == 0) return RunSweepOn(cluster, o);
+  try {
+    return RunSweepOn(cluster, o);
+  } catch (const InputError&) {
+    return 2;  // every rank reads the spec; rank 0 reports what is wrong with it
+  }
+}
+
+namespace {
+
+int RunSweepOn(const Cluster& cluster, const SweepOptions& o) {
   const bool root = cluster.rank() == 0;
   // Every rank reads and expands the spec the same way; a bad spec fails on every rank.
   const SweepSpec spec = LoadSweepSpec(o.spec);
@@ -410,5 +427,7 @@ int RunSweep(const SweepOptions& o) {
                              (out.final_path() / "results.csv").string(), (out.final_path() / "summary.html").string());
   return 0;
 }
+
+}  // namespace
 
 }  // namespace concord
