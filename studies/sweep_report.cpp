@@ -241,7 +241,10 @@ void WriteSweepReport(const fs::path& dir, const SweepSpec& spec, const std::vec
     std::string vals;
     if (a.kind == "sampled") vals = fmt::format("{} samples ({}, {} scale) in [{}, {}]", spec.samples.n, spec.samples.method, a.scale, a.from, a.to);
     else
-      for (std::size_t k = 0; k < a.values.size() && k < 12; ++k) vals += (k ? ", " : "") + a.values[k];
+      for (std::size_t k = 0; k < a.values.size() && k < 12; ++k) {
+        const double v = Value(a.values[k]);  // short in the page; results.csv has every digit
+        vals += (k ? ", " : "") + (std::isfinite(v) ? fmt::format("{:.6g}", v) : a.values[k]);
+      }
     if (a.kind != "sampled" && a.values.size() > 12) vals += fmt::format(", ... ({} values)", a.values.size());
     h += "<tr><td class=l><code>" + Html(a.key) + "</code></td><td class=l>" + Html(a.kind + (a.kind == "range" ? " (" + a.scale + ")" : "")) +
          "</td><td class=l>" + Html(vals) + "</td></tr>\n";

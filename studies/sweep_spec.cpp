@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <numeric>
 
@@ -149,8 +150,17 @@ SweepSpec LoadSweepSpec(const std::string& path) {
   }
 
   // Overrides for every point: {dotted.key: value}.
+  // Nested maps are merged key by key ({faults: {noise_sigma: 0}} is faults.noise_sigma=0), never
+  // replacing the base's whole map; lists and scalars are set as written.
   YamlReader set = top.Map("set");
-  for (const auto& k : set.Keys()) spec.sets.push_back(k + "=" + FlowText(set.Node(k)));
+  std::function<void(const std::string&, const YAML::Node&)> flatten = [&](const std::string& key, const YAML::Node& v) {
+    if (v.IsMap() && v.size() > 0) {
+      for (const auto& kv : v) flatten(key + "." + kv.first.Scalar(), kv.second);
+    } else {
+      spec.sets.push_back(key + "=" + FlowText(v));
+    }
+  };
+  for (const auto& k : set.Keys()) flatten(k, set.Node(k));
 
   spec.seed = top.Unsigned("seed", 1);
   spec.gains = top.Choice("gains", "fixed", {"fixed", "resynthesise"});
