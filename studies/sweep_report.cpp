@@ -147,6 +147,16 @@ HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const st
     }
     return std::make_pair(lo, hi);
   };
+  // The colour range of the value alone (the point markers and the boundary sit at z = 0).
+  double vlo = INFINITY, vhi = -INFINITY;
+  for (const auto* r : sel) {
+    const double v = Value(r->cells[cv]);
+    if (std::isfinite(v)) {
+      vlo = std::min(vlo, v);
+      vhi = std::max(vhi, v);
+    }
+  }
+  if (vlo < vhi) gp += fmt::format("set cbrange [{}:{}]\n", ExactNumber(vlo), ExactNumber(vhi));
   const auto [x0, x1] = bounds(*ax);
   const auto [y0, y1] = bounds(*ay);
   if (x0 < x1) gp += fmt::format("set xrange [{}:{}]\n", ExactNumber(x0), ExactNumber(x1));
