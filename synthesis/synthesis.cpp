@@ -53,11 +53,14 @@ double Objective(const std::string& objective, const Certificate& c) {
 }
 
 class EigenFunction;
+class MinorFunction;
 
 struct Formulation {
   nlp::Problem problem;
   int p_first = 0, q_var = -1, t_var = -1, eta_var = -1, s_var = -1, kappa_var = -1;
   std::shared_ptr<const EigenFunction> eigen;  // derivative-free: its variables map to P
+  std::shared_ptr<const MinorFunction> minors;  // derivative-free, blocks of size <= 2
+  std::vector<double> initial_step;             // NLopt's first steps (empty: its default)
 };
 
 // P (vech), L with P − s I = L Lᵀ, S with −M(P) − Q − εI = S Sᵀ, and per objective q, t, W, η, s, κ.
@@ -166,16 +169,11 @@ Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Synt
   return f;
 }
 
-// Derivative-free formulation (COBYLA): x = vech(P) only, with the eigenvalue functions
-// themselves as constraints and objective. They are not smooth where eigenvalues repeat (the x
-// and y axes decouple, so they come in pairs), which a derivative-free method does not mind.
-//
-// Scaling: x = vech(Z) with P = T (I + Z) Tᵀ, T the Cholesky factor of the start P0. The paper's
-// robots span masses 0.2..10, so entries of P differ by orders of magnitude; in these coordinates
-// every variable is O(1) at the start, and the box [-1, kCobylaUpper] makes NLopt's default
-// initial step (its rhobegin) 0.75 in each, a relative change of P instead of a quarter of the box.
-constexpr double kCobylaUpper = 1e3;
-
+// Derivative-free formulation (COBYLA) for problems that do not reduce to blocks of size <= 2:
+// x = vech(Z), P = T (I + Z) Tᵀ (T = I: a neutral start), with the eigenvalue functions themselves
+// as constraints and objective. They are not smooth where eigenvalues repeat, and on the paper's
+// robots (solved in full, decouple = false) COBYLA stopped short of the optimum by far more than
+// 1e-4 or at infeasible points, so its answers here are reported `feasible` at best.
 class EigenFunction {
  public:
   EigenFunction(Eigen::MatrixXd A, Eigen::MatrixXd B, SynthOptions o, Eigen::MatrixXd Q, Eigen::MatrixXd T)
@@ -222,12 +220,13 @@ class EigenFunction {
 };
 
 Formulation BuildDerivativeFree(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const SynthOptions& o,
-                                const Eigen::MatrixXd& Qfixed, const Eigen::MatrixXd& P0) {
+                                const Eigen::MatrixXd& Qfixed) {
   const int n = static_cast<int>(A.rows());
   const int v = VechSize(n);
   Formulation f;
-  f.p_first = f.problem.AddVariables("Z", v, -1.0, kCobylaUpper).offset;
-  auto fn = std::make_shared<EigenFunction>(A, B, o, Qfixed, Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(Sym(P0)).matrixL()));
+  // P = I + Z from Z = 0: a neutral start (COBYLA does not start from another backend's answer).
+  f.p_first = f.problem.AddVariables("Z", v, -o.bound, o.bound).offset;
+  auto fn = std::make_shared<EigenFunction>(A, B, o, Qfixed, Eigen::MatrixXd::Identity(n, n));
   f.eigen = fn;
   const int rows = o.objective == "max-qmin" && o.normalise ? 3 : 2;
   nlp::ConstraintFunctions cf;
@@ -243,6 +242,114 @@ Formulation BuildDerivativeFree(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
   return f;
 }
 
+// Derivative-free formulation for blocks of size d <= 2 (COBYLA on a decoupled problem): smooth
+// in every variable, unlike the eigenvalue functions. A symmetric 2x2 N is >= 0 iff N00 >= 0,
+// N11 >= 0 and det N >= 0. The third row is det N / ‖N‖_F: in units of N (about λ_min(N) when
+// λ_min << λ_max) and smooth where the eigenvalues coincide, as they do at many optima here.
+// Tried and worse, on a probe of 180 requests (masses 0.2-10, 10-90% of the supremum): det N
+// itself (15 bad: too small near P = 0 to stop COBYLA slipping into an indefinite P), det N / tr N,
+// λ_min(N) in closed form, and P = L Lᵀ + εI (evaluation limit). Variables: vech(P), then q
+// (max-qmin, max-rate), t (max-rate, min-cond: λ_max(P) <= t), s (min-cond: λ_min(P) >= s). The
+// start is P = I, a neutral point (COBYLA does not start from another backend's answer), or `start`.
+class MinorFunction {
+ public:
+  MinorFunction(Eigen::MatrixXd A, Eigen::MatrixXd B, SynthOptions o, Eigen::MatrixXd Q)
+      : A_(std::move(A)), B_(std::move(B)), o_(std::move(o)), Q_(std::move(Q)) {
+    const int n = static_cast<int>(A_.rows());
+    int next = VechSize(n);
+    if (o_.objective == "max-qmin" || o_.objective == "max-rate") q_ = next++;
+    if (o_.objective == "max-rate" || o_.objective == "min-cond") t_ = next++;
+    if (o_.objective == "min-cond") s_ = next++;
+    size_ = next;
+    blocks_ = 2 + (t_ >= 0 || (o_.objective == "max-qmin" && o_.normalise) ? 1 : 0);
+  }
+  int Size() const { return size_; }
+  int Rows() const { return blocks_ * RowsPerBlock(); }
+  int q() const { return q_; }
+  int t() const { return t_; }
+  int s() const { return s_; }
+  Eigen::MatrixXd P(const nlp::ConstVectorRef& x) const {
+    const int n = static_cast<int>(A_.rows());
+    Eigen::MatrixXd P(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j <= i; ++j) P(i, j) = P(j, i) = x(VechIndex(i, j));
+    return P;
+  }
+  void Constraints(const nlp::ConstVectorRef& x, nlp::VectorRef g) const {
+    const int n = static_cast<int>(A_.rows());
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+    const Eigen::MatrixXd P = this->P(x);
+    int row = 0;
+    Psd(P - (s_ >= 0 ? x(s_) : o_.epsilon) * I, g, row);
+    const Eigen::MatrixXd Qc = q_ >= 0 ? Eigen::MatrixXd((x(q_) + o_.epsilon) * I) : Eigen::MatrixXd(Q_ + o_.epsilon * I);
+    Psd(-ConditionMatrix(o_.form, A_, B_, P) - Qc, g, row);
+    // Normalised: λ_max(P) <= 1 − 1e-8, inside the certificate's 1 + 1e-9 despite COBYLA's slack.
+    if (t_ >= 0) Psd(x(t_) * I - P, g, row);
+    else if (blocks_ == 3) Psd((1.0 - 1e-8) * I - P, g, row);
+  }
+  double Cost(const nlp::ConstVectorRef& x) const {
+    if (o_.objective == "max-qmin") return -x(q_);
+    if (o_.objective == "max-rate") return -x(q_) / x(t_);
+    if (o_.objective == "min-cond") return x(t_) / x(s_);
+    return P(x).trace();  // min-trace; feasible (a constant cost would stop COBYLA at once)
+  }
+
+ private:
+  int RowsPerBlock() const { return A_.rows() == 1 ? 1 : 3; }
+  void Psd(const Eigen::MatrixXd& N, nlp::VectorRef g, int& row) const {
+    g(row++) = N(0, 0);
+    if (N.rows() == 1) return;
+    g(row++) = N(1, 1);
+    const double det = N(0, 0) * N(1, 1) - N(1, 0) * N(0, 1);
+    g(row++) = det / std::max(N.norm(), 1e-300);
+  }
+  Eigen::MatrixXd A_, B_;
+  SynthOptions o_;
+  Eigen::MatrixXd Q_;
+  int q_ = -1, t_ = -1, s_ = -1, size_ = 0, blocks_ = 2;
+};
+
+Formulation BuildMinors(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const SynthOptions& o,
+                        const Eigen::MatrixXd& Qfixed, const Eigen::MatrixXd* start = nullptr) {
+  const int n = static_cast<int>(A.rows());
+  auto fn = std::make_shared<MinorFunction>(A, B, o, Qfixed);
+  Formulation f;
+  const int v = VechSize(n);
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(fn->Size(), -o.bound), up = Eigen::VectorXd::Constant(fn->Size(), o.bound);
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(fn->Size());
+  for (int i = 0; i < n; ++i) x0(VechIndex(i, i)) = 1.0;  // P = I
+  if (fn->q() >= 0) {
+    if (o.objective == "max-rate") lo(fn->q()) = o.qmin;
+    x0(fn->q()) = o.objective == "max-rate" ? o.qmin : 0.0;
+  }
+  if (fn->t() >= 0) lo(fn->t()) = o.epsilon, x0(fn->t()) = 2.0;
+  if (fn->s() >= 0) lo(fn->s()) = o.epsilon, x0(fn->s()) = 0.5;
+  if (start) {  // consistent q and t
+    SetLower(x0, 0, *start);
+    if (fn->q() >= 0) x0(fn->q()) = std::max(lo(fn->q()), AdmittedQmin(o.form, A, B, *start) - 2 * o.epsilon);
+    if (fn->t() >= 0) x0(fn->t()) = linalg::MaxEigSym(*start) * (1 + 1e-6);
+    if (fn->s() >= 0) x0(fn->s()) = std::max(o.epsilon, linalg::MinEigSym(*start) * (1 - 1e-6));
+  }
+  f.p_first = f.problem.AddVariables("x", lo, up, x0).offset;
+  f.minors = fn;
+  f.initial_step.assign(fn->Size(), 0.5);  // P from I by halves; q, t, s alike
+  if (start) {  // a tenth of each variable, as the restarts
+    const double scale = std::max(x0.cwiseAbs().maxCoeff(), 1e-12);
+    for (int i = 0; i < x0.size(); ++i) f.initial_step[i] = 0.1 * std::max(std::abs(x0(i)), 1e-3 * scale);
+  }
+  (void)v;
+  nlp::ConstraintFunctions cf;
+  cf.value = [fn](const nlp::ConstVectorRef& x, nlp::VectorRef g) { fn->Constraints(x, g); };
+  cf.jacobian = [](const nlp::ConstVectorRef&, double*) {};  // derivative-free: never asked
+  f.problem.AddConstraint(nlp::MakeConstraint("psd_minors", Eigen::VectorXd::Zero(fn->Rows()),
+                                              Eigen::VectorXd::Constant(fn->Rows(), nlp::kInfinity), cf));
+  nlp::CostFunctions cost;
+  cost.value = [fn](const nlp::ConstVectorRef& x) { return fn->Cost(x); };
+  cost.gradient = [](const nlp::ConstVectorRef&, nlp::VectorRef) {};
+  f.problem.AddCost(nlp::MakeCost(o.objective, cost));
+  return f;
+}
+
 // A starting P: the proof form's Riccati solution, or its inverse for form8 (which then
 // satisfies A Y + Y Aᵀ − 2 B Bᵀ = −Y Q Y < 0).
 Eigen::MatrixXd StartingP(const std::string& form, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double q) {
@@ -254,6 +361,7 @@ Eigen::MatrixXd StartingP(const std::string& form, const Eigen::MatrixXd& A, con
 
 Eigen::MatrixXd ExtractP(const Formulation& f, const Eigen::VectorXd& x, int n) {
   if (f.eigen) return f.eigen->P(x);
+  if (f.minors) return f.minors->P(x);
   Eigen::MatrixXd P(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j <= i; ++j) P(i, j) = P(j, i) = x(f.p_first + VechIndex(i, j));
@@ -271,6 +379,77 @@ Eigen::MatrixXd ConditionMatrix(const std::string& form, const Eigen::MatrixXd& 
 double AdmittedQmin(const std::string& form, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                     const Eigen::MatrixXd& P) {
   return -linalg::MaxEigSym(ConditionMatrix(form, A, B, P));
+}
+
+// Why the reduction is exact. Let U be a k x k signed permutation matrix and T = I_d ⊗ U (U ⊗ I_d in
+// the blocked ordering). T is orthogonal and commutes with A, B Bᵀ and Q; both condition matrices
+// use B only through B Bᵀ, so M(T P Tᵀ) = T M(P) Tᵀ and T P Tᵀ has the spectra of P and of M(P) + Q,
+// hence the same feasibility and objective value. Form (8) is convex in P: its constraints are
+// LMIs, qa(P) = −λ_max(M(P)) is concave, the trace linear, and the level sets {sI <= P <= κ s I}
+// of the condition number and {qa >= η λ_max(P)} of the rate are convex. The proof form is
+// convex in Y = P⁻¹: congruence by Y turns M(P) + Q' <= 0 into A Y + Y Aᵀ − 2 B Bᵀ + Y Q' Y <= 0,
+// an LMI by a Schur complement (jointly in (Y, 1/q) when Q' = q I); P >= εI and P <= I are
+// Y <= I/ε and Y >= I, tr P = tr Y⁻¹ is convex and cond P = cond Y. So the mean of T P Tᵀ (of
+// T Y Tᵀ) over the 2^k k! matrices U is feasible and at least as good. The mean commutes with every
+// T, and only multiples of I commute with every signed permutation, so it is P1 ⊗ I_k (k x k
+// blocks c I). For such P, M(P) = M1(P1) ⊗ I_k, the spectra are those of P1 and M1(P1) + Q1, and
+// tr P = k tr P1: the n x n problem is the d x d one. Nothing holds without the exact structure:
+// a Q that is not Q1 ⊗ I_k (e.g. a full Q) breaks the invariance, and the full problem is solved.
+namespace {
+int AxisIndex(bool interleaved, int k, int d, int j, int a) { return interleaved ? j * k + a : a * d + j; }
+
+bool HasAxisStructure(const Eigen::MatrixXd& M, bool interleaved, int k, int d) {
+  for (int j1 = 0; j1 < d; ++j1)
+    for (int a1 = 0; a1 < k; ++a1)
+      for (int j2 = 0; j2 < d; ++j2)
+        for (int a2 = 0; a2 < k; ++a2) {
+          const double want = a1 == a2 ? M(AxisIndex(interleaved, k, d, j1, 0), AxisIndex(interleaved, k, d, j2, 0)) : 0.0;
+          if (M(AxisIndex(interleaved, k, d, j1, a1), AxisIndex(interleaved, k, d, j2, a2)) != want) return false;
+        }
+  return true;
+}
+}  // namespace
+
+Eigen::MatrixXd AxisBlocks::Expand(const Eigen::MatrixXd& P1) const {
+  const int d = static_cast<int>(P1.rows()), k = copies;
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(d * k, d * k);
+  for (int a = 0; a < k; ++a)
+    for (int i = 0; i < d; ++i)
+      for (int j = 0; j < d; ++j) P(AxisIndex(interleaved, k, d, i, a), AxisIndex(interleaved, k, d, j, a)) = P1(i, j);
+  return P;
+}
+
+std::optional<AxisBlocks> AxisDecoupling(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q) {
+  const int n = static_cast<int>(A.rows());
+  if (A.cols() != n || B.rows() != n || Q.rows() != n || Q.cols() != n) return std::nullopt;
+  const Eigen::MatrixXd G = B * B.transpose();
+  for (int k = n; k >= 2; --k) {
+    if (n % k) continue;
+    const int d = n / k;
+    for (bool interleaved : {true, false}) {
+      if (!HasAxisStructure(A, interleaved, k, d) || !HasAxisStructure(G, interleaved, k, d) ||
+          !HasAxisStructure(Q, interleaved, k, d))
+        continue;
+      AxisBlocks b;
+      b.copies = k;
+      b.interleaved = interleaved;
+      b.A1.resize(d, d);
+      b.Q1.resize(d, d);
+      Eigen::MatrixXd G1(d, d);
+      for (int i = 0; i < d; ++i)
+        for (int j = 0; j < d; ++j) {
+          const int r = AxisIndex(interleaved, k, d, i, 0), c = AxisIndex(interleaved, k, d, j, 0);
+          b.A1(i, j) = A(r, c);
+          G1(i, j) = G(r, c);
+          b.Q1(i, j) = Q(r, c);
+        }
+      // Any B1 with B1 B1ᵀ = G1 gives the same condition matrices.
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Sym(G1));
+      b.B1 = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+      return b;
+    }
+  }
+  return std::nullopt;
 }
 
 std::optional<double> Form8NullSpaceBound(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
@@ -296,28 +475,34 @@ const std::vector<std::string>& BackendNames() {
 }
 
 namespace {
-// Measured on the paper's five robots against Ipopt (tests/synthesis, backends_agree_...): with the
-// eigenvalue functions as constraints COBYLA either stops at an infeasible point or short of the
-// optimum by far more than 1e-4 (e.g. form8 max-qmin at m = 2: 0.357 vs 0.4), for every objective,
-// even started at the Riccati answer with the variables scaled by it. So it takes none until its
-// formulation reaches the 1e-4 bar; BuildDerivativeFree stays for that work.
-bool CobylaSupports(const std::string&, const std::string&) { return false; }
-// SLSQP on the Cholesky-slack form misses 1e-6 where: max-qmin at m = 10 (form8 0.0198012 vs
-// 0.0198020; proof normalised 2 ppm off), form8 max-rate (stops short on every robot), min-cond
-// (form8 at m = 10 and proof at m = 0.5: uncertified points). Elsewhere it agrees with Ipopt to 1e-6.
+// Measured on the paper's five robots (tests/synthesis, backends_agree_on_the_paper_robots).
+// COBYLA, on the decoupled 2x2 block with the minor rows (BuildMinors) and restarts, agrees with the
+// reference to 1e-4 for every objective but proof min-cond, whose infimum 1 is approached only as
+// P grows without bound: COBYLA's trust region never grows, so it stops at the evaluation limit
+// with a condition number 2-7% above Ipopt's (1.018-1.071 vs 1.0003-1.005).
+bool CobylaSupports(const std::string& form, const std::string& objective) {
+  return !(form == "proof" && objective == "min-cond");
+}
+// SLSQP (Cholesky slacks; form (8) on the decoupled block) misses 1e-6 for proof normalised
+// max-qmin (2.5e-6 at m = 10), form8 max-rate (stops at 0.0246 instead of 0.776 at m = 10, a
+// certified point it calls optimal), min-cond (form8 at m = 10: an infeasible point; proof at
+// m = 0.5: likewise). Elsewhere it agrees with the reference to 1e-6.
 bool SlsqpSupports(const std::string& form, const std::string& objective) {
-  return !(objective == "max-qmin" || objective == "min-cond" || (form == "form8" && objective == "max-rate"));
+  if (objective == "min-cond") return false;
+  if (form == "form8") return objective != "max-rate";
+  return objective != "max-qmin";  // proof: max-qmin normalised misses 1e-6 (unnormalised is analytic, but
+                                   // Supports cannot tell the two apart)
 }
 }  // namespace
 
 std::string CobylaScope() {
-  return " (nlopt/cobyla is not offered for any objective: on the paper's robots it does not reach the certified "
-         "optimum to 1e-4; use --algorithm slsqp or --backend ipopt)";
+  return " (nlopt/cobyla takes every objective but proof min-cond, whose infimum is approached only as P grows "
+         "without bound, which COBYLA's shrinking trust region does not follow to 1e-4; use --backend ipopt)";
 }
 
 std::string SlsqpScope() {
-  return " (nlopt/slsqp does not reach Ipopt's certified optimum to 1e-6 for max-qmin, min-cond and form8 "
-         "max-rate; use --backend ipopt)";
+  return " (nlopt/slsqp does not reach the certified optimum to 1e-6 for min-cond, form8 max-rate and proof "
+         "max-qmin; use --backend ipopt)";
 }
 
 bool Supports(const std::string& backend, const std::string& form, const std::string& objective) {
@@ -479,29 +664,81 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
     return finish(r);
   }
 
-  // NLP backends.
+  // NLP backends, on the per-axis block when the problem decouples exactly (AxisDecoupling). The
+  // gradient backends use it for form (8) only: the proof form is not convex in P, and from the
+  // block's Riccati start Ipopt stopped at a spurious stationary point (normalised max-qmin at
+  // m = 0.2: q = 2e-12, against 0.684) that the full problem does not show.
+  const bool derivative_free = o.backend == "nlopt" && o.algorithm == "cobyla";
+  const std::optional<AxisBlocks> axes =
+      o.decouple && (derivative_free || o.form == "form8") ? AxisDecoupling(A, B, Qreq) : std::nullopt;
+  const Eigen::MatrixXd As = axes ? axes->A1 : A, Bs = axes ? axes->B1 : B, Qs = axes ? axes->Q1 : Qreq;
+  const int ns = static_cast<int>(As.rows());
+  r.axis_copies = axes ? axes->copies : 1;
   const double q_start = o.objective == "max-qmin" ? 1.0 : linalg::MinEigSym(Qreq);
-  Eigen::MatrixXd P0 = StartingP(o.form, A, B, q_start);
+  Eigen::MatrixXd P0 = StartingP(o.form, As, Bs, q_start);
   if (o.objective == "max-qmin" && o.normalise) {
     const double l = linalg::MaxEigSym(P0);
     if (l > 0) P0 /= (1.2 * l);
   }
-  const bool derivative_free = o.backend == "nlopt" && o.algorithm == "cobyla";
+  const bool minors = derivative_free && ns <= 2;
+  // form8 max-rate starts from this backend's own max-qmin answer on the same block: it meets the
+  // floor with room (q0 below its λ_min(Q)), unlike the Riccati start, which admits far less than
+  // the floor at m = 0.2, where Ipopt's restoration phase then failed. COBYLA starts every form8
+  // objective so (its max-qmin, from P = I, is reliable: q may drop until P = I is feasible); from
+  // P = I itself it ended at infeasible points for 27 of 120 form8 requests (probe over masses
+  // 0.2-10 and 10-90% of the supremum).
+  bool own_start = false;
+  const bool fixed_q = !(o.objective == "max-qmin" || o.objective == "max-rate");
+  if (o.form == "form8" && ((o.objective == "max-rate" && !derivative_free) || (minors && o.objective != "max-qmin"))) {
+    SynthOptions pre = o;
+    pre.objective = "max-qmin";
+    pre.normalise = false;
+    pre.decouple = false;
+    pre.Q.reset();
+    const AgentResult sup = SynthesizeAgent(robot, As, Bs, pre);
+    const double need = fixed_q ? linalg::MaxEigSym(Qs) + 2 * o.epsilon : o.qmin;
+    if (sup.certificate.passed && sup.P.size() && sup.objective > need) {
+      P0 = sup.P;
+      own_start = true;
+    }
+  }
   // SLSQP on a constant cost stops at its first iterate (ftol_rel is met at once), before the
   // equalities are satisfied: give it the min-trace cost; any certified point answers "feasible".
   SynthOptions built = o;
   if (o.backend == "nlopt" && o.objective == "feasible") built.objective = "min-trace";
-  Formulation f = derivative_free ? BuildDerivativeFree(A, B, built, Qreq, P0) : Build(A, B, built, Qreq, P0);
+  Formulation f = minors            ? BuildMinors(As, Bs, built, Qs, own_start ? &P0 : nullptr)
+                  : derivative_free ? BuildDerivativeFree(As, Bs, built, Qs)
+                                    : Build(As, Bs, built, Qs, P0);
   nlp::SolverOptions so;
   so.tolerance = o.tolerance;
   so.constraint_tolerance = 1e-8;
   so.max_iterations = derivative_free ? std::max(o.max_iterations, 20000) : o.max_iterations;
   so.algorithm = o.algorithm;
+  so.initial_step = f.initial_step;
   const auto solver = nlp::MakeSolver(o.backend);
-  const nlp::SolveResult s = solver->Solve(f.problem, so);
+  nlp::SolveResult s = solver->Solve(f.problem, so);
+  if (minors) {
+    // COBYLA's trust region only shrinks: restart from its own answer with steps of a tenth of
+    // each variable until the cost settles.
+    int evaluations = s.iterations;
+    for (int k = 0; k < 10 && s.x.allFinite(); ++k) {
+      nlp::Problem again = f.problem;
+      again.SetInitialValues(s.x.cwiseMax(again.VariableLower()).cwiseMin(again.VariableUpper()));
+      const double scale = std::max(s.x.cwiseAbs().maxCoeff(), 1e-12);
+      so.initial_step.assign(s.x.size(), 0.0);
+      for (int i = 0; i < s.x.size(); ++i) so.initial_step[i] = 0.1 * std::max(std::abs(s.x(i)), 1e-3 * scale);
+      nlp::SolveResult next = solver->Solve(again, so);
+      evaluations += next.iterations;
+      if (!(next.constraint_violation <= so.constraint_tolerance) || !(next.objective <= s.objective + 1e-12 * std::abs(s.objective))) break;
+      const double change = std::abs(next.objective - s.objective) / std::max(std::abs(s.objective), 1e-300);
+      s = std::move(next);
+      if (change < 1e-12) break;
+    }
+    s.iterations = evaluations;
+  }
   r.iterations = s.iterations;
   r.solver_status = s.solver_status;
-  r.P = ExtractP(f, s.x, n);
+  r.P = axes ? axes->Expand(ExtractP(f, s.x, ns)) : ExtractP(f, s.x, n);
   const double qa = AdmittedQmin(o.form, A, B, r.P);
   r.Q = (o.objective == "max-qmin" || o.objective == "max-rate") ? Eigen::MatrixXd(std::max(qa, 0.0) * I) : Qreq;
   r.certificate = Certify(A, B, r.P, r.Q, o);
@@ -509,8 +746,7 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
   // On the box: the objective runs away.
   double top = 0.0;
   for (int k = 0; k < s.x.size(); ++k) top = std::max(top, std::abs(s.x(k)));
-  const bool on_box = s.x.size() && (derivative_free ? top >= 0.99 * kCobylaUpper || r.P.cwiseAbs().maxCoeff() >= 0.99 * o.bound
-                                                      : top >= 0.99 * o.bound);
+  const bool on_box = s.x.size() && (top >= 0.99 * o.bound || r.P.cwiseAbs().maxCoeff() >= 0.99 * o.bound);
   if (r.certificate.passed && on_box && (o.objective == "max-rate" || o.objective == "max-qmin")) {
     r.status = "unbounded";
     r.evidence = fmt::format("the optimum reached the variable bound {:g} with objective {:.6g} and growing", o.bound, r.objective);
@@ -526,6 +762,12 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
   if (r.certificate.passed && s.feasible()) {
     r.status = s.optimal() ? (o.objective == "feasible" ? "feasible" : "optimal") : "feasible";
     if (!s.optimal()) r.message = s.message;
+    if (derivative_free && !minors && r.status == "optimal") {
+      r.status = "feasible";
+      r.message = fmt::format("nlopt/cobyla on a {}x{} block (no exact decoupling into blocks of size <= 2): the "
+                              "eigenvalue formulation does not reach the optimum reliably, so this certified P is "
+                              "not claimed optimal", ns, ns);
+    }
     if (o.objective == "max-qmin") r.supremum = r.objective;
     return finish(r);
   }
@@ -542,6 +784,7 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
     std::optional<double> bound = o.form == "form8" ? Form8NullSpaceBound(A, B) : std::nullopt;
     SynthOptions sup = o;
     sup.objective = "max-qmin";
+    if (!Supports(r.backend, o.form, "max-qmin")) sup.backend = "ipopt";  // evidence only
     const AgentResult best = SynthesizeAgent(robot, A, B, sup);
     if (best.supremum) r.supremum = *best.supremum;
     if (bound && qreq >= *bound) {

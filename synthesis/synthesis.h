@@ -32,6 +32,9 @@ struct SynthOptions {
   double bound = 1e4;      // box on every variable; an optimum on it is reported unbounded
   double tolerance = 1e-10;
   int max_iterations = 3000;
+  // Solve the per-axis block when the problem decouples exactly (AxisDecoupling); false: always
+  // the full n x n problem. The answer is certified on the full P either way.
+  bool decouple = true;
 };
 
 // Recomputed from P alone, independently of the solver that produced it.
@@ -64,7 +67,22 @@ struct AgentResult {
   double wall_time_s = 0.0;
   std::string solver_status;
   SynthOptions options;
+  int axis_copies = 1;  // > 1: solved as one block of size n / axis_copies (AxisDecoupling)
 };
+
+// Exact axis decoupling. With A = A1 ⊗ I_k, B Bᵀ = G1 ⊗ I_k and Q = Q1 ⊗ I_k (the state ordered
+// (x, y, vx, vy): "interleaved"; or I_k ⊗ A1 etc. for (x, vx, y, vy)), the problem has an optimum
+// P = P1 ⊗ I_k, and P1 solves the same problem for (A1, B1, Q1) with B1 B1ᵀ = G1: see the proof at
+// AxisDecoupling in synthesis.cpp. Empty unless the structure holds exactly (entry by entry), for
+// the largest such k >= 2.
+struct AxisBlocks {
+  int copies = 1;
+  bool interleaved = true;
+  Eigen::MatrixXd A1, B1, Q1;
+  Eigen::MatrixXd Expand(const Eigen::MatrixXd& P1) const;  // P1 ⊗ I_k in the original ordering
+};
+std::optional<AxisBlocks> AxisDecoupling(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                         const Eigen::MatrixXd& Q);
 
 // Throws std::invalid_argument for a backend that cannot handle the request (e.g. care with
 // form8), a non-positive q or epsilon, or mismatched sizes. (A, B) must be stabilisable.

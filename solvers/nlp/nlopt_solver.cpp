@@ -215,6 +215,13 @@ SolveResult NloptSolver::Solve(const Problem& problem, const SolverOptions& opti
     return r;
   }
   const int n = problem.NumVariables();
+  if (!options.initial_step.empty()) {
+    bool ok = options.initial_step.size() == static_cast<std::size_t>(n);
+    for (double h : options.initial_step) ok = ok && h > 0 && std::isfinite(h);
+    if (!ok)
+      throw std::invalid_argument("nlp solver option 'initial_step' needs one finite step > 0 per variable (" +
+                                  std::to_string(n) + ")");
+  }
   std::vector<std::string> notes;
 
   // g_L <= g <= g_U as NLopt rows; infinite sides are dropped.
@@ -264,12 +271,20 @@ SolveResult NloptSolver::Solve(const Problem& problem, const SolverOptions& opti
     record("constraint_tol", detail::FormatNumber(ctol));
     opt.set_xtol_rel(options.tolerance);
     record("xtol_rel", detail::FormatNumber(options.tolerance));
-    opt.set_ftol_rel(options.tolerance);
-    record("ftol_rel", detail::FormatNumber(options.tolerance));
+    // COBYLA: no ftol test, which fires at infeasible iterates too (it stopped runs short of
+    // feasibility); its trust radius (xtol_rel) ends the run.
+    if (options.algorithm != "cobyla") {
+      opt.set_ftol_rel(options.tolerance);
+      record("ftol_rel", detail::FormatNumber(options.tolerance));
+    }
     opt.set_maxeval(options.max_iterations);
     record("maxeval", std::to_string(options.max_iterations));
     opt.set_maxtime(options.max_time_s);
     record("maxtime", detail::FormatNumber(options.max_time_s));
+    if (!options.initial_step.empty()) {
+      opt.set_initial_step(options.initial_step);
+      record("initial_step", "per variable");
+    }
     opt.set_stopval(kUnboundedObjective);
     record("stopval", detail::FormatNumber(kUnboundedObjective));
 

@@ -51,6 +51,9 @@ struct SolverOptions {
   std::string algorithm = "slsqp";
   // Ipopt: hessian_approximation exact (when the problem has every Hessian) or limited-memory.
   bool exact_hessian = true;
+  // NLopt: the first step in each variable (COBYLA's initial trust radius, per variable after its
+  // rescaling); empty: NLopt's default. Ipopt ignores it.
+  std::vector<double> initial_step;
 };
 
 struct SolveResult {

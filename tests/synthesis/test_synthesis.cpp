@@ -7,6 +7,7 @@
 
 #include "lib/agent.h"
 #include "lib/graph.h"
+#include "solvers/linalg/certificates.h"
 #include "solvers/nlp/solver.h"
 #include "synthesis/network_r.h"
 #include "synthesis/poly.h"
@@ -200,9 +201,6 @@ SynthOptions PaperCase(const std::string& backend, const std::string& form, cons
 
 BOOST_DATA_TEST_CASE(backends_agree_on_the_paper_robots,
                      bdata::make(std::vector<std::string>{"form8", "proof"}) * bdata::make(kCases), form, c) {
-  // form8 max-rate is left out: Ipopt, the only backend offered, stops in its restoration phase at
-  // m = 0.2 (at m = 2, 10 and 0.5 it is certified). Open: see the scalar derivation below.
-  if (form == "form8" && c == "max-rate") return;
   for (std::size_t k = 0; k < kPaperMasses.size(); ++k) {
     const double m = kPaperMasses[k];
     const Agent ag = DoubleIntegratorAgent(static_cast<int>(k) + 1, m);
@@ -255,17 +253,108 @@ BOOST_AUTO_TEST_CASE(care_solutions_are_stabilising_on_the_paper_robots) {
   }
 }
 
-// Refusals the CLI turns into exit 2 ("--backend nlopt --algorithm cobyla", "--backend nlopt --form
-// form8 --objective max-qmin"): backends that do not reach the agreement bar are not offered.
+// Refusals the CLI turns into exit 2 ("--backend nlopt --algorithm cobyla --form proof --objective
+// min-cond", "--backend nlopt --form form8 --objective max-rate"): backends that do not reach the
+// agreement bar are not offered.
 BOOST_AUTO_TEST_CASE(supports_refuses_what_does_not_reach_the_bar) {
   for (const std::string form : {"form8", "proof"})
-    for (const auto& obj : ObjectiveNames()) BOOST_TEST(!Supports("nlopt/cobyla", form, obj));
-  for (const std::string obj : {"max-qmin", "max-rate", "min-cond"}) BOOST_TEST(!Supports("nlopt/slsqp", "form8", obj));
+    for (const auto& obj : ObjectiveNames())
+      BOOST_TEST(Supports("nlopt/cobyla", form, obj) == !(form == "proof" && obj == "min-cond"), form << " " << obj);
+  for (const std::string obj : {"max-rate", "min-cond"}) BOOST_TEST(!Supports("nlopt/slsqp", "form8", obj));
   for (const std::string obj : {"max-qmin", "min-cond"}) BOOST_TEST(!Supports("nlopt/slsqp", "proof", obj));
-  for (const std::string obj : {"feasible", "min-trace"}) BOOST_TEST(Supports("nlopt/slsqp", "form8", obj));
+  for (const std::string obj : {"feasible", "max-qmin", "min-trace"}) BOOST_TEST(Supports("nlopt/slsqp", "form8", obj));
   for (const std::string obj : {"feasible", "max-rate", "min-trace"}) BOOST_TEST(Supports("nlopt/slsqp", "proof", obj));
-  BOOST_CHECK_THROW(SynthesizeAgent(1, M1(-1.0), M1(1.0), Opt("nlopt/cobyla", "proof", "min-trace")), std::invalid_argument);
-  BOOST_TEST(!CobylaScope().empty());
+  const Agent ag = DoubleIntegratorAgent(1, 2.0);
+  BOOST_CHECK_THROW(SynthesizeAgent(1, ag.A, ag.B, Opt("nlopt/cobyla", "proof", "min-cond")), std::invalid_argument);
+  BOOST_CHECK_THROW(SynthesizeAgent(1, ag.A, ag.B, Opt("nlopt/slsqp", "form8", "max-rate", 0.2)), std::invalid_argument);
+  BOOST_TEST(CobylaScope().find("min-cond") != std::string::npos);
+  BOOST_TEST(SlsqpScope().find("max-rate") != std::string::npos);
+}
+
+// The paper's robots, state (x, y, vx, vy): A = A1 ⊗ I2 with A1 = [[0, 1], [0, −1/m]], B Bᵀ =
+// diag(0, 1/m²) ⊗ I2, so with Q = q I the problem is one 2x2 block per axis (proof at
+// AxisDecoupling). Any coupling in Q, or Q's axes weighted differently, is not decoupled.
+BOOST_AUTO_TEST_CASE(axis_decoupling_only_where_exact) {
+  const double m = 2.0;
+  const Agent ag = DoubleIntegratorAgent(1, m);
+  const auto d = AxisDecoupling(ag.A, ag.B, Eigen::MatrixXd::Identity(4, 4));
+  BOOST_REQUIRE(d.has_value());
+  BOOST_TEST(d->copies == 2);
+  BOOST_TEST(d->interleaved);
+  const Eigen::Matrix2d A1 = (Eigen::Matrix2d() << 0, 1, 0, -1 / m).finished();
+  BOOST_TEST((d->A1 - A1).norm() == 0.0);
+  BOOST_TEST((d->B1 * d->B1.transpose() - Eigen::Vector2d(0, 1 / (m * m)).asDiagonal().toDenseMatrix()).norm() < 1e-15);
+  const Eigen::Matrix2d P1 = (Eigen::Matrix2d() << 2, 0.5, 0.5, 1).finished();
+  const Eigen::MatrixXd P = d->Expand(P1);
+  BOOST_TEST(P(0, 0) == 2.0);
+  BOOST_TEST(P(1, 1) == 2.0);
+  BOOST_TEST(P(0, 2) == 0.5);
+  BOOST_TEST(P(1, 3) == 0.5);
+  BOOST_TEST(P(0, 1) == 0.0);
+  BOOST_TEST(P(0, 3) == 0.0);
+  // M(P1 ⊗ I) = M1(P1) ⊗ I for both forms.
+  for (const std::string form : {"form8", "proof"})
+    BOOST_TEST((ConditionMatrix(form, ag.A, ag.B, P) - d->Expand(ConditionMatrix(form, d->A1, d->B1, P1))).norm() < 1e-14);
+  // Per-axis Q = diag(1, 3) ⊗ I2 still decouples; a coupling or unequal axes do not.
+  Eigen::MatrixXd Q = Eigen::Vector4d(1, 1, 3, 3).asDiagonal();
+  BOOST_TEST(AxisDecoupling(ag.A, ag.B, Q).has_value());
+  Q = Eigen::Vector4d(1, 2, 3, 3).asDiagonal();
+  BOOST_TEST(!AxisDecoupling(ag.A, ag.B, Q).has_value());
+  Q = Eigen::MatrixXd::Identity(4, 4);
+  Q(0, 1) = Q(1, 0) = 0.1;
+  BOOST_TEST(!AxisDecoupling(ag.A, ag.B, Q).has_value());
+  // A robot whose axes differ (drag on x only) is not decoupled.
+  Eigen::MatrixXd A = ag.A;
+  A(3, 3) = 0.0;
+  BOOST_TEST(!AxisDecoupling(A, ag.B, Eigen::MatrixXd::Identity(4, 4)).has_value());
+}
+
+// The reduction is exact: Ipopt on the 2x2 block and on the full 4x4 problem reach the same
+// certified value (form (8), where the block is used), and a non-decoupled request is solved in full.
+BOOST_AUTO_TEST_CASE(reduced_and_full_problems_agree) {
+  for (double m : {0.2, 10.0, 2.0, 0.5})
+    for (const std::string c : {"max-qmin", "max-qmin/normalised", "max-rate", "min-trace", "min-cond"}) {
+      // Open: Ipopt on the full form8 max-rate problem at m = 0.2 ends in a failed restoration.
+      if (c == "max-rate" && m == 0.2) continue;
+      const Agent ag = DoubleIntegratorAgent(1, m);
+      SynthOptions o = PaperCase("ipopt", "form8", c, m);
+      const AgentResult reduced = SynthesizeAgent(1, ag.A, ag.B, o);
+      o.decouple = false;
+      const AgentResult full = SynthesizeAgent(1, ag.A, ag.B, o);
+      BOOST_TEST_INFO(c << " m = " << m << ": " << reduced.objective << " vs " << full.objective << " " << full.message);
+      BOOST_TEST(reduced.axis_copies == 2);
+      BOOST_TEST(full.axis_copies == 1);
+      BOOST_TEST(reduced.status == "optimal");
+      BOOST_TEST(full.status == "optimal");
+      BOOST_TEST(Rel(reduced.objective, full.objective) < 1e-6);
+    }
+  // A Q coupling the axes: solved in full, and certified for that Q.
+  const Agent ag = DoubleIntegratorAgent(1, 2.0);
+  SynthOptions o = Opt("ipopt", "form8", "min-trace", 0.1);
+  Eigen::MatrixXd Q = 0.1 * Eigen::MatrixXd::Identity(4, 4);
+  Q(0, 1) = Q(1, 0) = 0.05;
+  o.Q = Q;
+  const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, o);
+  BOOST_TEST(r.axis_copies == 1);
+  BOOST_TEST(r.status == "optimal", r.message);
+  BOOST_TEST(r.certificate.passed);
+  BOOST_TEST(linalg::MaxEigSym(ConditionMatrix("form8", ag.A, ag.B, r.P) + Q) < 0.0);
+}
+
+// COBYLA without the 2x2 reduction falls back to the eigenvalue formulation, which is not reliable:
+// whatever it returns is at best `feasible`, never claimed optimal.
+BOOST_AUTO_TEST_CASE(cobyla_in_full_never_claims_optimal) {
+  const Agent ag = DoubleIntegratorAgent(1, 0.5);
+  SynthOptions o = Opt("nlopt/cobyla", "form8", "min-trace", 0.4);
+  o.decouple = false;
+  const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, o);
+  BOOST_TEST(r.axis_copies == 1);
+  BOOST_TEST(r.status != "optimal");
+  if (r.status == "feasible") BOOST_TEST(r.certificate.passed);
+  o.decouple = true;
+  const AgentResult b = SynthesizeAgent(1, ag.A, ag.B, o);
+  BOOST_TEST(b.axis_copies == 2);
+  BOOST_TEST(b.status == "optimal", b.message);
 }
 
 // Form (8), scalar: 2 a p − 2 b² < −q. For a < 0 the largest q at p is 2 b² + 2 |a| p, so
