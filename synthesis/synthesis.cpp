@@ -57,13 +57,13 @@ class MinorFunction;
 
 struct Formulation {
   nlp::Problem problem;
-  int p_first = 0, q_var = -1, t_var = -1, eta_var = -1, s_var = -1, kappa_var = -1;
+  int p_first = 0, q_var = -1, t_var = -1, s_var = -1, kappa_var = -1;
   std::shared_ptr<const EigenFunction> eigen;  // derivative-free: its variables map to P
   std::shared_ptr<const MinorFunction> minors;  // derivative-free, blocks of size <= 2
   std::vector<double> initial_step;             // NLopt's first steps (empty: its default)
 };
 
-// P (vech), L with P − s I = L Lᵀ, S with −M(P) − Q − εI = S Sᵀ, and per objective q, t, W, η, s, κ.
+// P (vech), L with P − s I = L Lᵀ, S with −M(P) − Q − εI = S Sᵀ, and per objective q, t, W, s, κ (max-rate: cost −q/t).
 Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const SynthOptions& o,
                   const Eigen::MatrixXd& Qfixed, const Eigen::MatrixXd& P0) {
   const int n = static_cast<int>(A.rows());
@@ -84,7 +84,6 @@ Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Synt
     w_first = pb.AddVariables("W", v, -bnd, bnd).offset;
     if (!(o.objective == "max-qmin")) f.t_var = pb.AddVariables("t", 1, eps, bnd).offset;
   }
-  if (o.objective == "max-rate") f.eta_var = pb.AddVariables("eta", 1, 0.0, bnd).offset;
   if (o.objective == "min-cond") {
     f.s_var = pb.AddVariables("s", 1, eps, bnd).offset;
     f.kappa_var = pb.AddVariables("kappa", 1, 1.0, bnd).offset;
@@ -121,11 +120,6 @@ Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Synt
     for (int i = 0; i < n; ++i) up[i][i] += f.t_var >= 0 ? Poly::Variable(f.t_var) : Poly::Constant(1.0);
     pb.AddConstraint(MakePolyConstraint("tI_minus_P_eq_WWt", Vech(up), Eigen::VectorXd::Zero(v), Eigen::VectorXd::Zero(v)));
   }
-  if (o.objective == "max-rate") {  // q − η t >= 0
-    Poly g = Poly::Variable(f.q_var) - Multiply(Poly::Variable(f.eta_var), Poly::Variable(f.t_var));
-    pb.AddConstraint(MakePolyConstraint("q_ge_eta_t", {g}, Eigen::VectorXd::Zero(1),
-                                        Eigen::VectorXd::Constant(1, nlp::kInfinity)));
-  }
   if (o.objective == "min-cond") {  // κ s − t >= 0
     Poly g = Multiply(Poly::Variable(f.kappa_var), Poly::Variable(f.s_var)) - Poly::Variable(f.t_var);
     pb.AddConstraint(MakePolyConstraint("kappa_s_ge_t", {g}, Eigen::VectorXd::Zero(1),
@@ -134,11 +128,30 @@ Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Synt
 
   Poly cost;
   if (o.objective == "max-qmin") cost = Poly::Variable(f.q_var, -1.0);
-  if (o.objective == "max-rate") cost = Poly::Variable(f.eta_var, -1.0);
   if (o.objective == "min-trace")
     for (int i = 0; i < n; ++i) cost += Poly::Variable(f.p_first + VechIndex(i, i));
   if (o.objective == "min-cond") cost = Poly::Variable(f.kappa_var);
-  pb.AddCost(MakePolyCost(o.objective, cost));
+  // max-rate: the cost −q/t itself (t >= ε > 0). The epigraph form (max η with q − η t >= 0)
+  // failed on 12 of 60 form8 requests (masses 0.2-10, floors 10-90% of the supremum; restoration
+  // failed or local infeasibility, among them the paper's m = 0.2), all solved with this cost.
+  if (o.objective == "max-rate") {
+    const int qv = f.q_var, tv = f.t_var;
+    nlp::CostFunctions cf;
+    cf.value = [qv, tv](const nlp::ConstVectorRef& x) { return -x(qv) / x(tv); };
+    cf.gradient = [qv, tv](const nlp::ConstVectorRef& x, nlp::VectorRef g) {
+      g(qv) = -1.0 / x(tv);
+      g(tv) = x(qv) / (x(tv) * x(tv));
+    };
+    cf.hessian_pattern = {{tv, qv}, {tv, tv}};
+    cf.hessian = [qv, tv](const nlp::ConstVectorRef& x, double* h) {
+      const double t = x(tv);
+      h[0] = 1.0 / (t * t);
+      h[1] = -2.0 * x(qv) / (t * t * t);
+    };
+    pb.AddCost(nlp::MakeCost(o.objective, cf));
+  } else {
+    pb.AddCost(MakePolyCost(o.objective, cost));
+  }
 
   // Start from P0 with every slack consistent where it can be.
   Eigen::VectorXd x = pb.InitialValues();
@@ -158,7 +171,6 @@ Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Synt
     if (f.t_var >= 0) x(f.t_var) = t0;
     SetLower(x, w_first, ClippedCholesky(t0 * I - P0, 1e-6));
   }
-  if (f.eta_var >= 0) x(f.eta_var) = q0 / x(f.t_var);
   if (f.s_var >= 0) {
     const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Sym(P0)).eigenvalues().minCoeff();
     x(f.s_var) = std::max(eps, 0.5 * lmin);
@@ -484,9 +496,9 @@ bool CobylaSupports(const std::string& form, const std::string& objective) {
   return !(form == "proof" && objective == "min-cond");
 }
 // SLSQP (Cholesky slacks; form (8) on the decoupled block) misses 1e-6 for proof normalised
-// max-qmin (2.5e-6 at m = 10), form8 max-rate (stops at 0.0246 instead of 0.776 at m = 10, a
-// certified point it calls optimal), min-cond (form8 at m = 10: an infeasible point; proof at
-// m = 0.5: likewise). Elsewhere it agrees with the reference to 1e-6.
+// max-qmin (2.5e-6 at m = 10), form8 max-rate (NLopt's "more than iter SQP iterations" at 0.133,
+// 0.025, 0.104 instead of 0.806, 0.776, 0.713 for m = 0.2, 10, 2), min-cond (form8 at m = 10 and
+// proof at m = 0.5: infeasible points). Elsewhere it agrees with the reference to 1e-6.
 bool SlsqpSupports(const std::string& form, const std::string& objective) {
   if (objective == "min-cond") return false;
   if (form == "form8") return objective != "max-rate";
@@ -746,7 +758,9 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
   // On the box: the objective runs away.
   double top = 0.0;
   for (int k = 0; k < s.x.size(); ++k) top = std::max(top, std::abs(s.x(k)));
-  const bool on_box = s.x.size() && (top >= 0.99 * o.bound || r.P.cwiseAbs().maxCoeff() >= 0.99 * o.bound);
+  // max-rate has no η variable (cost −q/t): an η beyond the box counts as reaching it.
+  const bool on_box = s.x.size() && (top >= 0.99 * o.bound || r.P.cwiseAbs().maxCoeff() >= 0.99 * o.bound ||
+                                     (o.objective == "max-rate" && r.objective >= 0.99 * o.bound));
   if (r.certificate.passed && on_box && (o.objective == "max-rate" || o.objective == "max-qmin")) {
     r.status = "unbounded";
     r.evidence = fmt::format("the optimum reached the variable bound {:g} with objective {:.6g} and growing", o.bound, r.objective);

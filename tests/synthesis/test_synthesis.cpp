@@ -314,8 +314,6 @@ BOOST_AUTO_TEST_CASE(axis_decoupling_only_where_exact) {
 BOOST_AUTO_TEST_CASE(reduced_and_full_problems_agree) {
   for (double m : {0.2, 10.0, 2.0, 0.5})
     for (const std::string c : {"max-qmin", "max-qmin/normalised", "max-rate", "min-trace", "min-cond"}) {
-      // Open: Ipopt on the full form8 max-rate problem at m = 0.2 ends in a failed restoration.
-      if (c == "max-rate" && m == 0.2) continue;
       const Agent ag = DoubleIntegratorAgent(1, m);
       SynthOptions o = PaperCase("ipopt", "form8", c, m);
       const AgentResult reduced = SynthesizeAgent(1, ag.A, ag.B, o);
@@ -339,6 +337,25 @@ BOOST_AUTO_TEST_CASE(reduced_and_full_problems_agree) {
   BOOST_TEST(r.status == "optimal", r.message);
   BOOST_TEST(r.certificate.passed);
   BOOST_TEST(linalg::MaxEigSym(ConditionMatrix("form8", ag.A, ag.B, r.P) + Q) < 0.0);
+}
+
+// Form (8) max-rate over floors from 10% to 90% of the supremum 2 / (1 + m²): Ipopt on the full
+// problem and COBYLA on the block (from P = I) reach the same certified rate. The epigraph form
+// max η, q >= η t failed on several of these (the paper's m = 0.2 at 50% among them).
+BOOST_AUTO_TEST_CASE(form8_max_rate_over_floors) {
+  for (double m : {0.2, 0.5, 10.0})
+    for (double frac : {0.1, 0.5, 0.9}) {
+      const Agent ag = DoubleIntegratorAgent(1, m);
+      SynthOptions o = Opt("ipopt", "form8", "max-rate", frac * 2.0 / (1.0 + m * m));
+      o.decouple = false;
+      const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, o);
+      const AgentResult c = SynthesizeAgent(1, ag.A, ag.B, Opt("nlopt/cobyla", "form8", "max-rate", o.qmin));
+      BOOST_TEST_INFO("m = " << m << " floor " << o.qmin << ": " << r.objective << " vs " << c.objective << " " << r.message);
+      BOOST_TEST(r.status == "optimal");
+      BOOST_TEST(c.status == "optimal");
+      BOOST_TEST(r.certificate.qmin_admitted >= o.qmin * (1 - 1e-9));
+      BOOST_TEST(Rel(c.objective, r.objective) < 1e-4);
+    }
 }
 
 // COBYLA without the 2x2 reduction falls back to the eigenvalue formulation, which is not reliable:
