@@ -57,13 +57,13 @@ class MinorFunction;
 
 struct Formulation {
   nlp::Problem problem;
-  int p_first = 0, q_var = -1, t_var = -1, s_var = -1, kappa_var = -1;
+  int p_first = 0, q_var = -1, t_var = -1, s_var = -1;
   std::shared_ptr<const EigenFunction> eigen;  // derivative-free: its variables map to P
   std::shared_ptr<const MinorFunction> minors;  // derivative-free, blocks of size <= 2
   std::vector<double> initial_step;             // NLopt's first steps (empty: its default)
 };
 
-// P (vech), L with P − s I = L Lᵀ, S with −M(P) − Q − εI = S Sᵀ, and per objective q, t, W, s, κ (max-rate: cost −q/t).
+// P (vech), L with P − s I = L Lᵀ, S with −M(P) − Q − εI = S Sᵀ, and per objective q, t, W, s (max-rate: cost −q/t; min-cond: t/s).
 Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const SynthOptions& o,
                   const Eigen::MatrixXd& Qfixed, const Eigen::MatrixXd& P0) {
   const int n = static_cast<int>(A.rows());
@@ -86,7 +86,6 @@ Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Synt
   }
   if (o.objective == "min-cond") {
     f.s_var = pb.AddVariables("s", 1, eps, bnd).offset;
-    f.kappa_var = pb.AddVariables("kappa", 1, 1.0, bnd).offset;
   }
 
   const PolyMatrix P = SymmetricVariable(n, f.p_first);
@@ -120,33 +119,32 @@ Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Synt
     for (int i = 0; i < n; ++i) up[i][i] += f.t_var >= 0 ? Poly::Variable(f.t_var) : Poly::Constant(1.0);
     pb.AddConstraint(MakePolyConstraint("tI_minus_P_eq_WWt", Vech(up), Eigen::VectorXd::Zero(v), Eigen::VectorXd::Zero(v)));
   }
-  if (o.objective == "min-cond") {  // κ s − t >= 0
-    Poly g = Multiply(Poly::Variable(f.kappa_var), Poly::Variable(f.s_var)) - Poly::Variable(f.t_var);
-    pb.AddConstraint(MakePolyConstraint("kappa_s_ge_t", {g}, Eigen::VectorXd::Zero(1),
-                                        Eigen::VectorXd::Constant(1, nlp::kInfinity)));
-  }
 
   Poly cost;
   if (o.objective == "max-qmin") cost = Poly::Variable(f.q_var, -1.0);
   if (o.objective == "min-trace")
     for (int i = 0; i < n; ++i) cost += Poly::Variable(f.p_first + VechIndex(i, i));
-  if (o.objective == "min-cond") cost = Poly::Variable(f.kappa_var);
-  // max-rate: the cost −q/t itself (t >= ε > 0). The epigraph form (max η with q − η t >= 0)
-  // failed on 12 of 60 form8 requests (masses 0.2-10, floors 10-90% of the supremum; restoration
-  // failed or local infeasibility, among them the paper's m = 0.2), all solved with this cost.
-  if (o.objective == "max-rate") {
-    const int qv = f.q_var, tv = f.t_var;
+  // The ratios themselves as costs: max-rate −q/t, min-cond t/s (t, s >= ε > 0). Their epigraph
+  // forms (max η with q − η t >= 0; min κ with κ s − t >= 0) are bilinear: the first failed on 12
+  // of 60 form8 requests (masses 0.2-10, floors 10-90% of the supremum; restoration failed or
+  // local infeasibility, the paper's m = 0.2 among them), the second on 1 of 36 min-cond requests
+  // and took twice the iterations (4966 vs 2311 in all, at most 617 vs 275); with the ratio costs
+  // all were solved.
+  if (o.objective == "max-rate" || o.objective == "min-cond") {
+    const bool rate = o.objective == "max-rate";
+    const int a = rate ? f.q_var : f.t_var, b = rate ? f.t_var : f.s_var;
+    const double c = rate ? -1.0 : 1.0;  // cost c a / b
     nlp::CostFunctions cf;
-    cf.value = [qv, tv](const nlp::ConstVectorRef& x) { return -x(qv) / x(tv); };
-    cf.gradient = [qv, tv](const nlp::ConstVectorRef& x, nlp::VectorRef g) {
-      g(qv) = -1.0 / x(tv);
-      g(tv) = x(qv) / (x(tv) * x(tv));
+    cf.value = [a, b, c](const nlp::ConstVectorRef& x) { return c * x(a) / x(b); };
+    cf.gradient = [a, b, c](const nlp::ConstVectorRef& x, nlp::VectorRef g) {
+      g(a) = c / x(b);
+      g(b) = -c * x(a) / (x(b) * x(b));
     };
-    cf.hessian_pattern = {{tv, qv}, {tv, tv}};
-    cf.hessian = [qv, tv](const nlp::ConstVectorRef& x, double* h) {
-      const double t = x(tv);
-      h[0] = 1.0 / (t * t);
-      h[1] = -2.0 * x(qv) / (t * t * t);
+    cf.hessian_pattern = {{std::max(a, b), std::min(a, b)}, {b, b}};
+    cf.hessian = [a, b, c](const nlp::ConstVectorRef& x, double* h) {
+      const double d = x(b);
+      h[0] = -c / (d * d);
+      h[1] = 2.0 * c * x(a) / (d * d * d);
     };
     pb.AddCost(nlp::MakeCost(o.objective, cf));
   } else {
@@ -175,7 +173,6 @@ Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Synt
     const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Sym(P0)).eigenvalues().minCoeff();
     x(f.s_var) = std::max(eps, 0.5 * lmin);
     SetLower(x, l_first, ClippedCholesky(P0 - x(f.s_var) * I, 1e-6));
-    x(f.kappa_var) = std::max(1.0, x(f.t_var) / x(f.s_var));
   }
   pb.SetInitialValues(x);
   return f;
