@@ -494,8 +494,10 @@ bool CobylaSupports(const std::string& form, const std::string& objective) {
 }
 // SLSQP (Cholesky slacks; form (8) on the decoupled block) misses 1e-6 for proof normalised
 // max-qmin (2.5e-6 at m = 10), form8 max-rate (NLopt's "more than iter SQP iterations" at 0.133,
-// 0.025, 0.104 instead of 0.806, 0.776, 0.713 for m = 0.2, 10, 2), min-cond (form8 at m = 10 and
-// proof at m = 0.5: infeasible points). Elsewhere it agrees with the reference to 1e-6.
+// 0.025, 0.104 instead of 0.806, 0.776, 0.713 for m = 0.2, 10, 2) and min-cond: proof (1.24 vs
+// 1.0003 at m = 2, called optimal); form8 meets 1e-6 on the paper's robots with the t/s cost, but
+// on other floors (m = 0.2, 10% of the supremum) the full problem was called optimal at 23.07
+// against 1.132, so it is not offered. Elsewhere it agrees with the reference to 1e-6.
 bool SlsqpSupports(const std::string& form, const std::string& objective) {
   if (objective == "min-cond") return false;
   if (form == "form8") return objective != "max-rate";
