@@ -694,7 +694,8 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
   const bool minors = derivative_free && ns <= 2;
   // form8 max-rate starts from this backend's own max-qmin answer on the same block: it meets the
   // floor with room (q0 below its λ_min(Q)), unlike the Riccati start, which admits far less than
-  // the floor at m = 0.2, where Ipopt's restoration phase then failed. COBYLA starts every form8
+  // the floor at m = 0.2 (without it, even with the −q/t cost, Ipopt stopped short on 8 of 60
+  // floors, e.g. m = 10: 0.0063 for 0.776, and took 30% more iterations). COBYLA starts every form8
   // objective so (its max-qmin, from P = I, is reliable: q may drop until P = I is feasible); from
   // P = I itself it ended at infeasible points for 27 of 120 form8 requests (probe over masses
   // 0.2-10 and 10-90% of the supremum).

@@ -233,6 +233,11 @@ void SetOptions(OptionWriter& w, const SolverOptions& o, bool exact_hessian) {
   w.Number("nlp_lower_bound_inf", -kIpoptInfinity);
   w.Number("nlp_upper_bound_inf", kIpoptInfinity);
   w.String("mu_strategy", "monotone");
+  // MUMPS's workspace over its estimate (Ipopt's default 1000%): allocated and freed in every
+  // solve, it dominated small solves (perf: brk and page faults; 4x4 proof min-trace 6.7 -> 3.8 ms).
+  // When MUMPS asks for more (INFO -8/-9) Ipopt doubles it and refactorises, so answers do not
+  // change (0 would never grow).
+  w.Integer("mumps_mem_percent", 20);
 }
 
 std::string ToString(Ipopt::ApplicationReturnStatus s) {
