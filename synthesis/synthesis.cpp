@@ -255,9 +255,11 @@ Formulation BuildDerivativeFree(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
 // in every variable, unlike the eigenvalue functions. A symmetric 2x2 N is >= 0 iff N00 >= 0,
 // N11 >= 0 and det N >= 0. The third row is det N / ‖N‖_F: in units of N (about λ_min(N) when
 // λ_min << λ_max) and smooth where the eigenvalues coincide, as they do at many optima here.
-// Tried and worse, on a probe of 180 requests (masses 0.2-10, 10-90% of the supremum): det N
-// itself (15 bad: too small near P = 0 to stop COBYLA slipping into an indefinite P), det N / tr N,
-// λ_min(N) in closed form, and P = L Lᵀ + εI (evaluation limit). Variables: vech(P), then q
+// On a probe of 180 requests (masses 0.2-10, floors 10-90% of the supremum, against Ipopt) it
+// missed 2 (form8 feasible and min-trace at m = 5, 50%: COBYLA stops at an infeasible point,
+// reported failed). Worse: det N itself (15 missed: too small near P = 0 to keep COBYLA out of
+// an indefinite P), det N / tr N, λ_min(N) in closed form, P = L Lᵀ + εI (25 missed, mostly at
+// the evaluation limit). Variables: vech(P), then q
 // (max-qmin, max-rate), t (max-rate, min-cond: λ_max(P) <= t), s (min-cond: λ_min(P) >= s). The
 // start is P = I, a neutral point (COBYLA does not start from another backend's answer), or `start`.
 class MinorFunction {
@@ -697,8 +699,8 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
   // the floor at m = 0.2 (without it, even with the −q/t cost, Ipopt stopped short on 8 of 60
   // floors, e.g. m = 10: 0.0063 for 0.776, and took 30% more iterations). COBYLA starts every form8
   // objective so (its max-qmin, from P = I, is reliable: q may drop until P = I is feasible); from
-  // P = I itself it ended at infeasible points for 27 of 120 form8 requests (probe over masses
-  // 0.2-10 and 10-90% of the supremum).
+  // P = I itself it ended at infeasible points on 13 more of the 180 requests of the probe at
+  // MinorFunction (form8 feasible, min-trace, min-cond).
   bool own_start = false;
   const bool fixed_q = !(o.objective == "max-qmin" || o.objective == "max-rate");
   if (o.form == "form8" && ((o.objective == "max-rate" && !derivative_free) || (minors && o.objective != "max-qmin"))) {
