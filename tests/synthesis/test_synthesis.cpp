@@ -53,7 +53,7 @@ BOOST_AUTO_TEST_CASE(poly_constraints_have_exact_derivatives) {
 
 // Scalar proof form: 2 a p − 2 b² p² < −q holds for p above the larger root, so the least p is
 // p* = (a + sqrt(a² + 2 b² q)) / (2 b²) (with q + ε for the margin): min-trace's answer.
-BOOST_DATA_TEST_CASE(scalar_proof_min_trace, bdata::make(std::vector<std::string>{"ipopt", "nlopt/slsqp", "care"}), backend) {
+BOOST_DATA_TEST_CASE(scalar_proof_min_trace, bdata::make(std::vector<std::string>{"ipopt", "nlopt/slsqp", "nlopt/cobyla", "care"}), backend) {
   const double a = -1.0, b = 2.0, q = 3.0;
   SynthOptions o = Opt(backend, "proof", "min-trace", q);
   const AgentResult r = SynthesizeAgent(1, M1(a), M1(b), o);
