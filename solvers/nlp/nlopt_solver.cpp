@@ -271,8 +271,8 @@ SolveResult NloptSolver::Solve(const Problem& problem, const SolverOptions& opti
     record("constraint_tol", detail::FormatNumber(ctol));
     opt.set_xtol_rel(options.tolerance);
     record("xtol_rel", detail::FormatNumber(options.tolerance));
-    // COBYLA: no ftol test, which fires at infeasible iterates too (it stopped runs short of
-    // feasibility); its trust radius (xtol_rel) ends the run.
+    // COBYLA: no ftol test, which fires at infeasible iterates too; its trust radius (xtol_rel)
+    // ends the run. With it, synthesis's COBYLA missed 5 of 180 probe requests instead of 2.
     if (options.algorithm != "cobyla") {
       opt.set_ftol_rel(options.tolerance);
       record("ftol_rel", detail::FormatNumber(options.tolerance));

@@ -30,7 +30,7 @@ inline std::ostream& operator<<(std::ostream& os, SolveStatus status) {
 }
 
 struct SolverOptions {
-  // Ipopt: tol (scaled KKT error). NLopt: ftol_rel and xtol_rel.
+  // Ipopt: tol (scaled KKT error). NLopt: ftol_rel and xtol_rel (COBYLA: xtol_rel only).
   double tolerance = 1e-9;
   // Largest absolute violation of any bound (on x or g(x)) that counts as feasible, for every
   // backend and for the independent check. The backends aim at half of it: Ipopt (constr_viol_tol)
