@@ -473,6 +473,27 @@ BOOST_AUTO_TEST_CASE(registry) {
   BOOST_CHECK_THROW(MakeSolver("ipopt")->Solve(Problem(), SolverOptions()), std::invalid_argument);
 }
 
+// NLopt's first steps: one finite positive step per variable, or a clear refusal. COBYLA runs
+// on its trust radius alone (no ftol_rel, which can end a run at an infeasible iterate).
+BOOST_AUTO_TEST_CASE(nlopt_initial_step) {
+  const Problem p = Circle();
+  SolverOptions o = OptionsFor("nlopt/cobyla");
+  o.initial_step.assign(p.NumVariables() + 1, 0.1);
+  BOOST_CHECK_THROW(MakeSolver("nlopt")->Solve(p, o), std::invalid_argument);
+  o.initial_step.assign(p.NumVariables(), -1.0);
+  BOOST_CHECK_THROW(MakeSolver("nlopt")->Solve(p, o), std::invalid_argument);
+  o.initial_step.assign(p.NumVariables(), 0.1);
+  const SolveResult r = SolveWith("nlopt/cobyla", p, o);
+  BOOST_TEST(Converged("nlopt/cobyla", r), Describe(r));
+  bool step = false, ftol = false;
+  for (const auto& [name, value] : r.backend_options) {
+    step |= name == "initial_step";
+    ftol |= name == "ftol_rel";
+  }
+  BOOST_TEST(step);
+  BOOST_TEST(!ftol);
+}
+
 // ---- Backends on the test problems ----
 
 BOOST_DATA_TEST_CASE(hs071_known_optimum, bdata::make(kEqualityBackends), spec) {
