@@ -30,7 +30,7 @@ inline std::ostream& operator<<(std::ostream& os, SolveStatus status) {
 }
 
 struct SolverOptions {
-  // Ipopt: tol (scaled KKT error). NLopt: ftol_rel and xtol_rel.
+  // Ipopt: tol (scaled KKT error). NLopt: ftol_rel and xtol_rel (COBYLA: xtol_rel only).
   double tolerance = 1e-9;
   // Largest absolute violation of any bound (on x or g(x)) that counts as feasible, for every
   // backend and for the independent check. The backends aim at half of it: Ipopt (constr_viol_tol)
@@ -51,6 +51,9 @@ struct SolverOptions {
   std::string algorithm = "slsqp";
   // Ipopt: hessian_approximation exact (when the problem has every Hessian) or limited-memory.
   bool exact_hessian = true;
+  // NLopt: the first step in each variable (COBYLA's initial trust radius, per variable after its
+  // rescaling); empty: NLopt's default. Ipopt ignores it.
+  std::vector<double> initial_step;
 };
 
 struct SolveResult {
