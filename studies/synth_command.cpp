@@ -62,6 +62,11 @@ nlohmann::json ResultJson(const AgentResult& r) {
           {"Gamma", r.Gamma.size() ? Mat(r.Gamma) : nlohmann::json(nullptr)},
           {"Q", r.Q.size() ? Mat(r.Q) : nlohmann::json(nullptr)},
           {"iterations", r.iterations},
+          // > 1: the axes decouple exactly and one block of size n / axis_copies was solved.
+          {"axis_copies", r.axis_copies},
+          {"solved_as", r.axis_copies > 1 ? fmt::format("{} copies of a {}x{} block", r.axis_copies,
+                                                        r.P.rows() / r.axis_copies, r.P.rows() / r.axis_copies)
+                                          : std::string("full problem")},
           {"solver_status", r.solver_status},
           {"wall_time_s", r.wall_time_s}};
 }

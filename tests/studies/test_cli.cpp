@@ -229,6 +229,9 @@ BOOST_AUTO_TEST_CASE(synth_infeasible_is_a_result_with_its_supremum) {
   BOOST_TEST(j["robots"][0]["status"] == "infeasible");
   BOOST_TEST(std::abs(j["robots"][0]["supremum_qmin"].get<double>() - 2.0 / (1 + 0.04)) < 1e-6);
   BOOST_TEST(std::abs(j["robots"][1]["supremum_qmin"].get<double>() - 2.0 / (1 + 0.25)) < 1e-6);
+  // Q = q I decouples the axes exactly: synth.json says the 2x2 block was solved.
+  BOOST_TEST(j["robots"][0]["axis_copies"] == 2);
+  BOOST_TEST(j["robots"][0]["solved_as"] == "2 copies of a 2x2 block");
 }
 
 BOOST_AUTO_TEST_CASE(synth_bad_input_exits_2) {
@@ -241,8 +244,9 @@ BOOST_AUTO_TEST_CASE(synth_bad_input_exits_2) {
       {"--objective max-speed", "--objective"},
       {"--robots 9", "--robots 9"},
       {"--backend nlopt --algorithm mma", "mma"},
-      {"--backend nlopt --algorithm cobyla", "cobyla"},
-      {"--backend nlopt --objective max-qmin --form form8", "nlopt"},
+      // What the NLopt algorithms do not meet the agreement bar on is refused, not attempted.
+      {"--backend nlopt --algorithm cobyla --form proof --objective min-cond", "cobyla"},
+      {"--backend nlopt --objective max-rate --form form8", "nlopt"},
       {"--set 'robots.2.A=[[0,0,1,0],[0,0,0,1],[0,0,1,0],[0,0,0,1]]' --set 'robots.2.B=[[0,0],[0,0],[0,0],[0,1]]' --set robots.2.mass=null",
        "robots.2"},
   };
