@@ -84,8 +84,8 @@ std::string IndexHtml(const Study& st, const std::vector<StudyTable>& tables, co
          ".csv</a>, <a href=\"" + t.name + ".json\">" + t.name + ".json</a>.</p>\n" + t.html;
   }
 
-  h += "<h2 id=\"claims\">Claims of Section IV</h2>\n<p>Each claim with the criterion concord applies (written "
-       "before looking at the numbers, never adjusted to them) and the evidence. Files: "
+  h += "<h2 id=\"claims\">Claims of Section IV</h2>\n<p>Each claim with the criterion concord applies (fixed in "
+       "code, the same for every run, not adjusted to the outcome) and the evidence. Files: "
        "<a href=\"claims.csv\">claims.csv</a>, <a href=\"claims.json\">claims.json</a>.</p>\n";
   h += "<table id=\"claims-table\"><colgroup><col style=\"width:16%\"><col style=\"width:11%\"><col style=\"width:9%\">"
        "<col style=\"width:22%\"><col style=\"width:21%\"><col style=\"width:21%\"></colgroup>\n"
