@@ -6,10 +6,12 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "studies/common.h"
+#include "studies/html.h"
 #include "studies/output_dir.h"
 
 namespace concord {
@@ -17,18 +19,6 @@ namespace concord {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string Html(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
 
 std::string GpQuote(const std::string& s) {
   std::string out = "'";
@@ -41,25 +31,6 @@ double Value(const std::string& cell) {
   char* end = nullptr;
   const double v = std::strtod(cell.c_str(), &end);
   return end == cell.c_str() + cell.size() ? v : NAN;
-}
-
-// gnuplot's SVG without its prologue and fixed pixel size, so it scales with the page.
-std::string InlineSvg(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string svg = ss.str();
-  const auto start = svg.find("<svg");
-  if (start == std::string::npos) return "";
-  svg = svg.substr(start);
-  const auto close = svg.find('>');
-  for (const std::string attr : {"width=\"", "height=\""}) {
-    const auto a = svg.find(attr);
-    if (a == std::string::npos || a > close) continue;
-    const auto e = svg.find('"', a + attr.size());
-    svg.erase(a, e - a + 1);
-  }
-  return svg;
 }
 
 struct HeatmapOutcome {
@@ -105,6 +76,8 @@ HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const st
                             h.boundary.empty() ? "" : fmt::format("; black line: {} = {:g}, where the condition "
                                                                   "stops holding", h.boundary, h.level));
   std::string data = fmt::format("# {}\t{}\t{}\t{}\n", h.x, h.y, h.value, h.boundary.empty() ? "-" : h.boundary);
+  std::string cells = fmt::format("# {}\t{}\tx_low\tx_high\ty_low\ty_high\t{}\n", h.x, h.y, h.value);
+  std::pair<double, double> cell_x{NAN, NAN}, cell_y{NAN, NAN};  // the cells' extent
   if (scatter) {
     for (const auto* r : sel)
       data += fmt::format("{}\t{}\t{}\t{}\n", r->cells[cx], r->cells[cy], ExactNumber(Value(r->cells[cv])),
@@ -114,21 +87,43 @@ HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const st
       out.note = "a heat map needs at least two values on each axis";
       return out;
     }
-    // Grid blocks: one per x value, y varying inside (gnuplot's grid format for pm3d and contours).
+    // Grid blocks: one per x value, y varying inside (gnuplot's grid format, for the contour), and
+    // one cell per point centred on it, reaching halfway to its neighbours (geometric halfway on a
+    // log axis), so every colour is a point's own value.
     std::map<std::pair<std::string, std::string>, const SweepPointResult*> at;
     for (const auto* r : sel) at[{r->cells[cx], r->cells[cy]}] = r;
-    for (const auto& xv : ax->values) {
-      for (const auto& yv : ay->values) {
+    auto edges = [](const SweepAxis& a) {
+      std::vector<double> v;
+      for (const auto& s : a.values) v.push_back(Value(s));
+      const bool lg = a.scale == "log";
+      auto mid = [&](double p, double q) { return lg ? std::sqrt(p * q) : 0.5 * (p + q); };
+      std::vector<double> e(v.size() + 1);
+      for (std::size_t k = 1; k < v.size(); ++k) e[k] = mid(v[k - 1], v[k]);
+      e[0] = lg ? v[0] * v[0] / e[1] : 2 * v[0] - e[1];
+      e[v.size()] = lg ? v.back() * v.back() / e[v.size() - 1] : 2 * v.back() - e[v.size() - 1];
+      return e;
+    };
+    const std::vector<double> ex = edges(*ax), ey = edges(*ay);
+    cell_x = {ex.front(), ex.back()};
+    cell_y = {ey.front(), ey.back()};
+    for (std::size_t i = 0; i < ax->values.size(); ++i) {
+      const std::string& xv = ax->values[i];
+      for (std::size_t j = 0; j < ay->values.size(); ++j) {
+        const std::string& yv = ay->values[j];
         auto it = at.find({xv, yv});
         const double v = it == at.end() ? NAN : Value(it->second->cells[cv]);
         const double b = it == at.end() || cb >= columns.size() ? NAN : Value(it->second->cells[cb]);
         data += fmt::format("{}\t{}\t{}\t{}\n", xv, yv, std::isfinite(v) ? ExactNumber(v) : "NaN",
                             std::isfinite(b) ? ExactNumber(b) : "NaN");
+        if (std::isfinite(v))
+          cells += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\n", xv, yv, ExactNumber(ex[i]), ExactNumber(ex[i + 1]),
+                               ExactNumber(ey[j]), ExactNumber(ey[j + 1]), ExactNumber(v));
       }
       data += "\n";
     }
   }
   WriteText(dir / (out.name + ".dat"), data);
+  if (!scatter) WriteText(dir / (out.name + ".cells.dat"), cells);
   std::string gp = "# concord sweep heat map: edit and run `gnuplot " + out.name + ".gp` in this folder.\n";
   gp += "set terminal svg size 900,680 dynamic enhanced font 'sans,13' background rgb 'white'\n";
   gp += "set output " + GpQuote(out.name + ".svg") + "\n";
@@ -157,8 +152,12 @@ HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const st
     }
   }
   if (vlo < vhi) gp += fmt::format("set cbrange [{}:{}]\n", ExactNumber(vlo), ExactNumber(vhi));
-  const auto [x0, x1] = bounds(*ax);
-  const auto [y0, y1] = bounds(*ay);
+  auto [x0, x1] = bounds(*ax);
+  auto [y0, y1] = bounds(*ay);
+  if (!scatter) {  // show whole cells
+    std::tie(x0, x1) = cell_x;
+    std::tie(y0, y1) = cell_y;
+  }
   if (x0 < x1) gp += fmt::format("set xrange [{}:{}]\n", ExactNumber(x0), ExactNumber(x1));
   if (y0 < y1) gp += fmt::format("set yrange [{}:{}]\n", ExactNumber(y0), ExactNumber(y1));
   if (scatter) {
@@ -187,13 +186,14 @@ HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const st
       gp += "set table " + GpQuote(bfile) + "\n";
       gp += "splot " + GpQuote(out.name + ".dat") + " using 1:2:4 notitle\n";
       gp += "unset table\nunset contour\nset surface\n";
+      gp += "# The cells: one per point, centred on it (" + out.name + ".cells.dat).\n";
     }
-    gp += "set view map\nset pm3d map corners2color mean\nset colorbox\n";
-    gp += "splot " + GpQuote(out.name + ".dat") + " using 1:2:3 with pm3d notitle";
-    gp += ", \\\n      " + GpQuote(out.name + ".dat") + " using 1:2:(0) with points pt 7 ps 0.35 lc rgb '#444444' title 'sweep points'";
+    gp += "plot " + GpQuote(out.name + ".cells.dat") +
+          " using 1:2:3:4:5:6:7 with boxxyerror fs solid 1.0 noborder fc palette notitle";
+    gp += ", \\\n     " + GpQuote(out.name + ".dat") + " using 1:2 with points pt 7 ps 0.35 lc rgb '#444444' title 'sweep points'";
     if (!h.boundary.empty())
-      gp += ", \\\n      " + GpQuote(bfile) +
-            fmt::format(" using 1:2:(0) with lines lw 3 lc rgb 'black' title {}",
+      gp += ", \\\n     " + GpQuote(bfile) +
+            fmt::format(" using 1:2 with lines lw 3 lc rgb 'black' title {}",
                         GpQuote(fmt::format("{} = {:g}", h.boundary, h.level)));
     gp += "\n";
   }
@@ -234,18 +234,18 @@ void WriteSweepReport(const fs::path& dir, const SweepSpec& spec, const std::vec
   std::string h;
   h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
   h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  h += "<title>concord sweep: " + Html(spec.name) + "</title>\n<style>\n";
+  h += "<title>concord sweep: " + HtmlEscape(spec.name) + "</title>\n<style>\n";
   h += "body{font-family:sans-serif;max-width:1100px;margin:1.5em auto;padding:0 1em;color:#222}\n";
   h += "table{border-collapse:collapse;margin:0.8em 0;font-size:0.9em}td,th{border:1px solid #ccc;padding:3px 7px;text-align:right}\n";
   h += "th{background:#f0f0f0}td.l,th.l{text-align:left}.ok{background:#e3f4e3}.diverged{background:#fde2c8}.failed{background:#f8d0d0}\n";
   h += "figure{margin:1em 0}figure svg{width:100%;height:auto}figcaption{font-size:0.9em;color:#444}\n";
   h += ".wrap{overflow-x:auto}\n</style></head><body>\n";
-  h += "<h1>Sweep " + Html(spec.name) + "</h1>\n";
-  if (!spec.description.empty()) h += "<p>" + Html(spec.description) + "</p>\n";
+  h += "<h1>Sweep " + HtmlEscape(spec.name) + "</h1>\n";
+  if (!spec.description.empty()) h += "<p>" + HtmlEscape(spec.description) + "</p>\n";
   h += fmt::format("<p>{} points on base scenario <code>{}</code>; gains {}; seed {}. Files: "
                    "<code>results.csv</code>, <code>results.jsonl</code>, <code>timings.csv</code>, "
                    "<code>sweep.json</code>, <code>heatmaps/</code>.</p>\n",
-                   results.size(), Html(spec.base), Html(spec.gains), spec.seed);
+                   results.size(), HtmlEscape(spec.base), HtmlEscape(spec.gains), spec.seed);
   h += "<h2>Axes</h2>\n<table><tr><th class=l>key</th><th class=l>kind</th><th class=l>values</th></tr>\n";
   for (const auto& a : spec.axes) {
     std::string vals;
@@ -256,21 +256,21 @@ void WriteSweepReport(const fs::path& dir, const SweepSpec& spec, const std::vec
         vals += (k ? ", " : "") + (std::isfinite(v) ? fmt::format("{:.6g}", v) : a.values[k]);
       }
     if (a.kind != "sampled" && a.values.size() > 12) vals += fmt::format(", ... ({} values)", a.values.size());
-    h += "<tr><td class=l><code>" + Html(a.key) + "</code></td><td class=l>" + Html(a.kind + (a.kind == "range" ? " (" + a.scale + ")" : "")) +
-         "</td><td class=l>" + Html(vals) + "</td></tr>\n";
+    h += "<tr><td class=l><code>" + HtmlEscape(a.key) + "</code></td><td class=l>" + HtmlEscape(a.kind + (a.kind == "range" ? " (" + a.scale + ")" : "")) +
+         "</td><td class=l>" + HtmlEscape(vals) + "</td></tr>\n";
   }
   h += "</table>\n<h2>Outcome per law</h2>\n<table><tr><th class=l>law</th><th>ok</th><th>diverged</th><th>failed</th>"
        "<th>margin of (20) &gt; 0 throughout</th><th>V&#775; &le; 0 throughout</th></tr>\n";
   for (auto& [law, c] : by_law)
-    h += fmt::format("<tr><td class=l>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", Html(law),
+    h += fmt::format("<tr><td class=l>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", HtmlEscape(law),
                      c["ok"], c["diverged"], c["failed"], certified[law], vdot_ok[law]);
   h += "</table>\n";
   if (!spec.heatmaps.empty()) {
     h += "<h2>Heat maps</h2>\n";
     if (!plots) h += "<p>Not drawn (--no-plots).</p>\n";
     for (const auto& m : maps) {
-      h += "<figure>" + m.svg + "<figcaption>" + Html(m.caption) + (m.note.empty() ? "" : " (" + Html(m.note) + ")") +
-           (m.svg.empty() ? "" : " &mdash; data and script: <code>heatmaps/" + Html(m.name) + ".dat</code>, <code>.gp</code>") +
+      h += "<figure>" + m.svg + "<figcaption>" + HtmlEscape(m.caption) + (m.note.empty() ? "" : " (" + HtmlEscape(m.note) + ")") +
+           (m.svg.empty() ? "" : " &mdash; data and script: <code>heatmaps/" + HtmlEscape(m.name) + ".dat</code>, <code>.gp</code>") +
            "</figcaption></figure>\n";
     }
   }
@@ -282,20 +282,20 @@ void WriteSweepReport(const fs::path& dir, const SweepSpec& spec, const std::vec
     show.push_back(c);
   h += fmt::format("<h2>Points</h2>\n<p>{}</p>\n<div class=wrap><table><tr>",
                    results.size() > 500 ? "The first 500 points; results.csv holds every one." : "Every point.");
-  for (const auto& c : show) h += "<th" + std::string(c == "reason" ? " class=l" : "") + ">" + Html(c) + "</th>";
+  for (const auto& c : show) h += "<th" + std::string(c == "reason" ? " class=l" : "") + ">" + HtmlEscape(c) + "</th>";
   h += "</tr>\n";
   for (std::size_t k = 0; k < results.size() && k < 500; ++k) {
     const auto& r = results[k];
-    h += "<tr class=" + Html(r.status) + ">";
+    h += "<tr class=" + HtmlEscape(r.status) + ">";
     for (const auto& c : show) {
       std::string v = r.cells[col(c)];
       const double d = Value(v);
       if (std::isfinite(d) && c != "index" && v.size() > 10) v = fmt::format("{:.6g}", d);
-      h += "<td" + std::string(c == "reason" || c == "law" ? " class=l" : "") + ">" + Html(v) + "</td>";
+      h += "<td" + std::string(c == "reason" || c == "law" ? " class=l" : "") + ">" + HtmlEscape(v) + "</td>";
     }
     h += "</tr>\n";
   }
-  h += "</table></div>\n<p style=\"font-size:0.85em;color:#666\">concord " + Html(ConcordVersion()) +
+  h += "</table></div>\n<p style=\"font-size:0.85em;color:#666\">concord " + HtmlEscape(ConcordVersion()) +
        ". Margin of (20): the negated right-hand side of the bound, positive where it certifies V&#775; &le; 0 "
        "(README, verify).</p>\n</body></html>\n";
   WriteText(dir / "summary.html", h);

@@ -166,6 +166,25 @@ BOOST_AUTO_TEST_CASE(jobs_1_and_jobs_2_give_identical_results) {
   BOOST_TEST(fs::exists(a / "heatmaps" / "heatmap1_margin_min_law_r_lyapunov_gamma2.svg"));
   BOOST_TEST(fs::exists(a / "heatmaps" / "heatmap1_margin_min_law_r_lyapunov_gamma2.gp"));
   BOOST_TEST(fs::exists(a / "heatmaps" / "heatmap1_margin_min_law_r_lyapunov_gamma2.dat"));
+  // One cell per point, centred on it (geometrically on the log axis), the cells tiling the plane.
+  {
+    std::vector<std::vector<double>> cells;
+    for (const auto& line : Lines(Slurp(a / "heatmaps" / "heatmap1_margin_min_law_r_lyapunov_gamma2.cells.dat"))) {
+      if (line.empty() || line[0] == '#') continue;
+      std::stringstream ss(line);
+      std::vector<double> v(7);
+      for (auto& x : v) ss >> x;
+      cells.push_back(v);
+    }
+    BOOST_TEST_REQUIRE(cells.size() == 6u);
+    for (const auto& c : cells) {
+      BOOST_TEST(c[2] < c[0]);
+      BOOST_TEST(c[0] < c[3]);
+      BOOST_TEST(std::sqrt(c[4] * c[5]) == c[1], boost::test_tools::tolerance(1e-12));  // log axis: centred
+    }
+    BOOST_TEST(cells[0][3] == cells[3][2], boost::test_tools::tolerance(1e-12));  // x neighbours share an edge
+    BOOST_TEST(cells[0][5] == cells[1][4], boost::test_tools::tolerance(1e-12));  // y neighbours too
+  }
   const std::string html = Slurp(a / "summary.html");
   BOOST_TEST(html.find("<svg") != std::string::npos);
   BOOST_TEST(html.find("src=\"http") == std::string::npos);
