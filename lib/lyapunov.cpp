@@ -1,6 +1,8 @@
 #include "lib/lyapunov.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <unsupported/Eigen/KroneckerProduct>
 
@@ -8,6 +10,14 @@
 #include "solvers/linalg/certificates.h"
 
 namespace concord {
+
+double FixedNetworkUntil(const SimulationResult& r) {
+  double until = std::numeric_limits<double>::infinity();
+  for (const auto& iso : r.events.isolations) until = std::min(until, iso.t);
+  for (const auto& e : r.events.edits)
+    if (!e.applied.empty()) until = std::min(until, e.t);
+  return until;
+}
 
 LyapunovSeries LyapunovAlong(const Scenario& s, const SimulationResult& r) {
   const Platoon platoon = BuildPlatoon(s);
@@ -24,7 +34,8 @@ LyapunovSeries LyapunovAlong(const Scenario& s, const SimulationResult& r) {
   LyapunovSeries out;
   std::vector<double> ydot(sys.StateSize());
   Eigen::VectorXd xi(n), xid(n);
-  for (std::size_t k = 0; k < tr.size(); ++k) {
+  const double until = FixedNetworkUntil(r);
+  for (std::size_t k = 0; k < tr.size() && tr.t[k] < until; ++k) {
     const double t = tr.t[k];
     const double* y = tr.y.data() + k * tr.state_size;
     const double h = 1e-9 * std::max(1.0, std::abs(t));
@@ -92,7 +103,8 @@ BoundSeries BoundAlong(const Scenario& s, const SimulationResult& r, double qbar
   Eigen::MatrixXd betaI = Eigen::MatrixXd::Identity(n * N, n * N), g2 = betaI;
   Eigen::MatrixXd cw = Eigen::MatrixXd::Zero(N, N), cg = cw;
   const Trajectory& tr = r.trajectory;
-  for (std::size_t k = 0; k < tr.size(); ++k) {
+  const double until = FixedNetworkUntil(r);
+  for (std::size_t k = 0; k < tr.size() && tr.t[k] < until; ++k) {
     const double t = tr.t[k];
     const double* y = tr.y.data() + k * tr.state_size;
     sys.BeginSegment(t, t + 1e-9 * std::max(1.0, std::abs(t)));

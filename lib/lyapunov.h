@@ -12,6 +12,11 @@ namespace concord {
 // of the law's states named c and beta (only those the law has). V-dot is computed exactly from
 // the right-hand side: d(xi^T P xi)/dt = xi^T (P + P^T) (x_i' - x_0'), since d_i is constant.
 // At an output time on a fault discontinuity the right-continuous piece is used.
+// The network of (9) and (20) is the scenario's until its first change: a withdrawal or an applied
+// graph edit (+inf without one). After it the graph and the robots taking part differ, so V, V-dot
+// and (20) are evaluated on the output samples strictly before it only.
+double FixedNetworkUntil(const SimulationResult& r);
+
 struct LyapunovSeries {
   std::vector<double> t, V, Vdot;
 };

@@ -56,7 +56,7 @@ void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationRes
   for (int i = 1; i <= r.followers; ++i) {
     robots.push_back(fmt::format("robot {}", i));
     const Agent& a = s.robots.at(i);
-    for (std::size_t k = 0; k < tr.size(); ++k) {
+    for (std::size_t k = 0; k < L.t.size(); ++k) {  // the samples V was evaluated on
       double sq = 0.0;
       for (int j = 0; j < r.n; ++j) {
         const double e = tr.Y(k, r.n * i + j) - tr.Y(k, j) - a.offset(j);
@@ -94,7 +94,12 @@ void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationRes
     h += fmt::format("<tr class=\"check {}\" data-id=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}</td><td>{}</td></tr>\n",
                      c.holds ? "pass" : "fail", HtmlEscape(c.id), HtmlEscape(c.id), HtmlEscape(c.scope), c.holds ? "yes" : "NO",
                      c.margin, HtmlEscape(c.detail), HtmlEscape(c.reading));
-  h += "</table>\n<h2>Along the trajectory</h2>\n<p>Shaded: fault windows (labelled with the faulty robots).</p>\n";
+  h += "</table>\n<h2>Along the trajectory</h2>\n<p>Shaded: fault windows (labelled with the faulty robots).";
+  if (!std::isinf(FixedNetworkUntil(r)))
+    h += fmt::format(" <strong id=\"dynamic-window\">V, V-dot and (20) are evaluated before t = {:.6g} s only:</strong> a "
+                     "robot withdrew or the graph was edited then, and after it the network of (9) is a different one.",
+                     FixedNetworkUntil(r));
+  h += "</p>\n";
   for (const auto& [name, caption] : figures)
     h += "<figure class=\"plot\" id=\"plot-" + name + "\">" + InlineSvg(plots / (name + ".svg")) +
          "<figcaption>" + HtmlEscape(caption) + "</figcaption></figure>\n";

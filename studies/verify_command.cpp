@@ -1,5 +1,6 @@
 // concord verify: which conditions of Theorem 1 hold for given gains and scenario, by how much.
 // Static and dynamic conditions, as report.json and a self-contained report.html.
+#include <cmath>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -28,6 +29,9 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
   VerificationSummary summary;
   summary.checks = checks.size();
   summary.simulation_ok = sim.ok();
+  if (table && !std::isinf(FixedNetworkUntil(sim)))
+    *table << fmt::format("  dynamic checks over [0, {:.6g}) s: the network changes then (withdrawal or graph edit)\n",
+                          FixedNetworkUntil(sim));
   if (table)
     *table << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", "check", "scope", "holds", "margin", "reading");
   for (const auto& c : checks) {
@@ -47,6 +51,12 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
         {"verdict", summary.failing.empty() ? "every static condition holds"
                                             : "some conditions of Theorem 1 do not hold"}}},
       {"conditions", conditions},
+      {"dynamic_checks_until",
+       std::isinf(FixedNetworkUntil(sim))
+           ? nlohmann::json(nullptr)
+           : nlohmann::json({{"t", FixedNetworkUntil(sim)},
+                             {"why", "the first withdrawal or applied graph edit: after it the network of (9) and "
+                                     "(20) is a different one, so V, V-dot and (20) are evaluated before it only"}})},
       {"html", "report.html"},
       {"series", "series.csv: t, V, V-dot and the terms of (20) on the output grid"},
       {"simulation", {{"status", sim.ok() ? "ok" : "failed"}, {"integrator", IntegrationJson(sim.integration)}}},

@@ -1,6 +1,8 @@
 #define BOOST_TEST_MODULE lyapunov
 #include <boost/test/unit_test.hpp>
 
+#include <cmath>
+
 #include "lib/lyapunov.h"
 
 using namespace concord;
@@ -49,4 +51,34 @@ BOOST_AUTO_TEST_CASE(v_at_the_start) {
   const Scenario lv = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
                                    {"horizon=1", "law.name=lv", "lyapunov.gamma1=1.5"});
   BOOST_TEST(std::abs(LyapunovAlong(lv, Simulate(lv)).V[0] - 1.25) < 1e-14);
+}
+
+BOOST_AUTO_TEST_CASE(v_and_the_bound_stop_where_the_network_changes) {
+  // Robot 2 withdraws at ~31.14 s: after it the graph and the robots of (9) differ, so the series
+  // end strictly before; before it V-dot still matches a difference of V.
+  const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
+                                  {"horizon=40", "faults.noise_sigma=0", "isolation.enabled=true",
+                                   "faults.robot_scale.2=10", "output.dt=0.001"});
+  const SimulationResult r = Simulate(s);
+  BOOST_REQUIRE(r.ok());
+  BOOST_REQUIRE(!r.events.isolations.empty());
+  const double t_iso = r.events.isolations.front().t;
+  BOOST_TEST(FixedNetworkUntil(r) == t_iso);
+  const LyapunovSeries L = LyapunovAlong(s, r);
+  const BoundSeries B = BoundAlong(s, r, 1.0);
+  BOOST_REQUIRE(!L.t.empty());
+  BOOST_TEST(L.t.back() < t_iso);
+  BOOST_TEST(L.t.back() > t_iso - 0.0011);
+  BOOST_TEST(B.t.size() == L.t.size());
+  // the last samples before the withdrawal (and after the fault window opened at 30 s)
+  const std::size_t k = L.t.size() - 10;
+  const double h = L.t[k + 1] - L.t[k];
+  const double fd = (L.V[k - 2] - 8 * L.V[k - 1] + 8 * L.V[k + 1] - L.V[k + 2]) / (12 * h);
+  BOOST_TEST(std::abs(fd - L.Vdot[k]) < 1e-4 * std::max(1.0, std::abs(L.Vdot[k])), fd << " vs " << L.Vdot[k]);
+  // without a change the series cover the whole run
+  const Scenario plain = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
+                                      {"horizon=5", "faults.noise_sigma=0"});
+  const SimulationResult rp = Simulate(plain);
+  BOOST_TEST(std::isinf(FixedNetworkUntil(rp)));
+  BOOST_TEST(LyapunovAlong(plain, rp).t.size() == rp.trajectory.size());
 }
