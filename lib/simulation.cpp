@@ -191,8 +191,16 @@ void PiecewiseRun::ApplyEdits(double t) {
           rec.skipped.push_back(what + ": robot " + std::to_string(x.i) + " has withdrawn");
           continue;
         }
+        if (p_.graph.g(x.i) <= 0.0) {
+          rec.skipped.push_back(what + ": no such edge");
+          continue;
+        }
         p_.graph.SetPinning(x.i, 0.0);
       } else {
+        if (p_.graph.a(x.i, x.j) <= 0.0) {
+          rec.skipped.push_back(what + ": no such edge");
+          continue;
+        }
         p_.graph.RemoveEdge(x.i, x.j);
       }
       rec.applied.push_back(what);
@@ -490,10 +498,15 @@ SimulationResult Simulate(const Scenario& s) {
         ei.push_back(e[k]);
       }
     }
-    std::vector<double> ends_i = ends;
-    for (double& x : ends_i) x = std::min(x, t_last);
+    // A withdrawn robot has no phase that starts after its withdrawal.
+    std::vector<double> starts_i, ends_i;
+    for (std::size_t p = 0; p < starts.size(); ++p)
+      if (starts[p] < t_last || !rm.isolated_at) {
+        starts_i.push_back(starts[p]);
+        ends_i.push_back(std::min(ends[p], t_last));
+      }
     rm.convergence = ConvergenceTimes(rm.isolated_at ? ti : tr.t, rm.isolated_at ? ei : e, s.metrics.band,
-                                      starts, ends_i);
+                                      starts_i, ends_i);
 
     // Section II.C: windows as written, and the steady-state criterion on the run.
     FaultClass& fc = rm.fault;

@@ -228,3 +228,18 @@ BOOST_AUTO_TEST_CASE(disabled_isolation_is_one_piece) {
   BOOST_TEST(r.events.pieces.empty());
   BOOST_TEST(r.robots[0].ise == r.robots[0].ise_horizon);
 }
+
+BOOST_AUTO_TEST_CASE(a_withdrawn_robot_has_no_phase_after_its_withdrawal) {
+  const SimulationResult r = Simulate(LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
+                                                   {"horizon=60", "faults.noise_sigma=0", "faults.robot_scale.2=10",
+                                                    "isolation.enabled=true", "topology=fig14"}));
+  BOOST_TEST_REQUIRE(r.ok());
+  const RobotMetrics& m2 = r.robots[1];
+  BOOST_TEST_REQUIRE(m2.isolated_at.has_value());
+  for (const auto& c : m2.convergence) {
+    BOOST_TEST(c.start < *m2.isolated_at);
+    BOOST_TEST(c.end <= *m2.isolated_at);
+    BOOST_TEST(c.start <= c.end);
+  }
+  BOOST_TEST(r.robots[2].convergence.size() > m2.convergence.size());  // robot 3 goes on
+}

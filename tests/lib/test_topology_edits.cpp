@@ -89,3 +89,13 @@ BOOST_AUTO_TEST_CASE(edit_touching_a_withdrawn_robot_is_skipped) {
   BOOST_TEST(r.events.edits[0].spanning_tree);  // 1 -> 3 restores the tree
   BOOST_TEST(r.events.graph_end.a(3, 1) == 1.0);
 }
+
+BOOST_AUTO_TEST_CASE(removing_an_edge_that_is_not_there_is_skipped) {
+  const SimulationResult r = Simulate(LoadScenario(
+      kPaper, {"horizon=2", "faults.noise_sigma=0", "topology_edits=[{t: 1, remove: [[5, 1], [2, 1], [3, 0]]}]"}));
+  BOOST_TEST_REQUIRE(r.ok());
+  BOOST_TEST_REQUIRE(r.events.edits.size() == 1u);
+  BOOST_TEST(r.events.edits[0].applied == std::vector<std::string>({"remove [2, 1]"}));
+  BOOST_TEST_REQUIRE(r.events.edits[0].skipped.size() == 2u);
+  BOOST_TEST(r.events.edits[0].skipped[0].find("no such edge") != std::string::npos);
+}
