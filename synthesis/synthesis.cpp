@@ -130,6 +130,14 @@ Formulation Build(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Synt
   // local infeasibility, the paper's m = 0.2 among them), the second on 1 of 36 min-cond requests
   // and took twice the iterations (4966 vs 2311 in all, at most 617 vs 275); with the ratio costs
   // all were solved.
+  // Proof min-cond (infimum 1, not attained) is the slowest request: at m = 0.2, 222 iterations,
+  // 0.106 s inside Ipopt and 0.004 s in our evaluations. cond(P) reaches 1.0097 in 47 iterations;
+  // the other ~175 run at mu = 2.5e-9 with the Hessian regularised in nearly every one (lg(rg)
+  // -4 to -8: the Lagrangian's Hessian has the wrong inertia), gaining about 1e-7 in cond each, until the box on S stops P at
+  // λ(P) ≈ 1414 (cond 1.00072). Posing it at a fixed scale instead was worse, so it is not used:
+  // P = T P̂ with λ_max(P̂) <= 1 and cost −λ_min(P̂) (the condition divided by T² is the proof form
+  // of (A / T, B, Q / T²)) took 10-654 iterations for T = 30-1e4 with no pattern (L and W are both
+  // singular at P̂ ≈ I); with tr P̂ = n instead of the W slack, 95-3000 and failures at T = 1e4.
   if (o.objective == "max-rate" || o.objective == "min-cond") {
     const bool rate = o.objective == "max-rate";
     const int a = rate ? f.q_var : f.t_var, b = rate ? f.t_var : f.s_var;
@@ -700,7 +708,16 @@ AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::Ma
   // floors, e.g. m = 10: 0.0063 for 0.776, and took 30% more iterations). COBYLA starts every form8
   // objective so (its max-qmin, from P = I, is reliable: q may drop until P = I is feasible); from
   // P = I itself it ended at infeasible points on 13 more of the 180 requests of the probe at
-  // MinorFunction (form8 feasible, min-trace, min-cond).
+  // MinorFunction (form8 feasible, min-trace, min-cond). At m = 0.2 the two Ipopt solves take 44
+  // and 48 iterations. Tried for the second and not kept: mu_init 1e-2 to 1e-6 (48 -> 48-65
+  // iterations at m = 0.2, 45 -> 52-112 at m = 10, 27 -> 32-68 at m = 2; only m = 0.5 with 1e-2
+  // gained, 26 -> 22); the max-qmin start solved only to tol
+  // 1e-2 (48 -> 27 at m = 0.2, but 27 -> 62 at m = 2). The max-qmin pre-solve at m = 0.2 has the
+  // optimum (1.9230759) at iteration 6; when mu falls from 1.8e-6 to 2.5e-9 the next step raises
+  // the primal infeasibility to 2.9e-6, the line search fails (22 trials), restoration follows
+  // and a step of norm 2e9 sends q to the box and back: 44 iterations. Without the box on the
+  // slacks L, S, W (P, q, t keep theirs) m = 0.2 took 15 + 24 iterations instead of 44 + 48, but
+  // m = 10 45 -> 54, m = 2 27 -> 32, and m = 0.5's max-qmin ran to the 3000-iteration limit.
   bool own_start = false;
   const bool fixed_q = !(o.objective == "max-qmin" || o.objective == "max-rate");
   if (o.form == "form8" && ((o.objective == "max-rate" && !derivative_free) || (minors && o.objective != "max-qmin"))) {

@@ -238,6 +238,14 @@ void SetOptions(OptionWriter& w, const SolverOptions& o, bool exact_hessian) {
   // When MUMPS asks for more (INFO -8/-9) Ipopt doubles it and refactorises, so answers do not
   // change (0 would never grow).
   w.Integer("mumps_mem_percent", 20);
+  // What is left per iteration is fixed cost, about 0.45 ms whatever the size (10-42 variables
+  // here): perf on proof min-cond (m = 0.2, process start included) puts 20% of the samples in
+  // MUMPS 5.5's DMUMPS_COMPUTE_MEMORY_SAVE (the size of its save file, computed at the end of
+  // every MUMPS call by string SELECT CASE over the structure's fields; no control turns it off)
+  // and 17% in getrusage from Ipopt 3.11's timing statistics (CpuTime, SysTime; 3.11 has no option
+  // to skip them); our evaluations take 4% (Ipopt's own timing). min_refinement_steps = 0 (one MUMPS solve less per iteration)
+  // made form (8) max-rate and min-cond 8-21% faster but proof min-cond at m = 0.2 17x slower
+  // (129 -> 2207 ms: it chases an infimum that is not attained), so it is not set.
 }
 
 std::string ToString(Ipopt::ApplicationReturnStatus s) {
