@@ -245,7 +245,11 @@ void SetOptions(OptionWriter& w, const SolverOptions& o, bool exact_hessian) {
   // and 17% in getrusage from Ipopt 3.11's timing statistics (CpuTime, SysTime; 3.11 has no option
   // to skip them); our evaluations take 4% (Ipopt's own timing). min_refinement_steps = 0 (one MUMPS solve less per iteration)
   // made form (8) max-rate and min-cond 8-21% faster but proof min-cond at m = 0.2 17x slower
-  // (129 -> 2207 ms: it chases an infimum that is not attained), so it is not set.
+  // (129 -> 2207 ms: it chases an infimum that is not attained), so it is not set. Nor are the
+  // barrier updates tried on bench_synth --quick: mu_linear_decrease_factor 0.5 took proof
+  // min-cond at m = 0.2 from 125 to 36 ms but m = 2 from 29 to 61 and form (8) max-rate at m = 0.2
+  // from 40 to 65; mu_superlinear_decrease_power 1.2 and mu_strategy adaptive were slower overall
+  // (form (8) max-rate at m = 2: 462 ms; m = 10: 111 ms).
 }
 
 std::string ToString(Ipopt::ApplicationReturnStatus s) {
