@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -39,6 +40,21 @@ double PeakUx(const StudyRun& run, int robot, double t0, double t1) {
   return peak;
 }
 
+// Over the output samples in [t0, t1]: the sum of |u_x(k+1) - u_x(k)| of robot i (total
+// variation) and the largest |u_x(k+1) - u_x(k)| / dt (steepest change).
+std::pair<double, double> VariationUx(const StudyRun& run, int robot, double t0, double t1) {
+  const Trajectory& tr = run.result.trajectory;
+  const int col = (robot - 1) * run.result.m;
+  double tv = 0.0, steep = 0.0;
+  for (std::size_t k = 1; k < tr.size(); ++k)
+    if (tr.t[k - 1] >= t0 && tr.t[k] <= t1) {
+      const double d = std::abs(tr.U(k, col) - tr.U(k - 1, col));
+      tv += d;
+      steep = std::max(steep, d / (tr.t[k] - tr.t[k - 1]));
+    }
+  return {tv, steep};
+}
+
 // Value of state column j at the last sample at or before t.
 double At(const StudyRun& run, int column, double t) {
   const Trajectory& tr = run.result.trajectory;
@@ -47,14 +63,35 @@ double At(const StudyRun& run, int column, double t) {
   return tr.Y(k, column);
 }
 
-// First time |v_xi - v_x0| <= band on the output grid (context for "for good" times); +inf if never.
-double FirstEntry(const StudyRun& run, int robot) {
+// First time in [t0, t1] that |v_xi - v_x0| comes back inside the band after having been outside
+// it (context beside the "for good" times; the platoon starts inside, at rest in formation); +inf
+// if it does not.
+double FirstEntry(const StudyRun& run, int robot, double t0, double t1) {
   const Trajectory& tr = run.result.trajectory;
   const int n = run.result.n, vx = run.scenario.leader.vx_index;
-  for (std::size_t k = 1; k < tr.size(); ++k)
-    if (std::abs(tr.Y(k, n * robot + vx) - tr.Y(k, vx)) <= run.scenario.metrics.band) return tr.t[k];
+  bool left = false;
+  for (std::size_t k = 0; k < tr.size() && tr.t[k] <= t1; ++k) {
+    const bool inside = std::abs(tr.Y(k, n * robot + vx) - tr.Y(k, vx)) <= run.scenario.metrics.band;
+    if (!inside) left = true;
+    else if (left && tr.t[k] >= t0) return tr.t[k];
+  }
   return kNever;
 }
+
+// Per robot a claim's check says yes, no, or cannot tell; the claim is supported when every robot
+// says yes, not supported when one says no, and not decided otherwise.
+struct Tally {
+  bool no = false, open = false;
+  void Add(std::optional<bool> v) {
+    if (!v) open = true;
+    else if (!*v) no = true;
+  }
+  std::optional<bool> Verdict() const {
+    if (no) return false;
+    if (open) return std::nullopt;
+    return true;
+  }
+};
 
 std::string T(double t) { return std::isinf(t) ? std::string("never") : fmt::format("{:.2f} s", t); }
 
@@ -135,35 +172,39 @@ std::vector<Claim> CheckClaims(const Study& study) {
   // into the band is listed beside it as context.
   auto lv_slower = [](std::vector<std::string> others) {
     return [others](Claim& c, const auto& r) {
-      bool all = true;
+      Tally tally;
+      const double end = FirstFault(*r[0]);
       for (int i : Followers(*r[0])) {
         const double lv = ConvergedAt(*r[0], i, 0.0);
         nlohmann::json v = {{"lv", std::isinf(lv) ? nlohmann::json(nullptr) : nlohmann::json(lv)},
-                            {"lv_first_entry", std::isinf(FirstEntry(*r[0], i)) ? nlohmann::json(nullptr)
-                                                                                 : nlohmann::json(FirstEntry(*r[0], i))}};
-        c.evidence += fmt::format("robot {}: Lv {} (first entry {})", i, T(lv), T(FirstEntry(*r[0], i)));
+                            {"lv_first_entry", std::isinf(FirstEntry(*r[0], i, 0, end)) ? nlohmann::json(nullptr)
+                                                                                 : nlohmann::json(FirstEntry(*r[0], i, 0, end))}};
+        c.evidence += fmt::format("robot {}: Lv {} (first entry {})", i, T(lv), T(FirstEntry(*r[0], i, 0, end)));
         for (std::size_t k = 0; k < others.size(); ++k) {
           const double o = ConvergedAt(*r[k + 1], i, 0.0);
           v[others[k]] = std::isinf(o) ? nlohmann::json(nullptr) : nlohmann::json(o);
-          c.evidence += fmt::format(", {} {} (first entry {})", others[k], T(o), T(FirstEntry(*r[k + 1], i)));
-          all = all && (lv > o || (std::isinf(lv) && !std::isinf(o)));
+          c.evidence += fmt::format(", {} {} (first entry {})", others[k], T(o), T(FirstEntry(*r[k + 1], i, 0, end)));
+          // Neither converging in the phase cannot tell which is slower.
+          tally.Add(std::isinf(lv) && std::isinf(o) ? std::nullopt : std::optional<bool>(lv > o));
         }
         c.evidence += "; ";
         c.values[std::to_string(i)] = v;
       }
-      c.supported = all;
+      c.supported = tally.Verdict();
+      c.evidence = fmt::format("first phase [0, {} s]; ", end) + c.evidence;
     };
   };
   b.Add({"lv-slower-than-proposed", "Section IV, Figs 7(b) and 8(b)",
          "the adaptive law proposed in [28] (Lv) has a slower convergence performance than that of the proposed "
          "adaptive law",
          "low severity: every follower's first-phase convergence time (inside the band for good) under Lv's law is "
-         "later than under the proposed law (never converging counts as later; both never: not later)"},
+         "later than under the proposed law (never converging counts as later; neither converging in the phase "
+         "leaves that robot undecided)"},
         {"lv-low", "proposed-low"}, lv_slower({"proposed"}));
   b.Add({"lv-slowest-to-converge", "Section IV, Figs 6(b), 7(b) and 8(b)",
          "Lv's law is the slowest of the three to converge (slower than the proposed law, which Hu's outweighs)",
          "low severity: every follower's first-phase convergence time under Lv's law is later than under both the "
-         "proposed law and Hu's (never converging counts as later; both never: not later)"},
+         "proposed law and Hu's (never converging counts as later; neither converging leaves that pair undecided)"},
         {"lv-low", "proposed-low", "hu-low"}, lv_slower({"proposed", "hu"}));
 
   auto ise_compare = [](const std::string& a_name, const std::string& b_name, int from) {
@@ -196,37 +237,40 @@ std::vector<Claim> CheckClaims(const Study& study) {
          "with a larger magnitude of f_x2 and f_y2, [30] produces a longer convergence time, more than twice that "
          "of the proposed adaptive law",
          "high severity: for robots 2-5, the time from the close of f_2's window to entering the band for good "
-         "(within that phase) under Hu's law exceeds twice the proposed law's; undecidable robots (the proposed "
-         "law not converging) count against the claim"},
+         "(within that phase) under Hu's law exceeds twice the proposed law's; a robot neither law brings into "
+         "the band is undecided, one only Hu's law does counts against"},
         {"hu-high", "proposed-high"}, [](Claim& c, const auto& r) {
           const double t0 = F2Close(*r[1]);
-          bool all = true;
+          Tally tally;
           for (int i : Followers(*r[0], 2)) {
             const double hu = ConvergedAt(*r[0], i, t0) - t0, pr = ConvergedAt(*r[1], i, t0) - t0;
             c.values[std::to_string(i)] = {{"hu", std::isinf(hu) ? nlohmann::json(nullptr) : nlohmann::json(hu)},
                                            {"proposed", std::isinf(pr) ? nlohmann::json(nullptr) : nlohmann::json(pr)}};
             c.evidence += fmt::format("robot {}: Hu {}, proposed {}; ", i, T(hu), T(pr));
-            all = all && !std::isinf(pr) && hu > 2.0 * pr;
+            tally.Add(std::isinf(pr) ? (std::isinf(hu) ? std::nullopt : std::optional<bool>(false))
+                                     : std::optional<bool>(hu > 2.0 * pr));
           }
-          c.supported = all;
+          c.supported = tally.Verdict();
           c.evidence = fmt::format("after t = {} s: ", t0) + c.evidence;
         });
 
   b.Add({"proposed-same-convergence-time-at-high-severity", "Section IV, Figs 8(b) and 11(b)",
          "the proposed adaptive law produces the same convergence time as in the previous results in Fig. 8(b)",
          "for every follower, the convergence time after f_2's window closes at high severity is within 10 % of "
-         "the low-severity one (both finite)"},
+         "the low-severity one (only one finite: not the same; neither: undecided)"},
         {"proposed-high", "proposed-low"}, [](Claim& c, const auto& r) {
           const double t0 = F2Close(*r[0]);
-          bool all = true;
+          Tally tally;
           for (int i : Followers(*r[0])) {
             const double hi = ConvergedAt(*r[0], i, t0) - t0, lo = ConvergedAt(*r[1], i, t0) - t0;
             c.values[std::to_string(i)] = {{"high", std::isinf(hi) ? nlohmann::json(nullptr) : nlohmann::json(hi)},
                                            {"low", std::isinf(lo) ? nlohmann::json(nullptr) : nlohmann::json(lo)}};
             c.evidence += fmt::format("robot {}: high {}, low {}; ", i, T(hi), T(lo));
-            all = all && !std::isinf(hi) && !std::isinf(lo) && std::abs(hi - lo) <= 0.1 * lo;
+            tally.Add(std::isinf(hi) && std::isinf(lo) ? std::nullopt
+                                                       : std::optional<bool>(!std::isinf(hi) && !std::isinf(lo) &&
+                                                                             std::abs(hi - lo) <= 0.1 * lo));
           }
-          c.supported = all;
+          c.supported = tally.Verdict();
           c.evidence = fmt::format("after t = {} s: ", t0) + c.evidence;
         });
 
@@ -268,16 +312,27 @@ std::vector<Claim> CheckClaims(const Study& study) {
           c.evidence = fmt::format("proposed {:.6g} / {:.6g}; Hu {:.6g} / {:.6g}", p0, p1, h0, h1);
         });
 
-  b.Add({"hu-effort-peaks-at-50s", "Section IV, Fig. 12",
+  // "High effort" against "smooth and non-fluctuating": how fast u_x2 changes decides (its steepest
+  // change between output samples); the total variation and the peak, which at t = 50 s is the
+  // compensation of f_2's end under every law, are listed beside it.
+  b.Add({"hu-effort-not-smooth-at-50s", "Section IV, Fig. 12",
          "Hu's law produced high control effort at 50 s during the fault occurrence period, in contrast to the "
          "smooth and non-fluctuating control input u_x2 obtained using Lv's law and the proposed law",
-         "low severity: robot 2's peak |u_x2| over [45, 55] s under Hu's law exceeds both Lv's and the proposed "
-         "law's"},
+         "low severity: the steepest change of robot 2's u_x2 over [45, 55] s (largest |du_x2| / dt between "
+         "output samples) under Hu's law exceeds both Lv's and the proposed law's"},
         {"hu-low", "lv-low", "proposed-low"}, [](Claim& c, const auto& r) {
-          const double hu = PeakUx(*r[0], 2, 45, 55), lv = PeakUx(*r[1], 2, 45, 55), pr = PeakUx(*r[2], 2, 45, 55);
-          c.values = {{"hu", hu}, {"lv", lv}, {"proposed", pr}};
-          c.supported = hu > lv && hu > pr;
-          c.evidence = fmt::format("peak |u_x2| on [45, 55] s: Hu {:.4g}, Lv {:.4g}, proposed {:.4g}", hu, lv, pr);
+          double tv[3], steep[3], peak[3];
+          for (int k = 0; k < 3; ++k) {
+            std::tie(tv[k], steep[k]) = VariationUx(*r[k], 2, 45, 55);
+            peak[k] = PeakUx(*r[k], 2, 45, 55);
+          }
+          c.values = {{"steepest_change", {{"hu", steep[0]}, {"lv", steep[1]}, {"proposed", steep[2]}}},
+                      {"total_variation", {{"hu", tv[0]}, {"lv", tv[1]}, {"proposed", tv[2]}}},
+                      {"peak", {{"hu", peak[0]}, {"lv", peak[1]}, {"proposed", peak[2]}}}};
+          c.supported = steep[0] > steep[1] && steep[0] > steep[2];
+          c.evidence = fmt::format("steepest |du_x2/dt| on [45, 55] s: Hu {:.4g}, Lv {:.4g}, proposed {:.4g} (total "
+                                   "variation {:.4g}, {:.4g}, {:.4g}; peak |u_x2| {:.4g}, {:.4g}, {:.4g})",
+                                   steep[0], steep[1], steep[2], tv[0], tv[1], tv[2], peak[0], peak[1], peak[2]);
         });
 
   b.Add({"overshoot-at-start", "Section IV, Fig. 12(a) and (c)",
