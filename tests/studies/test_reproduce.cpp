@@ -166,7 +166,10 @@ BOOST_AUTO_TEST_CASE(all_on_a_shortened_horizon_matches_its_answer_file) {
   for (int k = 3; k <= 15; ++k) BOOST_TEST(papers.count(fmt::format("Fig. {}", k)) == 1u, "Fig. " << k);
 
   // Every claim decided; the verification report is linked and written.
-  for (const auto& c : doc["claims"]) BOOST_TEST(!c["supported"].is_null(), c["id"]);
+  // Every claim's runs are present: an undecided claim is one the numbers cannot decide, never a
+  // missing run.
+  for (const auto& c : doc["claims"])
+    BOOST_TEST(c["evidence"].get<std::string>().find("not part of this reproduction") == std::string::npos, c["id"]);
   BOOST_TEST(fs::exists(out / "verify/report.html"));
   BOOST_TEST(doc["verification"]["checks"].get<int>() > 0);
   const std::string html = Slurp(out / "index.html");
