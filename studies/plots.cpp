@@ -22,7 +22,26 @@ std::string Quote(const std::string& s) {
   return out + "'";
 }
 
+// For the shell: a single-quoted word, each ' written as '\'' (gnuplot's '' would not do).
+std::string ShellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 }  // namespace
+
+void RunGnuplot(const fs::path& dir, const std::string& script) {
+  const fs::path log = dir / (script + ".log");
+  const std::string cmd = fmt::format("cd {} && gnuplot {} >{} 2>&1", ShellQuote(dir.string()), ShellQuote(script),
+                                      ShellQuote(log.filename().string()));
+  if (std::system(cmd.c_str()) != 0) {
+    std::ifstream in(log);
+    std::string msg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    throw std::runtime_error("gnuplot failed on " + (dir / script).string() + ": " + msg);
+  }
+  fs::remove(log);
+}
 
 void WritePlot(const fs::path& dir, const PlotSpec& spec) {
   fs::create_directories(dir);
@@ -63,14 +82,7 @@ void WritePlot(const fs::path& dir, const PlotSpec& spec) {
   gp += "\n";
   WriteText(dir / (spec.name + ".gp"), gp);
 
-  const std::string cmd = fmt::format("cd {} && gnuplot {} 2>{}", Quote(dir.string()),
-                                      Quote(spec.name + ".gp"), Quote(spec.name + ".gnuplot.log"));
-  if (std::system(cmd.c_str()) != 0) {
-    std::ifstream log(dir / (spec.name + ".gnuplot.log"));
-    std::string msg((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-    throw std::runtime_error("gnuplot failed on " + (dir / (spec.name + ".gp")).string() + ": " + msg);
-  }
-  fs::remove(dir / (spec.name + ".gnuplot.log"));
+  RunGnuplot(dir, spec.name + ".gp");
 }
 
 }  // namespace concord

@@ -25,5 +25,7 @@ struct PlotSpec {
 // Throws std::runtime_error when gnuplot is missing or fails.
 void WritePlot(const std::filesystem::path& dir, const PlotSpec& spec);
 bool GnuplotAvailable();
+// Runs `gnuplot script` in dir (any characters in the path); throws with gnuplot's messages.
+void RunGnuplot(const std::filesystem::path& dir, const std::string& script);
 
 }  // namespace concord

@@ -13,6 +13,7 @@
 #include "studies/common.h"
 #include "studies/html.h"
 #include "studies/output_dir.h"
+#include "studies/plots.h"
 
 namespace concord {
 
@@ -66,11 +67,20 @@ HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const st
   const std::size_t cx = col(h.x), cy = col(h.y), cv = col(h.value), claw = col("law");
   const std::size_t cb = h.boundary.empty() ? columns.size() : col(h.boundary);
   std::vector<const SweepPointResult*> sel;
+  // A diverged or failed point's metrics cover only part of the run: it gets no colour, a cross.
+  std::string not_ok = fmt::format("# {}\t{}\tstatus\n", h.x, h.y);
+  std::size_t n_not_ok = 0;
   for (const auto& r : results) {
     if (r.cells[claw] != law) continue;
     bool keep = true;
     for (const auto& [c, v] : others) keep = keep && r.cells[c] == v;
-    if (keep) sel.push_back(&r);
+    if (!keep) continue;
+    if (r.status == "ok") {
+      sel.push_back(&r);
+    } else {
+      not_ok += fmt::format("{}\t{}\t{}\n", r.cells[cx], r.cells[cy], r.status);
+      ++n_not_ok;
+    }
   }
   out.caption = fmt::format("{} over {} and {} (law {}{}){}", h.value, h.x, h.y, law, fixed,
                             h.boundary.empty() ? "" : fmt::format("; black line: {} = {:g}, where the condition "
@@ -124,6 +134,13 @@ HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const st
   }
   WriteText(dir / (out.name + ".dat"), data);
   if (!scatter) WriteText(dir / (out.name + ".cells.dat"), cells);
+  const std::string nfile = out.name + ".not_ok.dat";
+  if (n_not_ok) WriteText(dir / nfile, not_ok);
+  const std::string not_ok_plot =
+      n_not_ok ? ", \\\n     " + GpQuote(nfile) + " using 1:2 with points pt 2 ps 1.2 lw 2 lc rgb 'black' title " +
+                     GpQuote("diverged or failed (no value)")
+               : std::string();
+  if (n_not_ok) out.caption += fmt::format("; crosses: {} diverged or failed points, left without a colour", n_not_ok);
   std::string gp = "# concord sweep heat map: edit and run `gnuplot " + out.name + ".gp` in this folder.\n";
   gp += "set terminal svg size 900,680 dynamic enhanced font 'sans,13' background rgb 'white'\n";
   gp += "set output " + GpQuote(out.name + ".svg") + "\n";
@@ -161,8 +178,8 @@ HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const st
   if (x0 < x1) gp += fmt::format("set xrange [{}:{}]\n", ExactNumber(x0), ExactNumber(x1));
   if (y0 < y1) gp += fmt::format("set yrange [{}:{}]\n", ExactNumber(y0), ExactNumber(y1));
   if (scatter) {
-    gp += fmt::format("plot {} using 1:2:3 with points pt 7 ps 1.3 palette title {}\n", GpQuote(out.name + ".dat"),
-                      GpQuote(h.value + " (sampled points)"));
+    gp += fmt::format("plot {} using 1:2:3 with points pt 7 ps 1.3 palette title {}{}\n", GpQuote(out.name + ".dat"),
+                      GpQuote(h.value + " (sampled points)"), not_ok_plot);
     if (!h.boundary.empty()) out.note = "sampled axes: no boundary line (the points are not on a grid)";
   } else {
     const std::string bfile = out.name + ".boundary.dat";
@@ -195,17 +212,11 @@ HeatmapOutcome WriteHeatmap(const fs::path& dir, const SweepSpec& spec, const st
       gp += ", \\\n     " + GpQuote(bfile) +
             fmt::format(" using 1:2 with lines lw 3 lc rgb 'black' title {}",
                         GpQuote(fmt::format("{} = {:g}", h.boundary, h.level)));
+    gp += not_ok_plot;
     gp += "\n";
   }
   WriteText(dir / (out.name + ".gp"), gp);
-  const std::string cmd = fmt::format("cd {} && gnuplot {} >{} 2>&1", GpQuote(dir.string()), GpQuote(out.name + ".gp"),
-                                      GpQuote(out.name + ".gnuplot.log"));
-  if (std::system(cmd.c_str()) != 0) {
-    std::ifstream log(dir / (out.name + ".gnuplot.log"));
-    std::string msg((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-    throw std::runtime_error("gnuplot failed on " + (dir / (out.name + ".gp")).string() + ": " + msg);
-  }
-  fs::remove(dir / (out.name + ".gnuplot.log"));
+  RunGnuplot(dir, out.name + ".gp");
   out.svg = InlineSvg(dir / (out.name + ".svg"));
   return out;
 }

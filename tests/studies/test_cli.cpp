@@ -307,3 +307,10 @@ BOOST_AUTO_TEST_CASE(simulate_reports_isolation_beside_the_numbers) {
   BOOST_TEST(m["isolation"]["isolations"][0]["robot"] == 2);
   BOOST_TEST(m["robots"][1]["isolated"] == true);
 }
+
+BOOST_AUTO_TEST_CASE(an_output_path_with_a_quote_works) {
+  const fs::path out = Scratch("it's here");
+  const Run r = Concord("simulate " + kPaper + " --out \"" + out.string() + "\" --set horizon=2");
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  BOOST_TEST(fs::exists(out / "plots" / "vx.svg"));
+}

@@ -293,6 +293,30 @@ axes:
   BOOST_TEST(csv[3].find(",diverged,") != std::string::npos, csv[3]);
 }
 
+BOOST_AUTO_TEST_CASE(diverged_points_get_no_colour_in_a_heat_map) {
+  // Their metrics cover only part of the run: a cross, not a (misleadingly good) cell.
+  const fs::path spec = Spec("diverge_map", R"(laws: [proposed]
+set: {horizon: 10, faults.noise_sigma: 0, integrator.name: euler}
+axes:
+  - {key: integrator.step, values: [0.002, 0.4]}
+  - {key: law.r, values: [1, 5]}
+heatmaps:
+  - {x: integrator.step, y: law.r, value: ise_sum}
+)");
+  const fs::path out = Scratch() / "diverge_map";
+  const Run r = Concord("sweep " + spec.string() + " --out " + out.string());
+  BOOST_REQUIRE_MESSAGE(r.code == 0, r.err);
+  auto rows = [](const std::string& text) {
+    std::size_t n = 0;
+    for (const auto& l : Lines(text)) n += !l.empty() && l[0] != '#';
+    return n;
+  };
+  const fs::path maps = out / "heatmaps";
+  BOOST_TEST(rows(Slurp(maps / "heatmap1_ise_sum_integrator_step_law_r.cells.dat")) == 2u);
+  BOOST_TEST(rows(Slurp(maps / "heatmap1_ise_sum_integrator_step_law_r.not_ok.dat")) == 2u);
+  BOOST_TEST(Slurp(maps / "heatmap1_ise_sum_integrator_step_law_r.gp").find("diverged or failed") != std::string::npos);
+}
+
 BOOST_AUTO_TEST_CASE(bad_specs_exit_2_and_write_nothing) {
   struct Case {
     std::string name, text, expect;
