@@ -360,7 +360,7 @@ std::vector<Claim> CheckClaims(const Study& study) {
   b.Add({"isolated-robot-stops", "Section IV, Fig. 13",
          "robot 2 automatically initiates self-removal from the MRS and stops moving",
          "in both isolation runs robot 2 withdraws (its monitored signal crosses the threshold) and its v_x is 0 "
-         "at the horizon"},
+         "at the horizon (instant braking makes v_x = 0 by construction: the test is that the withdrawal happens)"},
         {"isolation-fig3", "isolation-fig14"}, [&](Claim& c, const auto& r) {
           bool all = true;
           for (const StudyRun* run : r) {
