@@ -10,44 +10,19 @@
 #include <nlohmann/json.hpp>
 
 #include "lib/scenario.h"
+#include "../common/concord_cli.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kConcord = std::string(CONCORD_BINARY_DIR) + "/concord";
-const std::string kPaper = std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml";
+using concord_test::kConcord;
+using concord_test::kPaper;
+using concord_test::Run;
+using concord_test::Slurp;
 
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path Scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "concord_test_cli" / name;
-  fs::remove_all(d);
-  fs::create_directories(d.parent_path());
-  return d;
-}
-
-Run Concord(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / "concord_test_cli";
-  fs::create_directories(dir);
-  const std::string cmd = kConcord + " " + args + " >" + (dir / "stdout").string() + " 2>" + (dir / "stderr").string();
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = Slurp(dir / "stdout");
-  r.err = Slurp(dir / "stderr");
-  return r;
-}
+fs::path Scratch(const std::string& name) { return concord_test::Scratch("cli", name); }
+Run Concord(const std::string& args) { return concord_test::Concord("cli", args); }
 
 // Nothing of DIR, and no temporary folder beside it.
 void ExpectNothingWritten(const fs::path& dir) {

@@ -16,25 +16,16 @@
 
 #include "lib/graph.h"
 #include "studies/sweep_spec.h"
+#include "../common/concord_cli.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kConcord = std::string(CONCORD_BINARY_DIR) + "/concord";
-const std::string kPaper = std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml";
-
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using concord_test::kConcord;
+using concord_test::kPaper;
+using concord_test::Run;
+using concord_test::Slurp;
 
 fs::path Scratch() {
   static const fs::path d = [] {
