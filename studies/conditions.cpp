@@ -137,22 +137,42 @@ double ProofQbarMin(const Scenario& s) {
   return qbar;
 }
 
+SeriesSummary Summarise(const LyapunovSeries& L, const BoundSeries& B) {
+  SeriesSummary m;
+  m.vdot_samples = L.t.size();
+  for (std::size_t k = 0; k < L.t.size(); ++k) {
+    if (L.Vdot[k] > m.vdot_max) {
+      m.vdot_max = L.Vdot[k];
+      m.vdot_max_t = L.t[k];
+    }
+    m.vdot_positive += L.Vdot[k] > 0;
+    m.vdot_nonpositive += L.Vdot[k] <= 0;
+  }
+  m.bound_samples = B.t.size();
+  for (std::size_t k = 0; k < B.t.size(); ++k) {
+    if (B.margin[k] < m.margin_min) {
+      m.margin_min = B.margin[k];
+      m.margin_min_t = B.t[k];
+    }
+    m.margin_positive += B.margin[k] > 0;
+    m.step14_inside += B.step14[k] > 0 && B.step14[k] < 1;
+    m.step14_min = std::min(m.step14_min, B.step14[k]);
+    m.step14_max = std::max(m.step14_max, B.step14[k]);
+  }
+  return m;
+}
+
 std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L,
                                               const BoundSeries& B) {
-  std::size_t positive = 0;
-  std::vector<std::pair<double, double>> intervals;
-  double vmax = -INFINITY, tmax = 0.0;
-  for (std::size_t k = 0; k < L.t.size(); ++k) {
-    if (L.Vdot[k] > vmax) {
-      vmax = L.Vdot[k];
-      tmax = L.t[k];
-    }
+  const SeriesSummary sum = Summarise(L, B);
+  const std::size_t positive = sum.vdot_positive;
+  const double vmax = sum.vdot_max, tmax = sum.vdot_max_t;
+  std::vector<std::pair<double, double>> intervals;  // where V-dot > 0
+  for (std::size_t k = 0; k < L.t.size(); ++k)
     if (L.Vdot[k] > 0) {
-      ++positive;
       if (!intervals.empty() && k > 0 && L.Vdot[k - 1] > 0) intervals.back().second = L.t[k];
       else intervals.emplace_back(L.t[k], L.t[k]);
     }
-  }
   const double frac = L.t.empty() ? 0.0 : static_cast<double>(positive) / static_cast<double>(L.t.size());
   std::string list;
   for (std::size_t k = 0; k < intervals.size() && k < 8; ++k)
@@ -168,19 +188,9 @@ std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const Simulatio
 
   // The bound (20) term by term.
   const double qbar = ProofQbarMin(s);
-  double mmin = INFINITY, tmin = 0.0;
-  std::size_t mpos = 0, s14 = 0;
-  double s14min = INFINITY, s14max = 0.0;
-  for (std::size_t k = 0; k < B.t.size(); ++k) {
-    if (B.margin[k] < mmin) {
-      mmin = B.margin[k];
-      tmin = B.t[k];
-    }
-    mpos += B.margin[k] > 0;
-    s14 += B.step14[k] > 0 && B.step14[k] < 1;
-    s14min = std::min(s14min, B.step14[k]);
-    s14max = std::max(s14max, B.step14[k]);
-  }
+  const double mmin = sum.margin_min, tmin = sum.margin_min_t;
+  const std::size_t mpos = sum.margin_positive, s14 = sum.step14_inside;
+  const double s14min = sum.step14_min, s14max = sum.step14_max;
   const double K = std::max<double>(1.0, static_cast<double>(B.t.size()));
   out.push_back(Network("dynamic_margin", mmin > 0, mmin,
                         fmt::format("min margin(t) {:.6g} at t = {:.4g} s; positive at {:.4g} % of the output times; "

@@ -2,6 +2,7 @@
 // with a fixed id, a scope, a signed margin (positive where it holds) and the reading it applies.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,17 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s);
 // lambda_min(Qbar) for (20): the smallest, over robots, of the largest lambda_min(Q_i) each P_i
 // admits under the proof's form (the form its V-dot uses).
 double ProofQbarMin(const Scenario& s);
+
+// The figures of V-dot and of (20) along a run, for verify's checks and sweep's columns. Times
+// are NaN for an empty series.
+struct SeriesSummary {
+  std::size_t vdot_samples = 0, vdot_positive = 0, vdot_nonpositive = 0;
+  double vdot_max = -INFINITY, vdot_max_t = NAN;
+  std::size_t bound_samples = 0, margin_positive = 0, step14_inside = 0;  // step14 inside (0, 1)
+  double margin_min = INFINITY, margin_min_t = NAN;
+  double step14_min = INFINITY, step14_max = 0.0;
+};
+SeriesSummary Summarise(const LyapunovSeries& L, const BoundSeries& B);
 std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L,
                                               const BoundSeries& B);
 

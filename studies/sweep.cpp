@@ -333,20 +333,9 @@ SweepPointResult RunSweepPoint(SweepContext& ctx, const SweepPoint& p) {
       const LyapunovSeries L = LyapunovAlong(s, an);
       const BoundSeries B = BoundAlong(s, an, ProofQbarMin(s));
       const auto dyn = DynamicConditions(s, an, L, B);
-      std::size_t nonpos = 0, mpos = 0, s14 = 0;
-      double vmax = -INFINITY, mmin = INFINITY, tmin = kNaN;
-      for (std::size_t k = 0; k < L.t.size(); ++k) {
-        nonpos += L.Vdot[k] <= 0;
-        vmax = std::max(vmax, L.Vdot[k]);
-      }
-      for (std::size_t k = 0; k < B.t.size(); ++k) {
-        if (B.margin[k] < mmin) {
-          mmin = B.margin[k];
-          tmin = B.t[k];
-        }
-        mpos += B.margin[k] > 0;
-        s14 += B.step14[k] > 0 && B.step14[k] < 1;
-      }
+      const SeriesSummary sum = Summarise(L, B);
+      const std::size_t nonpos = sum.vdot_nonpositive, mpos = sum.margin_positive, s14 = sum.step14_inside;
+      const double vmax = sum.vdot_max, mmin = sum.margin_min, tmin = sum.margin_min_t;
       const double nl = std::max<double>(1.0, static_cast<double>(L.t.size()));
       const double nb = std::max<double>(1.0, static_cast<double>(B.t.size()));
       double cmin = INFINITY;
