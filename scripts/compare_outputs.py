@@ -1,0 +1,144 @@
+#!/usr/bin/python3
+"""Compares the outputs of two binaries written by scripts/compare_outputs.sh.
+
+WORK/old and WORK/new hold each case's output folder, WORK/old.meta and WORK/new.meta each case's
+stdout, stderr and exit code. Every file is compared byte for byte. A difference is allowed only
+where a rule below lists its cause:
+  MASKS    values that differ from run to run of one binary (wall-clock times): replaced by a
+           placeholder in both files before the comparison;
+  NUMERIC  files where a listed cause (for example a reordered summation) may move numbers: the
+           text around the numbers must be identical and each number within 1e-12 relative;
+  REWORDED error messages reworded on purpose: the exit code must be equal and every
+           file:line:column the old message named must still be named.
+Exit 0 when every difference is covered, 1 otherwise.
+"""
+import fnmatch
+import os
+import re
+import sys
+
+# (glob on the path relative to old/ or new/, regex, cause)
+MASKS = [
+    ("*.json", r'"wall_time_s":\s*[-+0-9.eE]+', "wall-clock time of a run or a solve"),
+    ("*.jsonl", r'"wall_time_s":\s*[-+0-9.eE]+', "wall-clock time of a run or a solve"),
+    ("*/timings.csv", r"(?m)^(\d+,\w+,)[0-9.]+", "wall-clock time per sweep point"),
+    ("*/stdout", r"(RHS evaluations, )[0-9.]+(?= s\))", "wall-clock time printed by simulate"),
+]
+
+# (glob, cause): numbers may move within 1e-12 relative. Empty until a change needs one.
+NUMERIC = []
+
+# (case name, cause): the stderr of this error case may be reworded.
+REWORDED = []
+
+NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+LOCATION = re.compile(r"[\w./-]+\.yaml:\d+:\d+")
+
+
+def files_under(top):
+    out = set()
+    for d, _, names in os.walk(top):
+        for n in names:
+            out.add(os.path.relpath(os.path.join(d, n), top))
+    return out
+
+
+def read(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+def masked(rel, data):
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        return data, []
+    used = []
+    for pattern, regex, cause in MASKS:
+        if fnmatch.fnmatch(rel, pattern) or fnmatch.fnmatch("/" + rel, pattern):
+            text, k = re.subn(regex, lambda m: (m.group(1) if m.groups() and m.group(1) else "") + "<masked>", text)
+            if k:
+                used.append(cause)
+    return text.encode("utf-8"), used
+
+
+def numeric_close(a, b, rel_tol=1e-12):
+    ta, tb = NUMBER.split(a), NUMBER.split(b)
+    if ta != tb:
+        return False, "the text around the numbers differs"
+    na, nb = NUMBER.findall(a), NUMBER.findall(b)
+    worst = 0.0
+    for x, y in zip(na, nb):
+        if x == y:
+            continue
+        fx, fy = float(x), float(y)
+        scale = max(abs(fx), abs(fy))
+        d = abs(fx - fy) / scale if scale > 0 else 0.0
+        worst = max(worst, d)
+        if d > rel_tol:
+            return False, f"{x} against {y} (relative {d:.3g})"
+    return True, f"largest relative difference {worst:.3g}"
+
+
+def first_difference(a, b):
+    la, lb = a.decode("utf-8", "replace").splitlines(), b.decode("utf-8", "replace").splitlines()
+    for k, (x, y) in enumerate(zip(la, lb)):
+        if x != y:
+            return f"line {k + 1}:\n      old: {x[:200]}\n      new: {y[:200]}"
+    return f"lengths differ: {len(la)} against {len(lb)} lines"
+
+
+def main(work):
+    problems, covered, masked_causes = [], [], set()
+    for side_old, side_new in (("old", "new"), ("old.meta", "new.meta")):
+        top_old, top_new = os.path.join(work, side_old), os.path.join(work, side_new)
+        fo, fn = files_under(top_old), files_under(top_new)
+        for rel in sorted(fo - fn):
+            problems.append(f"{side_old}/{rel}: written by the old binary only")
+        for rel in sorted(fn - fo):
+            problems.append(f"{side_new}/{rel}: written by the new binary only")
+        for rel in sorted(fo & fn):
+            a, b = read(os.path.join(top_old, rel)), read(os.path.join(top_new, rel))
+            if a == b:
+                continue
+            a, ua = masked(rel, a)
+            b, ub = masked(rel, b)
+            masked_causes.update(ua + ub)
+            if a == b:
+                continue
+            case = rel.split(os.sep)[0]
+            if side_old == "old.meta" and rel.endswith("stderr"):
+                cause = next((c for n, c in REWORDED if n == case), None)
+                if cause:
+                    codes = [read(os.path.join(t, case, "exit_code")) for t in (top_old, top_new)]
+                    lost = [l for l in LOCATION.findall(a.decode()) if l not in b.decode()]
+                    if codes[0] == codes[1] and not lost:
+                        covered.append(f"{rel}: reworded ({cause})")
+                        continue
+            cause = next((c for g, c in NUMERIC if fnmatch.fnmatch(rel, g)), None)
+            if cause:
+                ok, why = numeric_close(a.decode("utf-8", "replace"), b.decode("utf-8", "replace"))
+                if ok:
+                    covered.append(f"{rel}: {why} ({cause})")
+                    continue
+                problems.append(f"{rel}: beyond 1e-12 relative: {why}")
+                continue
+            problems.append(f"{rel}: differs, {first_difference(a, b)}")
+    for c in sorted(masked_causes):
+        print(f"masked: {c}")
+    for c in covered:
+        print(f"covered: {c}")
+    if problems:
+        print(f"compare_outputs: {len(problems)} difference(s) without a listed cause:")
+        for p in problems:
+            print("  " + p)
+        return 1
+    print("compare_outputs: every output identical" + (" beyond the listed causes" if covered else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        print("usage: compare_outputs.py WORK", file=sys.stderr)
+        sys.exit(2)
+    sys.exit(main(sys.argv[1]))
