@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "lib/scenario.h"
-#include "lib/simulation.h"
+#include "lib/scenario/scenario.h"
+#include "lib/network/simulation.h"
 
 using namespace concord;
 

@@ -17,10 +17,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "studies/sweep.h"
-#include "studies/sweep_spec.h"
-#include "lib/yaml_reader.h"
-#include "lib/scenario.h"
+#include "studies/sweep/point.h"
+#include "studies/sweep/spec.h"
+#include "lib/scenario/yaml_reader.h"
+#include "lib/scenario/scenario.h"
 
 namespace fs = std::filesystem;
 using namespace concord;

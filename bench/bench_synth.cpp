@@ -15,7 +15,7 @@
 
 #include <fmt/format.h>
 
-#include "lib/agent.h"
+#include "lib/model/agent.h"
 #include "synthesis/synthesis.h"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <vector>
 
-#include "studies/commands.h"
+#include "studies/commands/commands.h"
 
 int main() {
   namespace fs = std::filesystem;

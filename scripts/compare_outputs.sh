@@ -109,7 +109,9 @@ EOF
 }
 
 run_all() {  # $1: binary, $2: old|new
-  local bin="$1" side="$2" n=0
+  local bin="$work/bin/concord" side="$2" n=0
+  # One path for both binaries (help texts print argv[0]).
+  mkdir -p "$work/bin"; ln -sfn "$1" "$bin"
   rm -rf "$out"; mkdir -p "$out"
   while IFS='|' read -r name cmd; do
     [ -z "$name" ] && continue

@@ -1,8 +1,5 @@
 # concord::solvers — generic numerics, no domain knowledge.
-file(GLOB CONCORD_SOLVERS_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/ode/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/linalg/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/nlp/*.cpp)
+file(GLOB_RECURSE CONCORD_SOLVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(concord_solvers STATIC ${CONCORD_SOLVERS_SOURCES})
 add_library(concord::solvers ALIAS concord_solvers)
 target_include_directories(concord_solvers PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,6 @@
 # concord::studies — experiments, outputs, reports; cli/ holds the thin executable.
-file(GLOB CONCORD_STUDIES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB_RECURSE CONCORD_STUDIES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER CONCORD_STUDIES_SOURCES EXCLUDE REGEX "/cli/")
 add_library(concord_studies STATIC ${CONCORD_STUDIES_SOURCES})
 add_library(concord::studies ALIAS concord_studies)
 target_include_directories(concord_studies PUBLIC ${PROJECT_SOURCE_DIR})

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "lib/graph.h"
+#include "lib/model/graph.h"
 
 namespace concord::synthesis {
 

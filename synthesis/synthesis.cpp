@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "lib/gains.h"
+#include "lib/model/gains.h"
 #include "solvers/linalg/certificates.h"
 #include "solvers/linalg/riccati.h"
 #include "solvers/nlp/solver.h"

@@ -3,8 +3,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "lib/errors.h"
-#include "studies/commands.h"
+#include "lib/scenario/errors.h"
+#include "studies/commands/commands.h"
 
 namespace {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "lib/scenario.h"
-#include "lib/simulation.h"
+#include "lib/scenario/scenario.h"
+#include "lib/network/simulation.h"
 
 using namespace concord;
 

@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "lib/faults.h"
+#include "lib/model/faults.h"
 
 using concord::FaultModel;
 using concord::FaultSignal;

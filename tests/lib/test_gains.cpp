@@ -1,9 +1,9 @@
 #define BOOST_TEST_MODULE gains
 #include <boost/test/unit_test.hpp>
 
-#include "lib/agent.h"
-#include "lib/errors.h"
-#include "lib/gains.h"
+#include "lib/model/agent.h"
+#include "lib/scenario/errors.h"
+#include "lib/model/gains.h"
 
 using namespace concord;
 

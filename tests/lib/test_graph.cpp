@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/graph.h"
+#include "lib/model/graph.h"
 
 using concord::Graph;
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "lib/scenario.h"
-#include "lib/simulation.h"
+#include "lib/scenario/scenario.h"
+#include "lib/network/simulation.h"
 
 using namespace concord;
 namespace bdata = boost::unit_test::data;

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "lib/errors.h"
-#include "lib/scenario.h"
+#include "lib/scenario/errors.h"
+#include "lib/scenario/scenario.h"
 
 using namespace concord;
 

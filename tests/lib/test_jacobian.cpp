@@ -13,8 +13,8 @@
 #include <new>
 #include <ostream>
 
-#include "lib/network.h"
-#include "lib/scenario.h"
+#include "lib/network/network.h"
+#include "lib/scenario/scenario.h"
 #include "solvers/ode/integrator.h"
 
 #include "tests/common/count_allocations.h"  // to check the Jacobian allocates nothing

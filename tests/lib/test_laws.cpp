@@ -1,8 +1,8 @@
 #define BOOST_TEST_MODULE laws
 #include <boost/test/unit_test.hpp>
 
-#include "lib/agent.h"
-#include "lib/laws.h"
+#include "lib/model/agent.h"
+#include "lib/laws/law.h"
 
 using namespace concord;
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "lib/lyapunov.h"
+#include "lib/theorem1/lyapunov.h"
 
 using namespace concord;
 

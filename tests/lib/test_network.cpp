@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <new>
 
-#include "lib/network.h"
-#include "lib/scenario.h"
+#include "lib/network/network.h"
+#include "lib/scenario/scenario.h"
 
 #include "tests/common/count_allocations.h"  // to check the right-hand side allocates nothing
 

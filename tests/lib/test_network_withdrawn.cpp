@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "lib/network.h"
-#include "lib/scenario.h"
+#include "lib/network/network.h"
+#include "lib/scenario/scenario.h"
 
 #include "tests/common/count_allocations.h"  // to check the hot loop allocates nothing
 

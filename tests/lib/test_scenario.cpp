@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "lib/errors.h"
-#include "lib/scenario.h"
+#include "lib/scenario/errors.h"
+#include "lib/scenario/scenario.h"
 
 using namespace concord;
 namespace fs = std::filesystem;

@@ -8,9 +8,9 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "lib/network.h"
-#include "lib/scenario.h"
-#include "lib/simulation.h"
+#include "lib/network/network.h"
+#include "lib/scenario/scenario.h"
+#include "lib/network/simulation.h"
 
 using namespace concord;
 namespace fs = std::filesystem;

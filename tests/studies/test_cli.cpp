@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "lib/scenario.h"
+#include "lib/scenario/scenario.h"
 #include "../common/concord_cli.h"
 
 namespace fs = std::filesystem;

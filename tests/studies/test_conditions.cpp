@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "lib/scenario.h"
-#include "lib/lyapunov.h"
-#include "studies/conditions.h"
+#include "lib/scenario/scenario.h"
+#include "lib/theorem1/lyapunov.h"
+#include "studies/verify/conditions.h"
 #include "synthesis/synthesis.h"
 
 using namespace concord;

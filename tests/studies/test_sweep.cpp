@@ -14,8 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "lib/graph.h"
-#include "studies/sweep_spec.h"
+#include "lib/model/graph.h"
+#include "studies/sweep/spec.h"
 #include "../common/concord_cli.h"
 
 namespace fs = std::filesystem;

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <iomanip>
 
-#include "lib/agent.h"
-#include "lib/graph.h"
+#include "lib/model/agent.h"
+#include "lib/model/graph.h"
 #include "solvers/linalg/certificates.h"
 #include "solvers/nlp/solver.h"
 #include "synthesis/network_r.h"

@@ -1,0 +1,101 @@
+// Control laws: u_i and the adaptive states' derivatives from robot i's local information.
+// Adding a law is one file (lib/laws/<name>.cpp) plus one registration line in lib/laws/registry.cpp.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lib/model/agent.h"
+#include "lib/model/gains.h"
+#include "lib/model/graph.h"
+#include "lib/model/per_robot.h"
+
+namespace concord {
+
+// law.* scenario keys. Readings of the paper's ambiguous forms are options (docs/laws.md).
+struct LawOptions {
+  std::string name = "proposed";   // proposed | lv | hu | none
+  PerRobot r = 5.0;                // proposed: beta adaptation rate
+  PerRobot phi = 1.0;              // proposed, lv: leakage of c
+  std::optional<PerRobot> c0;      // unset: the law's default (proposed 2, lv and hu 1)
+  PerRobot beta0 = 1.0;            // proposed
+  std::string sum_form = "eta";    // proposed: eta (the analysis' eta_i) | printed (sums of (4))
+  std::string w_source = "xi";     // proposed: xi (w = xi^T P xi, as printed) | eta (local only)
+  std::string leakage = "quadratic";  // proposed: quadratic -phi(c-1)^2 (printed) | linear -phi(c-1)
+  double hu_feedforward = 1.0;     // hu: gain on the leader-dynamics feed-forward term
+  std::string gains_from = "P";    // P: K, Gamma computed from P | file: as written in the gains file
+};
+
+// What robot i may use, as views into the network's buffers (valid during one evaluation).
+struct RobotContext {
+  int i = 0;            // 1..N
+  int followers = 0;    // N
+  const Agent* agent = nullptr;
+  const AgentGains* gains = nullptr;
+  const Graph* graph = nullptr;
+  const Agent* leader = nullptr;
+  const double* x = nullptr;       // x_i
+  const double* xi_all = nullptr;  // xi_j = x_j - x_0 - d_j at (j - 1) * n, j = 1..N
+  const double* eta = nullptr;     // eta_i = sum_j a_ij (xi_i - xi_j) + g_i xi_i
+  const double* x0 = nullptr;      // leader state
+  const double* u0 = nullptr;      // leader input
+};
+
+// Partial derivatives of robot i's law outputs, u_i (m entries) and zdot_i (na entries), each with
+// respect to one input while the others are held: x_i, xi_i, eta_i, z_i and, for laws that use
+// neighbours' errors one by one, the relative errors rel_ij = xi_i - xi_j of the in-neighbours
+// (dzdot_drel[k]: the k-th of Graph::InNeighbours(i)). Any function of the xi_j can be written in
+// xi_i and the rel_ij; rel_ij is what robot i measures and never involves the leader, so a law's
+// pattern does not pick up the leader where only differences enter. The network applies the
+// chain rule. Sized once by the network; laws fill it in place.
+struct LawJacobian {
+  Eigen::MatrixXd du_dx, du_dxi, du_deta;              // m x n
+  Eigen::MatrixXd du_dz;                               // m x na
+  Eigen::MatrixXd dzdot_dx, dzdot_dxi, dzdot_deta;     // na x n
+  Eigen::MatrixXd dzdot_dz;                            // na x na
+  std::vector<Eigen::MatrixXd> dzdot_drel;             // na x n per in-neighbour
+  void Resize(int n, int m, int na, int neighbours);
+  void SetZero();
+};
+
+// 1 where M is nonzero, 0 elsewhere: for JacobianStructure.
+Eigen::MatrixXd Structure(const Eigen::MatrixXd& M);
+
+class ControlLaw {
+ public:
+  virtual ~ControlLaw() = default;
+  virtual std::string name() const = 0;
+  // Names of each robot's adaptive states, e.g. {"c", "beta"}.
+  virtual std::vector<std::string> AdaptiveNames() const = 0;
+  // Called once before a run; precompute per-robot data here, never in Evaluate.
+  virtual void Prepare(const std::vector<Agent>& followers, const Agent& leader) {}
+  virtual void InitialAdaptive(int i, double* z) const = 0;
+  // u (m entries) and zdot (AdaptiveNames().size() entries). Must not allocate.
+  virtual void Evaluate(const RobotContext& ctx, const double* z, double* u, double* zdot) = 0;
+  // Analytic partial derivatives (for implicit integrators with sparse linear solvers). Optional:
+  // a law without them leaves the network without an analytic Jacobian.
+  virtual bool HasJacobian() const { return false; }
+  // Marks (nonzero) every entry of mask that can be nonzero at some state for robot ctx.i. mask
+  // arrives sized and zeroed; ctx holds i, followers, agent, gains and graph, but no state: the
+  // structure follows from the law's form, readings, parameters and gains only.
+  virtual void JacobianStructure(const RobotContext& ctx, LawJacobian& mask) const {}
+  // The partials at (ctx, z). J arrives sized and zeroed; write only the nonzero blocks. Must not
+  // allocate.
+  virtual void Jacobian(const RobotContext& ctx, const double* z, LawJacobian& J) {}
+  // (key, value) of every reading and parameter this law applies, for the outputs.
+  virtual std::vector<std::pair<std::string, std::string>> Readings() const = 0;
+};
+
+// Throws std::invalid_argument for an unknown name (listing the known ones).
+std::unique_ptr<ControlLaw> MakeLaw(const LawOptions& options, int n, int m);
+const std::vector<std::string>& LawNames();
+
+// The registered factories (one line each in lib/laws/registry.cpp).
+std::unique_ptr<ControlLaw> MakeProposedLaw(const LawOptions& options, int n, int m);
+std::unique_ptr<ControlLaw> MakeLvLaw(const LawOptions& options, int n, int m);
+std::unique_ptr<ControlLaw> MakeHuLaw(const LawOptions& options, int n, int m);
+std::unique_ptr<ControlLaw> MakeNoAdaptationLaw(const LawOptions& options, int n, int m);
+
+}  // namespace concord

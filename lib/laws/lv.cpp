@@ -1,0 +1,71 @@
+// Lv, Li, Duan and Feng (2017), as far as the paper identifies it: one adaptive gain c_i.
+#include <fmt/format.h>
+
+#include "lib/laws/law.h"
+
+namespace concord {
+
+namespace {
+
+class LvLaw final : public ControlLaw {
+ public:
+  LvLaw(const LawOptions& o, int n, int m) : o_(o), c0_(o.c0.value_or(PerRobot(1.0))), tn_(n) {}
+
+  std::string name() const override { return "lv"; }
+  std::vector<std::string> AdaptiveNames() const override { return {"c"}; }
+  void InitialAdaptive(int i, double* z) const override { z[0] = c0_.at(i); }
+
+  void Evaluate(const RobotContext& ctx, const double* z, double* u_out, double* zdot) override {
+    const int n = ctx.agent->n(), m = ctx.agent->m();
+    Eigen::Map<const Eigen::VectorXd> eta(ctx.eta, n);
+    Eigen::Map<Eigen::VectorXd> u(u_out, m);
+    const double c = z[0];
+    u.noalias() = c * (ctx.gains->K * eta);
+    tn_.noalias() = ctx.gains->Gamma * eta;
+    zdot[0] = -o_.phi.at(ctx.i) * (c - 1.0) + eta.dot(tn_);
+  }
+
+  // du/deta = c K, du/dc = K eta; dcdot/deta = eta^T (Gamma + Gamma^T) (Gamma is not symmetric
+  // in general), dcdot/dc = -phi.
+  bool HasJacobian() const override { return true; }
+  void JacobianStructure(const RobotContext& ctx, LawJacobian& mask) const override {
+    const Eigen::MatrixXd SK = Structure(ctx.gains->K);
+    const Eigen::MatrixXd& G = ctx.gains->Gamma;
+    mask.du_deta = SK;
+    mask.du_dz.col(0) = SK.rowwise().sum();
+    mask.dzdot_deta.row(0) = Structure(G + G.transpose()).colwise().sum();
+    mask.dzdot_dz(0, 0) = o_.phi.at(ctx.i) != 0.0;
+  }
+  void Jacobian(const RobotContext& ctx, const double* z, LawJacobian& J) override {
+    const int n = ctx.agent->n();
+    Eigen::Map<const Eigen::VectorXd> eta(ctx.eta, n);
+    const Eigen::MatrixXd& K = ctx.gains->K;
+    const Eigen::MatrixXd& G = ctx.gains->Gamma;
+    J.du_deta = z[0] * K;
+    J.du_dz.col(0).noalias() = K * eta;
+    tn_.noalias() = G * eta;
+    tn_.noalias() += G.transpose() * eta;
+    J.dzdot_deta.row(0) = tn_.transpose();
+    J.dzdot_dz(0, 0) = -o_.phi.at(ctx.i);
+  }
+
+  std::vector<std::pair<std::string, std::string>> Readings() const override {
+    return {{"law.phi", ToString(o_.phi)},
+            {"law.c0", ToString(c0_)},
+            {"law.gains_from", o_.gains_from},
+            {"interpretation", "u = c K eta, c' = -phi (c - 1) + eta^T Gamma eta"}};
+  }
+
+ private:
+  LawOptions o_;
+  PerRobot c0_;
+  Eigen::VectorXd tn_;
+};
+
+}  // namespace
+
+std::unique_ptr<ControlLaw> MakeLvLaw(const LawOptions& options, int n, int m) {
+  return std::make_unique<LvLaw>(options, n, m);
+}
+
+}  // namespace concord

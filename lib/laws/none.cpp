@@ -1,0 +1,41 @@
+// No adaptation (the paper's Fig. 5): u_i = K_i eta_i.
+#include "lib/laws/law.h"
+
+namespace concord {
+
+namespace {
+
+class NoAdaptationLaw final : public ControlLaw {
+ public:
+  explicit NoAdaptationLaw(const LawOptions& o) : o_(o) {}
+  std::string name() const override { return "none"; }
+  std::vector<std::string> AdaptiveNames() const override { return {}; }
+  void InitialAdaptive(int, double*) const override {}
+  void Evaluate(const RobotContext& ctx, const double*, double* u_out, double*) override {
+    Eigen::Map<const Eigen::VectorXd> eta(ctx.eta, ctx.agent->n());
+    Eigen::Map<Eigen::VectorXd> u(u_out, ctx.agent->m());
+    u.noalias() = ctx.gains->K * eta;
+  }
+  // u = K eta: du/deta = K, constant.
+  bool HasJacobian() const override { return true; }
+  void JacobianStructure(const RobotContext& ctx, LawJacobian& mask) const override {
+    mask.du_deta = Structure(ctx.gains->K);
+  }
+  void Jacobian(const RobotContext& ctx, const double*, LawJacobian& J) override {
+    J.du_deta = ctx.gains->K;
+  }
+  std::vector<std::pair<std::string, std::string>> Readings() const override {
+    return {{"law.gains_from", o_.gains_from}};
+  }
+
+ private:
+  LawOptions o_;
+};
+
+}  // namespace
+
+std::unique_ptr<ControlLaw> MakeNoAdaptationLaw(const LawOptions& options, int, int) {
+  return std::make_unique<NoAdaptationLaw>(options);
+}
+
+}  // namespace concord

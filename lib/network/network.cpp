@@ -1,0 +1,324 @@
+#include "lib/network/network.h"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <cstring>
+
+namespace concord {
+
+PlatoonSystem::PlatoonSystem(const Platoon& platoon, ControlLaw& law)
+    : p_(platoon),
+      law_(law),
+      faults_(platoon.faults),
+      N_(static_cast<int>(platoon.followers.size())),
+      n_(platoon.leader.n()),
+      m_(platoon.leader.m()),
+      na_(static_cast<int>(law.AdaptiveNames().size())) {
+  size_ = n_ * (N_ + 1) + na_ * N_;
+  leader_drift_ = p_.leader.B * p_.leader_u;
+  xi_.assign(N_ * n_, 0.0);
+  eta_.assign(N_ * n_, 0.0);
+  u_.assign(N_ * m_, 0.0);
+  zdot_.assign(N_ * na_, 0.0);
+  last_y_.assign(size_, 0.0);
+  peak_u_.assign(N_, 0.0);
+  mode_.resize(N_);
+  for (int i = 1; i <= N_; ++i) mode_[i - 1] = p_.mode(i);
+  zero_a_ = Eigen::MatrixXd::Zero(n_, n_);
+  law_.Prepare(p_.followers, p_.leader);
+  BuildJacobian();
+}
+
+std::vector<double> PlatoonSystem::InitialState() const {
+  std::vector<double> y(size_, 0.0);
+  for (int k = 0; k < n_; ++k) y[k] = p_.leader.x0(k);
+  for (int i = 1; i <= N_; ++i) {
+    const Agent& a = p_.followers[i - 1];
+    for (int k = 0; k < n_; ++k) y[RobotOffset(i) + k] = a.x0(k);
+    law_.InitialAdaptive(i, y.data() + AdaptiveOffset(i));
+  }
+  return y;
+}
+
+std::vector<double> PlatoonSystem::Breakpoints(double t0, double t1) const {
+  return faults_.Discontinuities(t0, t1);
+}
+
+void PlatoonSystem::BeginSegment(double ta, double tb) {
+  faults_.BeginSegment(ta, tb);
+  cached_ = false;
+}
+
+void PlatoonSystem::Evaluate(double t, const double* y) {
+  if (cached_ && t == last_t_ && std::memcmp(y, last_y_.data(), sizeof(double) * size_) == 0) return;
+  const double* x0 = y;
+  for (int i = 1; i <= N_; ++i) {
+    const double* xi = y + RobotOffset(i);
+    const Eigen::VectorXd& d = p_.followers[i - 1].offset;
+    double* e = xi_.data() + (i - 1) * n_;
+    for (int k = 0; k < n_; ++k) e[k] = xi[k] - x0[k] - d(k);
+  }
+  // eta_i = sum_j a_ij (xi_i - xi_j) + g_i xi_i
+  for (int i = 1; i <= N_; ++i) {
+    const double* ei = xi_.data() + (i - 1) * n_;
+    double* h = eta_.data() + (i - 1) * n_;
+    const double g = p_.graph.g(i);
+    for (int k = 0; k < n_; ++k) h[k] = g * ei[k];
+    for (const auto& nb : p_.graph.InNeighbours(i)) {
+      const double* ej = xi_.data() + (nb.j - 1) * n_;
+      for (int k = 0; k < n_; ++k) h[k] += nb.w * (ei[k] - ej[k]);
+    }
+  }
+  for (int i = 1; i <= N_; ++i) {
+    if (mode_[i - 1] != Participation::kActive) {
+      // Withdrawn: no control, adaptation frozen.
+      std::fill(u_.begin() + (i - 1) * m_, u_.begin() + i * m_, 0.0);
+      std::fill(zdot_.begin() + (i - 1) * na_, zdot_.begin() + i * na_, 0.0);
+      continue;
+    }
+    law_.Evaluate(Context(i, y), y + AdaptiveOffset(i), u_.data() + (i - 1) * m_,
+                  zdot_.data() + (i - 1) * na_);
+  }
+  std::memcpy(last_y_.data(), y, sizeof(double) * size_);
+  last_t_ = t;
+  cached_ = true;
+}
+
+RobotContext PlatoonSystem::Context(int i, const double* y) const {
+  RobotContext ctx;
+  ctx.i = i;
+  ctx.followers = N_;
+  ctx.agent = &p_.followers[i - 1];
+  ctx.gains = &p_.gains.robots.at(i);
+  ctx.graph = &p_.graph;
+  ctx.leader = &p_.leader;
+  ctx.u0 = p_.leader_u.data();
+  if (y) {  // no state when only the structure is asked for
+    ctx.x = y + RobotOffset(i);
+    ctx.xi_all = xi_.data();
+    ctx.eta = eta_.data() + (i - 1) * n_;
+    ctx.x0 = y;
+  }
+  return ctx;
+}
+
+bool PlatoonSystem::Rhs(double t, const double* y, double* ydot) {
+  Evaluate(t, y);
+  Eigen::Map<const Eigen::VectorXd> x0(y, n_);
+  Eigen::Map<Eigen::VectorXd> x0dot(ydot, n_);
+  x0dot.noalias() = p_.leader.A * x0;
+  x0dot += leader_drift_;
+  for (int i = 1; i <= N_; ++i) {
+    const Agent& a = p_.followers[i - 1];
+    Eigen::Map<const Eigen::VectorXd> x(y + RobotOffset(i), n_);
+    Eigen::Map<const Eigen::VectorXd> u(u_.data() + (i - 1) * m_, m_);
+    Eigen::Map<Eigen::VectorXd> xdot(ydot + RobotOffset(i), n_);
+    if (mode_[i - 1] == Participation::kStopped) {
+      xdot.setZero();  // braked to rest: it stays put
+      continue;
+    }
+    xdot.noalias() = a.A * x;
+    xdot.noalias() += a.B * u;
+    faults_.AddTo(i, t, ydot + RobotOffset(i));
+  }
+  if (na_ > 0) std::memcpy(ydot + AdaptiveOffset(1), zdot_.data(), sizeof(double) * N_ * na_);
+  for (int k = 0; k < size_; ++k)
+    if (!std::isfinite(ydot[k])) return false;
+  return true;
+}
+
+bool PlatoonSystem::QuadratureRhs(double t, const double* y, double* qdot) {
+  Evaluate(t, y);
+  for (int i = 1; i <= N_; ++i) {
+    const Agent& a = p_.followers[i - 1];
+    const double ev = y[RobotOffset(i) + a.vx_index] - y[a.vx_index];
+    const double ep = xi_[(i - 1) * n_ + a.px_index];
+    double uu = 0.0;
+    for (int k = 0; k < m_; ++k) uu += u_[(i - 1) * m_ + k] * u_[(i - 1) * m_ + k];
+    double* q = qdot + kMetricCount * (i - 1);
+    q[kIseV] = ev * ev;
+    q[kIaeV] = std::abs(ev);
+    q[kIseP] = ep * ep;
+    q[kIaeP] = std::abs(ep);
+    q[kEnergy] = uu;
+  }
+  for (int k = 0; k < kMetricCount * N_; ++k)
+    if (!std::isfinite(qdot[k])) return false;
+  return true;
+}
+
+const double* PlatoonSystem::Controls(double t, const double* y) {
+  Evaluate(t, y);
+  return u_.data();
+}
+
+void PlatoonSystem::OnStep(double t, const double* y) {
+  Evaluate(t, y);
+  for (int i = 0; i < N_; ++i) {
+    double uu = 0.0;
+    for (int k = 0; k < m_; ++k) uu += u_[i * m_ + k] * u_[i * m_ + k];
+    const double nu = std::sqrt(uu);
+    if (std::isfinite(nu) && nu > peak_u_[i]) peak_u_[i] = nu;
+  }
+}
+
+int PlatoonSystem::RootDirection(int k) const {
+  return monitors_.at(k).kind == RootMonitor::Kind::kBand ? 0 : 1;
+}
+
+double PlatoonSystem::MonitorSignal(int k, double t, const double* y) {
+  const RootMonitor& mon = monitors_[k];
+  const Agent& a = p_.followers[mon.robot - 1];
+  const double vx = y[RobotOffset(mon.robot) + a.vx_index];
+  switch (mon.kind) {
+    case RootMonitor::Kind::kBand:
+      return std::abs(vx - y[a.vx_index]);
+    case RootMonitor::Kind::kVxAbove:
+      return std::abs(vx);
+    case RootMonitor::Kind::kUAbove: {
+      Evaluate(t, y);
+      double uu = 0.0;
+      for (int j = 0; j < m_; ++j) uu += u_[(mon.robot - 1) * m_ + j] * u_[(mon.robot - 1) * m_ + j];
+      return std::sqrt(uu);
+    }
+  }
+  return 0.0;
+}
+
+bool PlatoonSystem::Roots(double t, const double* y, double* g) {
+  for (std::size_t k = 0; k < monitors_.size(); ++k) {
+    const double v = MonitorSignal(static_cast<int>(k), t, y);
+    g[k] = monitors_[k].kind == RootMonitor::Kind::kBand ? monitors_[k].level - v : v - monitors_[k].level;
+    if (!std::isfinite(g[k])) return false;
+  }
+  return true;
+}
+
+int PlatoonSystem::StripWidth(int i) const {
+  return n_ * (2 + static_cast<int>(p_.graph.InNeighbours(i).size())) + na_;
+}
+
+void PlatoonSystem::AssembleStrip(int i, const LawJacobian& J, const Eigen::MatrixXd& A,
+                                  const Eigen::MatrixXd& B, double minus, double* out) {
+  const auto& nbs = p_.graph.InNeighbours(i);
+  const int width = StripWidth(i);
+  Eigen::Map<Eigen::MatrixXd> S(out, n_ + na_, width);
+  const double g = p_.graph.g(i);
+  double s = g;  // d eta_i / d x_i = (sum_j a_ij + g_i) I
+  for (const auto& nb : nbs) s += nb.w;
+  // Column group at col: rows x_i get B_i (du_i/d.), rows z_i get dzdot_i/d. (tu_, tz_).
+  auto put = [&](int col) {
+    S.block(0, col, n_, n_).noalias() = B * tu_;
+    S.block(n_, col, na_, n_) = tz_;
+  };
+  // x_0: d xi_i/d x_0 = -I, d eta_i/d x_0 = -g_i I (rel_ij = xi_i - xi_j does not involve x_0).
+  tu_ = minus * (J.du_dxi + g * J.du_deta);
+  tz_ = minus * (J.dzdot_dxi + g * J.dzdot_deta);
+  put(0);
+  // x_i: d xi_i/d x_i = I, d eta_i/d x_i = s I, d rel_ij/d x_i = I; plus the drift A_i.
+  tu_ = J.du_dx + J.du_dxi + s * J.du_deta;
+  tz_ = J.dzdot_dx + J.dzdot_dxi + s * J.dzdot_deta;
+  for (const auto& M : J.dzdot_drel) tz_ += M;
+  put(n_);
+  S.block(0, n_, n_, n_) += A;
+  // x_j, j an in-neighbour: d eta_i/d x_j = -a_ij I, d rel_ij/d x_j = -I.
+  for (std::size_t k = 0; k < nbs.size(); ++k) {
+    tu_ = (minus * nbs[k].w) * J.du_deta;
+    tz_ = (minus * nbs[k].w) * J.dzdot_deta + minus * J.dzdot_drel[k];
+    put(n_ * (2 + static_cast<int>(k)));
+  }
+  // z_i
+  S.block(0, width - na_, n_, na_).noalias() = B * J.du_dz;
+  S.block(n_, width - na_, na_, na_) = J.dzdot_dz;
+}
+
+void PlatoonSystem::BuildJacobian() {
+  if (!law_.HasJacobian()) return;
+  tu_.resize(m_, n_);
+  tz_.resize(na_, n_);
+  law_jac_.resize(N_);
+  strip_offset_.assign(N_ + 1, 0);
+  int total = n_ * n_;  // the leader's strip
+  for (int i = 1; i <= N_; ++i) {
+    law_jac_[i - 1].Resize(n_, m_, na_, static_cast<int>(p_.graph.InNeighbours(i).size()));
+    strip_offset_[i] = total;
+    total += (n_ + na_) * StripWidth(i);
+  }
+  strips_.assign(total, 0.0);
+
+  // (column, row, source) of every entry that can be nonzero.
+  std::vector<std::array<int, 3>> entries;
+  const Eigen::MatrixXd& A0 = p_.leader.A;
+  for (int c = 0; c < n_; ++c)
+    for (int r = 0; r < n_; ++r)
+      if (A0(r, c) != 0.0) entries.push_back({c, r, c * n_ + r});
+  for (int i = 1; i <= N_; ++i) {
+    const Agent& a = p_.followers[i - 1];
+    const auto& nbs = p_.graph.InNeighbours(i);
+    LawJacobian mask;
+    mask.Resize(n_, m_, na_, static_cast<int>(nbs.size()));
+    law_.JacobianStructure(Context(i, nullptr), mask);
+    const int rows = n_ + na_, width = StripWidth(i), off = strip_offset_[i];
+    AssembleStrip(i, mask, a.A.cwiseAbs(), a.B.cwiseAbs(), 1.0, strips_.data() + off);
+    for (int c = 0; c < width; ++c) {
+      int col;
+      if (c < n_) {
+        col = c;
+      } else if (c < 2 * n_) {
+        col = RobotOffset(i) + c - n_;
+      } else if (c < width - na_) {
+        col = RobotOffset(nbs[(c - 2 * n_) / n_].j) + (c - 2 * n_) % n_;
+      } else {
+        col = AdaptiveOffset(i) + c - (width - na_);
+      }
+      for (int r = 0; r < rows; ++r) {
+        const int row = r < n_ ? RobotOffset(i) + r : AdaptiveOffset(i) + r - n_;
+        if (strips_[off + c * rows + r] > 0.0) entries.push_back({col, row, off + c * rows + r});
+      }
+    }
+  }
+  std::sort(entries.begin(), entries.end());
+  colptr_.assign(size_ + 1, 0);
+  rowind_.clear();
+  source_.clear();
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    assert(k == 0 || entries[k][0] != entries[k - 1][0] || entries[k][1] != entries[k - 1][1]);
+    ++colptr_[entries[k][0] + 1];
+    rowind_.push_back(entries[k][1]);
+    source_.push_back(entries[k][2]);
+  }
+  for (int c = 0; c < size_; ++c) colptr_[c + 1] += colptr_[c];
+  // The leader's strip is constant: write it once (the robots' strips are rewritten per call).
+  Eigen::Map<Eigen::MatrixXd>(strips_.data(), n_, n_) = A0;
+}
+
+void PlatoonSystem::JacobianPattern(std::vector<int>& colptr, std::vector<int>& rowind) const {
+  colptr = colptr_;
+  rowind = rowind_;
+}
+
+bool PlatoonSystem::Jacobian(double t, const double* y, double* values) {
+  if (!law_.HasJacobian()) return false;
+  // Evaluate keeps xi_ and eta_ consistent with the (t, y) the RHS cache is keyed on.
+  Evaluate(t, y);
+  for (int i = 1; i <= N_; ++i) {
+    LawJacobian& J = law_jac_[i - 1];
+    assert(J.dzdot_drel.size() == p_.graph.InNeighbours(i).size());  // graph fixed since construction
+    J.SetZero();
+    const Participation mode = mode_[i - 1];
+    if (mode == Participation::kActive) law_.Jacobian(Context(i, y), y + AdaptiveOffset(i), J);
+    const Agent& a = p_.followers[i - 1];
+    AssembleStrip(i, J, mode == Participation::kStopped ? zero_a_ : a.A, a.B, -1.0,
+                  strips_.data() + strip_offset_[i]);
+  }
+  bool finite = true;
+  for (std::size_t k = 0; k < source_.size(); ++k) {
+    values[k] = strips_[source_[k]];
+    finite = finite && std::isfinite(values[k]);
+  }
+  return finite;
+}
+
+}  // namespace concord

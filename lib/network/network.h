@@ -1,0 +1,126 @@
+// The closed loop of a platoon as one ODE: leader, followers, adaptive states, metric quadratures.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "lib/model/agent.h"
+#include "lib/model/faults.h"
+#include "lib/model/gains.h"
+#include "lib/model/graph.h"
+#include "lib/laws/law.h"
+#include "solvers/ode/integrator.h"
+
+namespace concord {
+
+// How a follower takes part. A withdrawn robot (isolation) computes no control: u_i = 0 and its
+// adaptive states and metric quadratures are frozen. kStopped: its whole state is frozen (it was
+// braked to rest and stays put); kCoasting: it drifts under its own dynamics and faults.
+enum class Participation : char { kActive, kStopped, kCoasting };
+
+struct Platoon {
+  Agent leader;                 // id 0; leader_u is its constant input
+  Eigen::VectorXd leader_u;
+  std::vector<Agent> followers;  // followers[i - 1] is robot i
+  Graph graph;
+  GainSet gains;                // completed (K, Gamma filled)
+  FaultModel faults;
+  std::vector<Participation> participation;  // per follower; empty: every robot active
+  Participation mode(int i) const {
+    return participation.empty() ? Participation::kActive : participation[i - 1];
+  }
+};
+
+// A state event the network can watch (root function of the closed loop).
+struct RootMonitor {
+  enum class Kind {
+    kBand,     // g = level - |v_xi - v_x0|: positive inside the band; either direction
+    kVxAbove,  // g = |v_xi| - level: rising only
+    kUAbove,   // g = ||u_i|| - level: rising only
+  };
+  Kind kind = Kind::kBand;
+  int robot = 1;
+  double level = 0.0;
+};
+
+// Per-robot metric quadratures, in this order.
+enum Metric : int { kIseV = 0, kIaeV, kIseP, kIaeP, kEnergy, kMetricCount };
+
+// y = [x_0, x_1, ..., x_N, z_1, ..., z_N]; q = [metrics of robot 1, ..., robot N].
+// Work per evaluation (right-hand side or Jacobian) is O(N + edges) and allocation-free. The
+// platoon, its graph included, must not change while the system refers to it.
+class PlatoonSystem final : public ode::OdeSystem {
+ public:
+  PlatoonSystem(const Platoon& platoon, ControlLaw& law);
+
+  int StateSize() const override { return size_; }
+  int QuadratureSize() const override { return kMetricCount * N_; }
+  std::vector<double> Breakpoints(double t0, double t1) const override;
+  void BeginSegment(double ta, double tb) override;
+  bool Rhs(double t, const double* y, double* ydot) override;
+  bool QuadratureRhs(double t, const double* y, double* qdot) override;
+  void OnStep(double t, const double* y) override;
+
+  // Root functions: the monitors set (none by default). Allocation-free.
+  void SetMonitors(std::vector<RootMonitor> monitors) { monitors_ = std::move(monitors); }
+  const std::vector<RootMonitor>& monitors() const { return monitors_; }
+  int RootCount() const override { return static_cast<int>(monitors_.size()); }
+  int RootDirection(int k) const override;
+  bool Roots(double t, const double* y, double* g) override;
+  // The watched signal of monitor k at (t, y): |v_xi - v_x0|, |v_xi| or ||u_i||.
+  double MonitorSignal(int k, double t, const double* y);
+
+  // Analytic df/dy (when the law has one), for sparse direct solvers. The pattern follows the
+  // graph at construction: O(N + edges) blocks, each holding the entries that can be nonzero.
+  bool HasJacobian() const override { return law_.HasJacobian(); }
+  void JacobianPattern(std::vector<int>& colptr, std::vector<int>& rowind) const override;
+  // Allocation-free; false when a value is not finite.
+  bool Jacobian(double t, const double* y, double* values) override;
+
+  std::vector<double> InitialState() const;
+  int followers() const { return N_; }
+  int n() const { return n_; }
+  int m() const { return m_; }
+  int adaptive_per_robot() const { return na_; }
+  int RobotOffset(int i) const { return n_ * i; }  // i = 0: leader
+  int AdaptiveOffset(int i) const { return n_ * (N_ + 1) + na_ * (i - 1); }
+
+  // u_1..u_N (m each) at (t, y); valid until the next call.
+  const double* Controls(double t, const double* y);
+  // Largest ||u_i|| seen at the end of any accepted step (and at Controls calls through OnStep).
+  const std::vector<double>& peak_u() const { return peak_u_; }
+
+ private:
+  void Evaluate(double t, const double* y);
+  RobotContext Context(int i, const double* y) const;
+  // Robot i's strip of df/dy: rows [x_i; z_i], column groups [x_0 | x_i | in-neighbours x_j | z_i],
+  // column-major at out, by the chain rule through xi and eta. minus is the sign of the chain
+  // rule's negative terms: -1 for values; +1 with the law's mask, |A_i| and |B_i| gives the
+  // structure (a sum of nonnegative terms is > 0 exactly where some term can be nonzero).
+  void AssembleStrip(int i, const LawJacobian& J, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                     double minus, double* out);
+  int StripWidth(int i) const;
+  void BuildJacobian();
+  const Platoon& p_;
+  ControlLaw& law_;
+  FaultModel faults_;  // own copy: it holds the current segment's piece
+  int N_, n_, m_, na_, size_;
+  Eigen::VectorXd leader_drift_;  // B_0 u_0
+  std::vector<double> xi_, eta_, u_, zdot_, last_y_;
+  double last_t_ = 0.0;
+  bool cached_ = false;
+  std::vector<double> peak_u_;
+  std::vector<Participation> mode_;  // per follower, fixed at construction
+  std::vector<RootMonitor> monitors_;
+  Eigen::MatrixXd zero_a_;           // the drift of a stopped robot (Jacobian)
+
+  // Jacobian: per-robot law partials, the strips (leader's d x_0'/d x_0 = A_0 first, written
+  // once), and the pattern, whose k-th nonzero is strips_[source_[k]].
+  std::vector<LawJacobian> law_jac_;
+  std::vector<int> strip_offset_;  // [i]: robot i's strip; [0]: the leader's
+  std::vector<double> strips_;
+  std::vector<int> colptr_, rowind_, source_;
+  Eigen::MatrixXd tu_, tz_;  // chain-rule scratch: m x n, na x n
+};
+
+}  // namespace concord

@@ -1,0 +1,119 @@
+// A scenario: one schema for every command (DESIGN.md, "Scenario keys").
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "lib/model/agent.h"
+#include "lib/model/faults.h"
+#include "lib/model/gains.h"
+#include "lib/model/graph.h"
+#include "lib/laws/law.h"
+#include "lib/network/network.h"
+#include "lib/model/per_robot.h"
+#include "solvers/ode/integrator.h"
+
+namespace concord {
+
+// One fault signal as written: a robot's state component on a closed window, a sum of terms.
+struct FaultSpec {
+  int robot = 1;
+  std::string component = "vx";  // px | py | vx | vy, or an index
+  int component_index = 2;
+  double t_on = 0.0;
+  double t_off = 0.0;  // +inf: permanent
+  std::optional<double> constant;
+  std::optional<std::pair<double, double>> ramp;  // a t + b
+  bool noise = false;
+  std::optional<double> noise_sigma;  // default: faults.noise_sigma
+  double noise_mean = 0.0;
+  std::optional<std::uint64_t> stream;  // default: one stream per (robot, component)
+};
+
+struct FaultOptions {
+  bool enabled = true;
+  double scale = 1.0;                  // every signal, noise included
+  std::map<int, double> robot_scale;   // per robot (robot_scale.2 = 10: "high" severity)
+  double noise_sigma = 0.1;
+  std::uint64_t seed = 1;
+  double sample_period = 1e-3;         // the paper's T
+  std::vector<FaultSpec> signals;
+};
+
+struct LyapunovOptions {
+  PerRobot gamma1 = 1.0;  // gamma_i1 of (9)
+  PerRobot gamma2 = 1.0;  // gamma_i2 of (9)
+};
+
+struct MetricsOptions {
+  double band = 0.01;  // convergence band of |v_xi - v_x0|, m/s
+};
+
+// isolation.* (DESIGN.md, "Fault isolation"; docs/isolation.md). Armed after the first consensus
+// convergence: every follower's |v_xi - v_x0| inside metrics.band for dwell seconds.
+struct IsolationOptions {
+  bool enabled = false;
+  std::string signal = "vx";        // vx: |v_xi| | u: ||u_i||
+  PerRobot threshold = 1.5;         // > 0; default 1.5 m/s for vx, 50 for u (the paper gives none)
+  std::string reading = "cut";      // cut: every edge leaving the robot removed | stopped_broadcast
+  std::string braking = "instant";  // instant: v = 0 and the state frozen | coast: u = 0
+  double dwell = 1.0;               // s, >= 0
+};
+double DefaultIsolationThreshold(const std::string& signal);
+
+// A planned reconfiguration at time t (0 < t < horizon): removals first, then additions.
+// [i, j] means robot i receives robot j; j = 0 is the leader (the pinning g_i).
+struct TopologyEdit {
+  double t = 0.0;
+  struct Edge {
+    int i = 0, j = 0;
+    double w = 1.0;
+  };
+  std::vector<Edge> add;
+  std::vector<Edge> remove;
+};
+
+struct Scenario {
+  std::string file;   // where it was read from ("" if built in code)
+  std::vector<std::string> overrides;  // --set assignments applied, in order
+  double horizon = 100.0;
+  Agent leader;
+  Eigen::VectorXd leader_u;
+  std::map<int, Agent> robots;  // 1..N
+  std::string topology = "fig3";  // fig3 | fig14 | inline
+  Graph graph;
+  std::string gains_file;         // resolved path
+  GainSet gains;                  // completed for the scenario's robots
+  LawOptions law;
+  FaultOptions faults;
+  LyapunovOptions lyapunov;
+  MetricsOptions metrics;
+  IsolationOptions isolation;
+  std::vector<TopologyEdit> topology_edits;  // sorted by t (file order within one t)
+  ode::IntegratorOptions integrator;
+  std::vector<std::string> warnings;  // e.g. an uncontrollable robot, an allowed graph without tree
+
+  int followers() const { return static_cast<int>(robots.size()); }
+};
+
+// Loads and validates; overrides ("KEY=VALUE") are applied to the YAML before validation, and
+// gains_override (if not empty) replaces the scenario's gains file. Throws InputError.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {},
+                      const std::string& gains_override = "");
+Scenario ParseScenario(const YAML::Node& root, const std::string& file,
+                       const std::vector<std::string>& overrides = {},
+                       const std::string& gains_override = "");
+
+// The effective scenario, every default written out (scenario.resolved.yaml).
+YAML::Node ToYaml(const Scenario& s);
+std::string ToYamlString(const Scenario& s);
+
+FaultModel BuildFaults(const Scenario& s);
+Platoon BuildPlatoon(const Scenario& s);
+
+}  // namespace concord

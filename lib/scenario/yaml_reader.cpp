@@ -1,0 +1,307 @@
+#include "lib/scenario/yaml_reader.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "lib/scenario/errors.h"
+
+namespace concord {
+
+namespace {
+
+std::string MarkString(const std::string& file, const YAML::Mark& mark) {
+  if (mark.is_null()) return file;
+  return fmt::format("{}:{}:{}", file, mark.line + 1, mark.column + 1);
+}
+
+std::string Describe(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  return "a map";
+}
+
+}  // namespace
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "", "no such file");
+  if (fs::is_directory(path, ec)) throw InputError(path, "", "is a folder, expected a YAML file");
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot be read (permissions?)");
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    return YAML::Load(text.str());
+  } catch (const YAML::ParserException& e) {
+    throw InputError(MarkString(path, e.mark), "", "invalid YAML: " + e.msg);
+  }
+}
+
+void ApplyOverride(YAML::Node& root, const std::string& assignment, YamlSource& source) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + assignment, "", "expected KEY=VALUE, e.g. law.r=5");
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError("--set " + assignment, key, "the value is not valid YAML: " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string p; std::getline(ss, p, '.');) {
+    if (p.empty()) throw InputError("--set " + assignment, key, "empty part in the dotted key");
+    parts.push_back(p);
+  }
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  // yaml-cpp nodes are handles: operator= writes through them, reset() rebinds them.
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    YAML::Node parent = chain.back();
+    YAML::Node child = parent[parts[k]];
+    if (child.IsDefined() && child.IsScalar()) {
+      // A scalar that applies to every robot, now refined per robot.
+      YAML::Node m(YAML::NodeType::Map);
+      m["all"] = YAML::Clone(child);
+      parent[parts[k]] = m;
+      child.reset(parent[parts[k]]);  // rebind: operator= would copy into the old node
+    } else if (!child.IsDefined() || child.IsNull()) {
+      parent[parts[k]] = YAML::Node(YAML::NodeType::Map);
+      child.reset(parent[parts[k]]);  // rebind: operator= would copy into the old node
+    } else if (!child.IsMap()) {
+      throw InputError("--set " + assignment, key,
+                       fmt::format("'{}' is {}, not a map", parts[k], Describe(child)));
+    }
+    chain.push_back(child);
+  }
+  chain.back()[parts.back()] = value;
+  source.overridden.insert(key);
+}
+
+std::string NearestName(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& c : candidates) {
+    std::vector<std::size_t> prev(c.size() + 1), cur(c.size() + 1);
+    for (std::size_t j = 0; j <= c.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= word.size(); ++i) {
+      cur[0] = i;
+      for (std::size_t j = 1; j <= c.size(); ++j) {
+        const std::size_t sub = prev[j - 1] + (word[i - 1] == c[j - 1] ? 0 : 1);
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+      }
+      std::swap(prev, cur);
+    }
+    if (prev[c.size()] < best_d) {
+      best_d = prev[c.size()];
+      best = c;
+    }
+  }
+  const std::size_t limit = std::max<std::size_t>(2, word.size() / 2);
+  return best_d <= limit ? best : "";
+}
+
+YamlReader::YamlReader(YAML::Node node, std::shared_ptr<const YamlSource> source, std::string path)
+    : node_(std::move(node)), source_(std::move(source)), path_(std::move(path)) {
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
+    const std::string where = MarkString(source_->file, node_.Mark());
+    throw InputError(where, path_.empty() ? "(top level)" : path_,
+                     "expected a map of keys, found " + Describe(node_));
+  }
+}
+
+std::string YamlReader::Field(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+std::string YamlReader::Where(const std::string& key) const {
+  const std::string field = Field(key);
+  for (const auto& o : source_->overridden) {
+    if (field == o || field.rfind(o + ".", 0) == 0 || field.rfind(o + "[", 0) == 0 || o.rfind(field + ".", 0) == 0)
+      return "--set " + o;
+  }
+  YAML::Node n = node_.IsMap() ? At(key) : YAML::Node();
+  if (n.IsDefined()) return MarkString(source_->file, n.Mark());
+  return MarkString(source_->file, node_.Mark());
+}
+
+void YamlReader::Fail(const std::string& key, const std::string& what) const {
+  throw InputError(Where(key), Field(key), what);
+}
+
+bool YamlReader::Has(const std::string& key) {
+  known_.insert(key);
+  return node_.IsMap() && At(key).IsDefined() && !At(key).IsNull();
+}
+
+YAML::Node YamlReader::Node(const std::string& key) {
+  known_.insert(key);
+  if (!node_.IsMap()) return YAML::Node();
+  return At(key);
+}
+
+YamlReader YamlReader::Map(const std::string& key) {
+  const YAML::Node n = Node(key);
+  // A missing key is an empty map (never assign to the lookup: yaml-cpp throws on that).
+  if (!n.IsDefined() || n.IsNull()) return YamlReader(YAML::Node(YAML::NodeType::Map), source_, Field(key));
+  if (!n.IsMap()) Fail(key, "expected a map of keys, found " + Describe(n));
+  return YamlReader(n, source_, Field(key));
+}
+
+double AsNumber(const YAML::Node& n, const std::string& where, const std::string& field) {
+  if (!n.IsScalar()) throw InputError(where, field, "expected a number, found " + Describe(n));
+  double v = 0.0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw InputError(where, field, "expected a number, found " + Describe(n));
+  }
+  if (!std::isfinite(v)) throw InputError(where, field, "expected a finite number, found " + Describe(n));
+  return v;
+}
+
+double YamlReader::Number(const std::string& key) {
+  if (!Has(key)) Fail(key, "required number is missing");
+  return AsNumber(At(key), Where(key), Field(key));
+}
+
+double YamlReader::Number(const std::string& key, double fallback) {
+  if (!Has(key)) return fallback;
+  return AsNumber(At(key), Where(key), Field(key));
+}
+
+double YamlReader::Positive(const std::string& key, double fallback) {
+  const double v = Number(key, fallback);
+  if (!(v > 0.0)) Fail(key, fmt::format("expected a positive number, found {}", v));
+  return v;
+}
+
+long YamlReader::Integer(const std::string& key, long fallback) {
+  const double v = Number(key, static_cast<double>(fallback));
+  if (std::floor(v) != v) Fail(key, fmt::format("expected an integer, found {}", v));
+  return static_cast<long>(v);
+}
+
+std::uint64_t YamlReader::Unsigned(const std::string& key, std::uint64_t fallback) {
+  if (!Has(key)) return fallback;
+  const YAML::Node n = At(key);
+  const std::string text = n.IsScalar() ? n.Scalar() : std::string();
+  std::size_t used = 0;
+  std::uint64_t v = 0;
+  try {
+    if (text.empty() || text[0] == '-' || text[0] == '+') throw std::invalid_argument(text);
+    v = std::stoull(text, &used, 10);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size())
+    Fail(key, "expected an integer 0.." + std::to_string(UINT64_MAX) + ", found " + Describe(n));
+  return v;
+}
+
+bool YamlReader::Bool(const std::string& key, bool fallback) {
+  if (!Has(key)) return fallback;
+  try {
+    return At(key).as<bool>();
+  } catch (const YAML::Exception&) {
+    Fail(key, "expected true or false, found " + Describe(At(key)));
+  }
+}
+
+std::string YamlReader::String(const std::string& key, const std::string& fallback) {
+  if (!Has(key)) return fallback;
+  if (!At(key).IsScalar()) Fail(key, "expected a text value, found " + Describe(At(key)));
+  return At(key).Scalar();
+}
+
+std::string YamlReader::Choice(const std::string& key, const std::string& fallback,
+                               const std::vector<std::string>& allowed) {
+  const std::string v = String(key, fallback);
+  for (const auto& a : allowed)
+    if (a == v) return v;
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  const std::string near = NearestName(v, allowed);
+  Fail(key, fmt::format("'{}' is not one of {}{}", v, list,
+                        near.empty() ? "" : "; did you mean '" + near + "'?"));
+}
+
+Eigen::MatrixXd AsMatrix(const YAML::Node& n, const std::string& where, const std::string& field,
+                         int rows, int cols) {
+  if (!n.IsSequence() || n.size() == 0)
+    throw InputError(where, field, "expected a matrix as a list of rows, found " + Describe(n));
+  const int r = static_cast<int>(n.size());
+  int c = -1;
+  for (int i = 0; i < r; ++i) {
+    if (!n[i].IsSequence())
+      throw InputError(where, field, fmt::format("row {} is {}, expected a list of numbers", i + 1, Describe(n[i])));
+    const int ci = static_cast<int>(n[i].size());
+    if (c >= 0 && ci != c)
+      throw InputError(where, field, fmt::format("row {} has {} entries, row 1 has {}", i + 1, ci, c));
+    c = ci;
+  }
+  if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols))
+    throw InputError(where, field,
+                     rows >= 0 && cols >= 0 ? fmt::format("expected a {}x{} matrix, found {}x{}", rows, cols, r, c)
+                     : rows >= 0            ? fmt::format("expected {} rows, found a {}x{} matrix", rows, r, c)
+                                            : fmt::format("expected {} columns, found a {}x{} matrix", cols, r, c));
+  Eigen::MatrixXd M(r, c);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < c; ++j)
+      M(i, j) = AsNumber(n[i][j], where, fmt::format("{}[{}][{}]", field, i + 1, j + 1));
+  return M;
+}
+
+Eigen::MatrixXd YamlReader::Matrix(const std::string& key, int rows, int cols) {
+  if (!Has(key)) Fail(key, "required matrix is missing");
+  return AsMatrix(At(key), Where(key), Field(key), rows, cols);
+}
+
+Eigen::VectorXd YamlReader::Vector(const std::string& key, int size) {
+  if (!Has(key)) Fail(key, "required vector is missing");
+  const YAML::Node n = At(key);
+  if (!n.IsSequence()) Fail(key, "expected a list of numbers, found " + Describe(n));
+  if (size >= 0 && static_cast<int>(n.size()) != size)
+    Fail(key, fmt::format("expected {} numbers, found {}", size, n.size()));
+  Eigen::VectorXd v(n.size());
+  for (std::size_t i = 0; i < n.size(); ++i)
+    v(i) = AsNumber(n[i], Where(key), fmt::format("{}[{}]", Field(key), i + 1));
+  return v;
+}
+
+std::vector<std::string> YamlReader::Keys() const {
+  std::vector<std::string> keys;
+  if (!node_.IsMap()) return keys;
+  for (const auto& kv : node_) keys.push_back(kv.first.Scalar());
+  return keys;
+}
+
+void YamlReader::Finish() const {
+  std::vector<std::string> known(known_.begin(), known_.end());
+  for (const auto& k : Keys()) {
+    if (known_.count(k)) continue;
+    const std::string near = NearestName(k, known);
+    std::string what = "unknown key";
+    if (!near.empty()) what += "; did you mean '" + Field(near) + "'?";
+    else {
+      std::string list;
+      for (const auto& a : known) list += (list.empty() ? "" : ", ") + a;
+      what += "; expected one of: " + list;
+    }
+    std::string where = Where(k);
+    for (const auto& kv : node_)  // point at the key, not its value
+      if (kv.first.Scalar() == k && where.rfind("--set", 0) != 0) where = MarkString(source_->file, kv.first.Mark());
+    throw InputError(where, Field(k), what);
+  }
+}
+
+}  // namespace concord

@@ -1,0 +1,172 @@
+#include "studies/common/common.h"
+
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "solvers/versions.h"
+
+namespace concord {
+
+std::string ConcordVersion() { return CONCORD_VERSION; }
+std::string SourceDir() { return CONCORD_SOURCE_DIR; }
+
+nlohmann::json VersionsJson() {
+  const SolverVersions v = GetSolverVersions();
+  return {{"concord", ConcordVersion()}, {"sundials", v.sundials}, {"ipopt", v.ipopt},
+          {"nlopt", v.nlopt}, {"eigen", v.eigen}};
+}
+
+nlohmann::json YamlToJson(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return nullptr;
+  if (node.IsSequence()) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& e : node) a.push_back(YamlToJson(e));
+    return a;
+  }
+  if (node.IsMap()) {
+    nlohmann::json o = nlohmann::json::object();
+    for (const auto& kv : node) o[kv.first.Scalar()] = YamlToJson(kv.second);
+    return o;
+  }
+  const std::string& s = node.Scalar();
+  if (s == "true") return true;
+  if (s == "false") return false;
+  // Integers stay integers (ids, seeds, streams); everything else numeric is a double.
+  if (!s.empty() && s.find_first_not_of("0123456789-") == std::string::npos) {
+    try {
+      std::size_t used = 0;
+      const long long v = std::stoll(s, &used);
+      if (used == s.size()) return v;
+    } catch (const std::exception&) {
+    }
+    try {
+      std::size_t used = 0;
+      const unsigned long long v = std::stoull(s, &used);
+      if (used == s.size()) return v;
+    } catch (const std::exception&) {
+    }
+  }
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(s, &used);
+    if (used == s.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  return s;
+}
+
+nlohmann::json IntegrationJson(const ode::IntegrationResult& r) {
+  const auto& o = r.options;
+  const auto& st = r.stats;
+  return {{"status", ode::ToString(r.status)},
+          {"message", r.message},
+          {"t_reached", r.t_reached},
+          {"options",
+           {{"name", o.name}, {"rtol", o.rtol}, {"atol", o.atol}, {"step", o.step},
+            {"output_dt", o.output_dt}, {"max_steps", o.max_steps}, {"linear_solver", o.linear_solver},
+            {"quadrature_error_control", o.quadrature_error_control}, {"max_step", o.max_step}}},
+          {"statistics",
+           {{"steps", st.steps}, {"rhs_evals", st.rhs_evals}, {"jac_evals", st.jac_evals},
+            {"linear_setups", st.linear_setups}, {"error_test_failures", st.error_test_failures},
+            {"nonlinear_conv_failures", st.nonlinear_conv_failures}, {"restarts", st.restarts},
+            {"wall_time_s", st.wall_time_s}}}};
+}
+
+namespace {
+
+nlohmann::json Optional(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json EventsJson(const Scenario& s, const SimulationResult& r) {
+  const EventLog& ev = r.events;
+  nlohmann::json thresholds = nlohmann::json::object();
+  for (int i = 1; i <= r.followers; ++i) thresholds[std::to_string(i)] = ev.options.threshold.at(i);
+  nlohmann::json isolations = nlohmann::json::array();
+  for (const auto& x : ev.isolations)
+    isolations.push_back({{"robot", x.robot}, {"t", x.t}, {"signal", x.signal}, {"threshold", x.threshold},
+                          {"spanning_tree", x.spanning_tree}, {"unreachable", x.unreachable}});
+  nlohmann::json edits = nlohmann::json::array();
+  for (const auto& x : ev.edits)
+    edits.push_back({{"t", x.t}, {"applied", x.applied}, {"skipped", x.skipped},
+                     {"spanning_tree", x.spanning_tree}, {"unreachable", x.unreachable}});
+  nlohmann::json pieces = nlohmann::json::array();
+  for (const auto& x : ev.pieces)
+    pieces.push_back({{"t0", x.t0}, {"t1", x.t1}, {"end", x.end}, {"steps", x.steps},
+                      {"withdrawn", x.withdrawn}, {"spanning_tree", x.spanning_tree}});
+  return {{"enabled", ev.options.enabled},
+          {"signal", ev.options.signal},
+          {"threshold", thresholds},
+          {"reading", ev.options.reading},
+          {"braking", ev.options.braking},
+          {"dwell", ev.options.dwell},
+          {"band", s.metrics.band},
+          {"piecewise", ev.piecewise},
+          {"converged_at", Optional(ev.converged_at)},
+          {"armed_at", Optional(ev.armed_at)},
+          {"isolations", isolations},
+          {"topology_edits", edits},
+          {"spanning_tree_lost_at", Optional(ev.spanning_tree_lost_at)},
+          {"pieces", pieces}};
+}
+
+}  // namespace
+
+nlohmann::json MetricsJson(const Scenario& s, const SimulationResult& r) {
+  nlohmann::json robots = nlohmann::json::array();
+  for (const auto& m : r.robots) {
+    nlohmann::json conv = nlohmann::json::array();
+    for (const auto& c : m.convergence)
+      conv.push_back({{"phase_start", c.start}, {"phase_end", c.end},
+                      {"time", c.time ? nlohmann::json(*c.time) : nlohmann::json(nullptr)}});
+    robots.push_back({{"id", m.id}, {"ise", m.ise}, {"iae", m.iae}, {"ise_position", m.ise_p},
+                      {"iae_position", m.iae_p}, {"control_energy", m.energy},
+                      {"peak_u", m.peak_u}, {"convergence", conv},
+                      {"ise_to_horizon", m.ise_horizon}, {"iae_to_horizon", m.iae_horizon},
+                      {"isolated", m.isolated_at.has_value()}, {"isolated_at", Optional(m.isolated_at)},
+                      {"fault_class",
+                       {{"windows", m.fault.windows}, {"steady_state", m.fault.steady_state},
+                        {"steady_state_from", Optional(m.fault.from)}, {"peak_signal", m.fault.peak_signal},
+                        {"peak_error", m.fault.peak_error}}}});
+  }
+  std::vector<std::string> warnings = s.warnings;
+  warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
+  nlohmann::json readings = nlohmann::json::object();
+  for (const auto& [k, v] : r.readings) readings[k] = v;
+  return {{"schema", "concord.simulate/1"},
+          {"status", r.ok() ? "ok" : "failed"},
+          {"law", s.law.name},
+          {"readings", readings},
+          {"integrator", IntegrationJson(r.integration)},
+          {"seed", s.faults.seed},
+          {"metrics_definition",
+           {{"ise", "integral over [0, t_reached] of (v_xi - v_x0)^2, integrated with the state"},
+            {"iae", "integral of |v_xi - v_x0|"},
+            {"ise_position", "integral of (p_xi - p_x0 - d_xi)^2"},
+            {"iae_position", "integral of |p_xi - p_x0 - d_xi|"},
+            {"control_energy", "integral of ||u_i||^2"},
+            {"peak_u", "max of ||u_i|| over accepted integrator steps and output times"},
+            {"convergence", "per phase (t = 0 and each fault window close, to the next window "
+                            "event): time until |v_xi - v_x0| <= band for good; null: not by the "
+                            "phase's end"},
+            {"ise_to_horizon", "ise over the whole run, after a withdrawal included (the stopped "
+                               "robot's error is -v_x0)"},
+            {"iae_to_horizon", "iae likewise"},
+            {"isolated_at", "time robot i withdrew (isolation); its integrals stop there (the "
+                            "paper's n/a after it); null: it took part to the end"},
+            {"fault_class", "Section II.C: windows (permanent if a window never closes, else "
+                            "intermittent) and steady_state (from the first convergence: "
+                            "permanent if the monitored signal reached the threshold, "
+                            "intermittent if the error left the band below it, none)"},
+            {"band", s.metrics.band}}},
+          {"robots", robots},
+          {"isolation", EventsJson(s, r)},
+          {"warnings", warnings},
+          {"scenario", YamlToJson(ToYaml(s))},
+          {"overrides", s.overrides},
+          {"versions", VersionsJson()}};
+}
+
+}  // namespace concord

@@ -1,0 +1,70 @@
+#include "studies/common/progress.h"
+
+#include <unistd.h>
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace concord {
+
+namespace {
+
+std::string Clock(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60)
+                   : fmt::format("{:02}:{:02}", t / 60, t % 60);
+}
+
+}  // namespace
+
+Progress::Progress(std::string what, std::size_t total, std::size_t done, std::FILE* stream)
+    : what_(std::move(what)), total_(total), done_(done), start_done_(done), stream_(stream),
+      tty_(isatty(fileno(stream)) != 0), start_(std::chrono::steady_clock::now()), last_draw_(start_),
+      last_line_done_(done) {
+  if (!tty_ && done > 0) std::fprintf(stream_, "%s: resuming, %zu of %zu already done\n", what_.c_str(), done, total);
+}
+
+void Progress::Tick(const std::string& note) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++done_;
+  if (note == "diverged") ++diverged_;
+  if (note == "failed") ++failed_;
+  Draw(false);
+}
+
+void Progress::Finish() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Draw(true);
+}
+
+void Progress::Draw(bool final) {
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double since = std::chrono::duration<double>(now - last_draw_).count();
+  const std::size_t ran = done_ - start_done_;
+  const double rate = elapsed > 0 ? static_cast<double>(ran) / elapsed : 0.0;
+  const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : NAN;
+  const std::string counts = diverged_ + failed_ ? fmt::format(", {} diverged, {} failed", diverged_, failed_) : "";
+  if (tty_) {
+    if (!final && since < 0.1 && done_ != total_) return;
+    constexpr int kWidth = 30;
+    const int filled = total_ ? static_cast<int>(kWidth * done_ / total_) : kWidth;
+    std::fprintf(stream_, "\r%s [%s%s] %zu/%zu  %.3g points/s  ETA %s%s\033[K%s", what_.c_str(),
+                 std::string(filled, '#').c_str(), std::string(kWidth - filled, '.').c_str(), done_, total_, rate,
+                 Clock(eta).c_str(), counts.c_str(), final ? "\n" : "");
+  } else {
+    const std::size_t step = std::max<std::size_t>(1, total_ / 20);
+    if (!final && done_ - last_line_done_ < step && since < 10.0) return;
+    if (final && done_ == last_line_done_ && done_ != start_done_) return;
+    std::fprintf(stream_, "%s: %zu/%zu points (%.0f %%), %.3g points/s, ETA %s%s\n", what_.c_str(), done_, total_,
+                 total_ ? 100.0 * static_cast<double>(done_) / static_cast<double>(total_) : 100.0, rate,
+                 final ? "0 s" : Clock(eta).c_str(), counts.c_str());
+    last_line_done_ = done_;
+  }
+  std::fflush(stream_);
+  last_draw_ = now;
+}
+
+}  // namespace concord

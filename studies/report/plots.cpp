@@ -1,0 +1,88 @@
+#include "studies/report/plots.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "studies/common/output_dir.h"
+
+namespace concord {
+
+namespace fs = std::filesystem;
+
+bool GnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+namespace {
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+// For the shell: a single-quoted word, each ' written as '\'' (gnuplot's '' would not do).
+std::string ShellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+void RunGnuplot(const fs::path& dir, const std::string& script) {
+  const fs::path log = dir / (script + ".log");
+  const std::string cmd = fmt::format("cd {} && gnuplot {} >{} 2>&1", ShellQuote(dir.string()), ShellQuote(script),
+                                      ShellQuote(log.filename().string()));
+  if (std::system(cmd.c_str()) != 0) {
+    std::ifstream in(log);
+    std::string msg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    throw std::runtime_error("gnuplot failed on " + (dir / script).string() + ": " + msg);
+  }
+  fs::remove(log);
+}
+
+void WritePlot(const fs::path& dir, const PlotSpec& spec) {
+  fs::create_directories(dir);
+  std::string data = "# x";
+  for (const auto& s : spec.series) data += "\t" + s;
+  data += "\n";
+  for (std::size_t k = 0; k < spec.x.size(); ++k) {
+    data += fmt::format("{}", spec.x[k]);
+    for (const auto& col : spec.y) data += fmt::format("\t{}", col[k]);
+    data += "\n";
+  }
+  WriteText(dir / (spec.name + ".dat"), data);
+
+  std::string gp;
+  gp += "# concord plot: edit and run `gnuplot " + spec.name + ".gp` in this folder.\n";
+  gp += "set terminal svg size 960,540 dynamic enhanced font 'sans,13' background rgb 'white'\n";
+  gp += "set output " + Quote(spec.name + ".svg") + "\n";
+  gp += "set title " + Quote(spec.title) + " noenhanced\n";
+  gp += "set xlabel " + Quote(spec.xlabel) + " noenhanced\n";
+  gp += "set ylabel " + Quote(spec.ylabel) + " noenhanced\n";
+  gp += "set grid lc rgb '#dddddd'\nset key outside right top noenhanced\n";
+  if (spec.logy) gp += "set logscale y\n";
+  int obj = 1;
+  for (std::size_t k = 0; k < spec.shaded.size(); ++k) {
+    const auto& sh = spec.shaded[k];
+    gp += fmt::format("set object {} rect from {}, graph 0 to {}, graph 1 behind fc rgb '#e8a060' fs transparent solid 0.18 noborder\n",
+                      obj++, sh.from, sh.to);
+    if (!sh.label.empty())
+      gp += fmt::format("set label {} {} at {}, graph {} left font ',10' tc rgb '#a05010' noenhanced\n", k + 1,
+                        Quote(sh.label), sh.from, 0.97 - 0.05 * static_cast<double>(k % 4));
+  }
+  gp += "plot ";
+  for (std::size_t s = 0; s < spec.series.size(); ++s) {
+    if (s) gp += ", \\\n     ";
+    gp += fmt::format("{} using 1:{} with lines lw 1.5 title {}", Quote(spec.name + ".dat"), s + 2,
+                      Quote(spec.series[s]));
+  }
+  gp += "\n";
+  WriteText(dir / (spec.name + ".gp"), gp);
+
+  RunGnuplot(dir, spec.name + ".gp");
+}
+
+}  // namespace concord

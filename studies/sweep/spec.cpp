@@ -1,0 +1,318 @@
+#include "studies/sweep/spec.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "lib/scenario/errors.h"
+#include "lib/laws/law.h"
+#include "lib/scenario/scenario.h"
+#include "lib/scenario/yaml_reader.h"
+#include "synthesis/synthesis.h"
+
+namespace concord {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string MarkString(const std::string& file, const YAML::Mark& mark) {
+  if (mark.is_null()) return file;
+  return fmt::format("{}:{}:{}", file, mark.line + 1, mark.column + 1);
+}
+
+std::uint64_t SplitMix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// A YAML value as the text of a --set assignment (flow style for lists and maps).
+std::string FlowText(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+bool IsNumber(const std::string& s, double* out = nullptr) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || !std::isfinite(v)) return false;
+  if (out) *out = v;
+  return true;
+}
+
+// Ends exactly as written; log ranges geometric.
+std::vector<double> RangeValues(double from, double to, int n, const std::string& scale) {
+  std::vector<double> v(n);
+  for (int k = 0; k < n; ++k) {
+    const double f = n == 1 ? 0.0 : static_cast<double>(k) / (n - 1);
+    v[k] = scale == "log" ? std::exp(std::log(from) + f * (std::log(to) - std::log(from))) : from + f * (to - from);
+  }
+  v.front() = from;
+  if (n > 1) v.back() = to;
+  return v;
+}
+
+SweepAxis ReadAxis(YamlReader a, bool& any_sampled) {
+  SweepAxis ax;
+  ax.key = a.String("key", "");
+  if (ax.key.empty()) a.Fail("key", "required: the scenario key this axis sets, e.g. law.r");
+  if (ax.key.find('=') != std::string::npos || ax.key.front() == '.' || ax.key.back() == '.')
+    a.Fail("key", fmt::format("'{}' is not a dotted scenario key", ax.key));
+  const int given = a.Has("values") + a.Has("range") + a.Has("bounds");
+  if (given != 1) a.Fail("key", fmt::format("axis '{}' needs exactly one of values (a list), range "
+                                             "{{from, to, n, scale}} or bounds [lo, hi] (sampled)", ax.key));
+  if (a.Has("values")) {
+    const YAML::Node v = a.Node("values");
+    if (!v.IsSequence() || v.size() == 0) a.Fail("values", "expected a non-empty list of values");
+    for (const auto& e : v) {
+      ax.values.push_back(FlowText(e));
+      ax.numeric = ax.numeric && e.IsScalar() && IsNumber(e.Scalar());
+    }
+  } else if (a.Has("range")) {
+    ax.kind = "range";
+    YamlReader r = a.Map("range");
+    ax.from = r.Number("from");
+    ax.to = r.Number("to");
+    const long n = r.Integer("n", 0);
+    if (n < 1 || n > 100000) r.Fail("n", fmt::format("expected a number of points 1..100000, found {}", n));
+    ax.n = static_cast<int>(n);
+    ax.scale = r.Choice("scale", "linear", {"linear", "log"});
+    if (ax.scale == "log" && !(ax.from > 0 && ax.to > 0))
+      r.Fail("from", fmt::format("a log range needs from > 0 and to > 0, found {} and {}", ax.from, ax.to));
+    r.Finish();
+    for (double v : RangeValues(ax.from, ax.to, ax.n, ax.scale)) ax.values.push_back(ExactNumber(v));
+  } else {
+    ax.kind = "sampled";
+    any_sampled = true;
+    const Eigen::VectorXd b = a.Vector("bounds", 2);
+    ax.from = b(0);
+    ax.to = b(1);
+    if (!(ax.from < ax.to)) a.Fail("bounds", fmt::format("expected [lo, hi] with lo < hi, found [{}, {}]", ax.from, ax.to));
+    ax.scale = a.Choice("scale", "linear", {"linear", "log"});
+    if (ax.scale == "log" && !(ax.from > 0)) a.Fail("bounds", "log sampling needs lo > 0");
+  }
+  a.Finish();
+  return ax;
+}
+
+}  // namespace
+
+std::string ExactNumber(double v) { return fmt::format("{:.17g}", v); }
+
+double CounterUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t index) {
+  const std::uint64_t h = SplitMix(SplitMix(SplitMix(seed) ^ stream) ^ index);
+  return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
+SweepSpec LoadSweepSpec(const std::string& path) {
+  SweepSpec spec;
+  spec.file = path;
+  spec.yaml = LoadYamlFile(path);
+  if (!spec.yaml.IsMap()) throw InputError(path, "", "expected a sweep spec: a map with base, laws, axes, ...");
+  auto src = std::make_shared<YamlSource>();
+  src->file = path;
+  YamlReader top(spec.yaml, src, "");
+  spec.name = top.String("name", fs::path(path).stem().string());
+  spec.description = top.String("description", "");
+  const std::string base = top.String("base", "");
+  if (base.empty()) top.Fail("base", "required: the base scenario (a path relative to the spec)");
+  fs::path bp(base);
+  if (bp.is_relative()) bp = fs::absolute(fs::path(path)).parent_path() / bp;
+  spec.base = bp.lexically_normal().string();
+  if (!fs::exists(spec.base)) top.Fail("base", fmt::format("no such scenario file: {} (relative to the spec)", spec.base));
+
+  // Laws.
+  if (top.Has("laws")) {
+    const YAML::Node l = top.Node("laws");
+    std::vector<std::string> names;
+    if (l.IsScalar()) names.push_back(l.Scalar());
+    else if (l.IsSequence()) for (const auto& e : l) names.push_back(e.IsScalar() ? e.Scalar() : FlowText(e));
+    else top.Fail("laws", "expected a law or a list of laws");
+    for (const auto& n : names) {
+      if (std::find(LawNames().begin(), LawNames().end(), n) == LawNames().end()) {
+        const std::string near = NearestName(n, LawNames());
+        top.Fail("laws", fmt::format("unknown law '{}'; expected one of proposed, lv, hu, none{}", n,
+                                     near.empty() ? "" : "; did you mean '" + near + "'?"));
+      }
+      spec.laws.push_back(n);
+    }
+    if (spec.laws.empty()) top.Fail("laws", "expected at least one law");
+  }
+
+  // Overrides for every point: {dotted.key: value}.
+  // Nested maps are merged key by key ({faults: {noise_sigma: 0}} is faults.noise_sigma=0), never
+  // replacing the base's whole map; lists and scalars are set as written.
+  YamlReader set = top.Map("set");
+  std::function<void(const std::string&, const YAML::Node&)> flatten = [&](const std::string& key, const YAML::Node& v) {
+    if (v.IsMap() && v.size() > 0) {
+      for (const auto& kv : v) flatten(key + "." + kv.first.Scalar(), kv.second);
+    } else {
+      spec.sets.push_back(key + "=" + FlowText(v));
+    }
+  };
+  for (const auto& k : set.Keys()) flatten(k, set.Node(k));
+
+  spec.seed = top.Unsigned("seed", 1);
+  spec.gains = top.Choice("gains", "fixed", {"fixed", "resynthesise"});
+  YamlReader syn = top.Map("synthesis");
+  spec.synthesis.form = syn.Choice("form", "proof", {"proof", "form8"});
+  spec.synthesis.objective = syn.Choice("objective", "min-trace", synthesis::ObjectiveNames());
+  spec.synthesis.qmin = syn.Positive("qmin", 1.0);
+  spec.synthesis.epsilon = syn.Positive("epsilon", 1e-6);
+  spec.synthesis.normalise = syn.Bool("normalise", false);
+  spec.synthesis.backend = syn.Choice("backend", "ipopt", {"ipopt", "nlopt", "care"});
+  spec.synthesis.gain_convention = syn.Choice("gain_convention", "paper", {"paper", "inverse"});
+  if (!synthesis::Supports(spec.synthesis.backend == "nlopt" ? "nlopt/slsqp" : spec.synthesis.backend,
+                           spec.synthesis.form, spec.synthesis.objective))
+    syn.Fail("backend", fmt::format("the {} backend cannot solve objective {} of form {}", spec.synthesis.backend,
+                                    spec.synthesis.objective, spec.synthesis.form));
+  syn.Finish();
+  spec.divergence_threshold = top.Positive("divergence_threshold", 1e8);
+  spec.analysis_dt = top.Number("analysis_dt", 0.1);
+  if (!(spec.analysis_dt >= 0) || !std::isfinite(spec.analysis_dt))
+    top.Fail("analysis_dt", fmt::format("expected a time >= 0 (0: the output grid), found {}", spec.analysis_dt));
+
+  // Axes.
+  bool any_sampled = false;
+  const YAML::Node axes = top.Node("axes");
+  if (axes.IsDefined() && !axes.IsNull()) {
+    if (!axes.IsSequence()) top.Fail("axes", "expected a list of axes, each {key, values | range | bounds}");
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      const std::string field = fmt::format("axes[{}]", k + 1);
+      if (!axes[k].IsMap()) throw InputError(MarkString(path, axes[k].Mark()), field, "expected {key, values | range | bounds}");
+      spec.axes.push_back(ReadAxis(YamlReader(axes[k], src, field), any_sampled));
+      for (std::size_t j = 0; j + 1 < spec.axes.size(); ++j)
+        if (spec.axes[j].key == spec.axes.back().key)
+          throw InputError(MarkString(path, axes[k].Mark()), field + ".key", fmt::format("'{}' is swept twice", spec.axes.back().key));
+    }
+  }
+  YamlReader samples = top.Map("samples");
+  spec.samples.method = samples.Choice("method", "lhs", {"lhs", "random"});
+  const long n = samples.Integer("n", 0);
+  if (n < 0 || n > 1000000) samples.Fail("n", fmt::format("expected a number of samples 0..1000000, found {}", n));
+  spec.samples.n = static_cast<int>(n);
+  if (any_sampled && spec.samples.n == 0) top.Fail("samples", "an axis has bounds (sampled): give samples: {method: lhs|random, n: N}");
+  if (!any_sampled && spec.samples.n > 0) samples.Fail("n", "samples are drawn for axes with bounds: no axis has bounds");
+  samples.Finish();
+
+  // Heat maps.
+  const YAML::Node hm = top.Node("heatmaps");
+  if (hm.IsDefined() && !hm.IsNull()) {
+    if (!hm.IsSequence()) top.Fail("heatmaps", "expected a list of {x, y, value, boundary, level}");
+    for (std::size_t k = 0; k < hm.size(); ++k) {
+      const std::string field = fmt::format("heatmaps[{}]", k + 1);
+      if (!hm[k].IsMap()) throw InputError(MarkString(path, hm[k].Mark()), field, "expected {x, y, value, boundary, level}");
+      YamlReader h(hm[k], src, field);
+      SweepHeatmap m;
+      m.x = h.String("x", "");
+      m.y = h.String("y", "");
+      m.value = h.String("value", "margin_min");
+      m.boundary = h.String("boundary", "");
+      m.level = h.Number("level", 0.0);
+      m.law = h.String("law", "");
+      for (const std::string which : {"x", "y"}) {
+        const std::string& key = which == "x" ? m.x : m.y;
+        auto it = std::find_if(spec.axes.begin(), spec.axes.end(), [&](const SweepAxis& a) { return a.key == key; });
+        if (it == spec.axes.end()) h.Fail(which, fmt::format("'{}' is not one of the spec's axes", key));
+        if (!it->numeric) h.Fail(which, fmt::format("axis '{}' has values that are not numbers; a heat map needs numbers", key));
+      }
+      if (m.x == m.y) h.Fail("y", "x and y must be two different axes");
+      if (!m.law.empty() && std::find(spec.laws.begin(), spec.laws.end(), m.law) == spec.laws.end() &&
+          !(spec.laws.empty()))
+        h.Fail("law", fmt::format("'{}' is not one of the spec's laws", m.law));
+      h.Finish();
+      spec.heatmaps.push_back(m);
+    }
+  }
+  top.Finish();
+
+  // The base with the spec's overrides must load; each axis key must be a scenario key (its first
+  // value applied). A bad value at some point is that point's failure, not the spec's.
+  const YAML::Node root = LoadYamlFile(spec.base);
+  try {
+    ParseScenario(root, spec.base, spec.sets);
+  } catch (const InputError& e) {
+    throw InputError(MarkString(path, spec.yaml["set"].IsDefined() ? spec.yaml["set"].Mark() : spec.yaml["base"].Mark()),
+                     "set", fmt::format("the base scenario with the spec's overrides does not load: {}", e.what()));
+  }
+  for (std::size_t k = 0; k < spec.axes.size(); ++k) {
+    const SweepAxis& ax = spec.axes[k];
+    std::vector<std::string> sets = spec.sets;
+    const std::string v = ax.kind == "sampled" ? ExactNumber(ax.from) : ax.values.front();
+    sets.push_back(ax.key + "=" + v);
+    try {
+      ParseScenario(root, spec.base, sets);
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      if (what.find("unknown key") != std::string::npos || what.find("expected a map") != std::string::npos)
+        throw InputError(MarkString(path, axes[k]["key"].Mark()), fmt::format("axes[{}].key", k + 1),
+                         fmt::format("'{}' is not a scenario key: {}", ax.key, what));
+    }
+  }
+  if (spec.laws.empty()) spec.laws.push_back(ParseScenario(root, spec.base, spec.sets).law.name);
+  return spec;
+}
+
+std::vector<SweepPoint> ExpandPoints(const SweepSpec& spec) {
+  std::vector<int> grid, sampled;
+  for (std::size_t k = 0; k < spec.axes.size(); ++k) (spec.axes[k].kind == "sampled" ? sampled : grid).push_back(static_cast<int>(k));
+  std::size_t grid_size = 1;
+  for (int k : grid) grid_size *= spec.axes[k].values.size();
+  const std::size_t nsamples = sampled.empty() ? 1 : static_cast<std::size_t>(spec.samples.n);
+  // Latin hypercube: per axis a permutation of the strata, from the seed and the axis only.
+  std::vector<std::vector<std::size_t>> perm(spec.axes.size());
+  if (spec.samples.method == "lhs") {
+    for (int k : sampled) {
+      auto& p = perm[k];
+      p.resize(nsamples);
+      std::iota(p.begin(), p.end(), 0);
+      for (std::size_t i = nsamples; i > 1; --i) {  // Fisher-Yates with counter-based draws
+        const std::size_t j = static_cast<std::size_t>(CounterUniform(spec.seed, 2 * k + 1, i) * static_cast<double>(i));
+        std::swap(p[i - 1], p[std::min(j, i - 1)]);
+      }
+    }
+  }
+  std::vector<SweepPoint> points;
+  int index = 0;
+  for (const auto& law : spec.laws) {
+    for (std::size_t g = 0; g < grid_size; ++g) {
+      for (std::size_t s = 0; s < nsamples; ++s) {
+        SweepPoint p;
+        p.index = index++;
+        p.law = law;
+        p.sets = spec.sets;
+        p.sets.push_back("law.name=" + law);
+        p.values.resize(spec.axes.size());
+        std::size_t rest = g;
+        for (auto it = grid.rbegin(); it != grid.rend(); ++it) {
+          const auto& vals = spec.axes[*it].values;
+          p.values[*it] = vals[rest % vals.size()];
+          rest /= vals.size();
+        }
+        for (int k : sampled) {
+          const SweepAxis& ax = spec.axes[k];
+          const double u = CounterUniform(spec.seed, 2 * k, s);
+          const double f = spec.samples.method == "lhs" ? (static_cast<double>(perm[k][s]) + u) / static_cast<double>(nsamples) : u;
+          const double v = ax.scale == "log" ? std::exp(std::log(ax.from) + f * (std::log(ax.to) - std::log(ax.from)))
+                                             : ax.from + f * (ax.to - ax.from);
+          p.values[k] = ExactNumber(v);
+        }
+        for (std::size_t k = 0; k < spec.axes.size(); ++k) p.sets.push_back(spec.axes[k].key + "=" + p.values[k]);
+        points.push_back(std::move(p));
+      }
+    }
+  }
+  return points;
+}
+
+}  // namespace concord

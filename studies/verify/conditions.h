@@ -1,0 +1,49 @@
+// The static conditions of the paper's Theorem 1, checked on given gains and a scenario: each
+// with a fixed id, a scope, a signed margin (positive where it holds) and the reading it applies.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "lib/theorem1/lyapunov.h"
+#include "lib/scenario/scenario.h"
+#include "lib/network/simulation.h"
+
+namespace concord {
+
+struct ConditionCheck {
+  std::string id;       // e.g. lmi_form8
+  std::string scope;    // "robot 3" or "network"
+  int robot = 0;        // 0: network
+  bool holds = false;
+  double margin = 0.0;  // > 0 where it holds
+  std::string detail;
+  std::string reading;  // which interpretation of the paper, where there is more than one
+};
+
+// Every static check, in a fixed order (robots first, then the network). The suprema of
+// qmin_gt_2 come from concord synth's max-qmin (Ipopt) and the form (8) null-space bound.
+std::vector<ConditionCheck> StaticConditions(const Scenario& s);
+
+// Along a simulation of the scenario: Vdot_nonpositive (V of (9) with the scenario's gamma_i1,
+// gamma_i2, V-dot exact from the right-hand side), dynamic_margin (the bound (20) term by term),
+// step14_norm, c_gt_gamma1, gains_bounded and ultimate_bound_xi.
+// lambda_min(Qbar) for (20): the smallest, over robots, of the largest lambda_min(Q_i) each P_i
+// admits under the proof's form (the form its V-dot uses).
+double ProofQbarMin(const Scenario& s);
+
+// The figures of V-dot and of (20) along a run, for verify's checks and sweep's columns. Times
+// are NaN for an empty series.
+struct SeriesSummary {
+  std::size_t vdot_samples = 0, vdot_positive = 0, vdot_nonpositive = 0;
+  double vdot_max = -INFINITY, vdot_max_t = NAN;
+  std::size_t bound_samples = 0, margin_positive = 0, step14_inside = 0;  // step14 inside (0, 1)
+  double margin_min = INFINITY, margin_min_t = NAN;
+  double step14_min = INFINITY, step14_max = 0.0;
+};
+SeriesSummary Summarise(const LyapunovSeries& L, const BoundSeries& B);
+std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L,
+                                              const BoundSeries& B);
+
+}  // namespace concord
