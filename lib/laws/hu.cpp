@@ -12,7 +12,9 @@ class HuLaw final : public ControlLaw {
   HuLaw(const LawOptions& o, int n, int m) : o_(o), c0_(o.c0.value_or(PerRobot(1.0))), tn_(n), tm_(m) {}
 
   std::string name() const override { return "hu"; }
-  std::vector<std::string> AdaptiveNames() const override { return {"c"}; }
+  std::vector<AdaptiveState> AdaptiveStates() const override {
+    return {{"c", AdaptiveRole::kCouplingGain}};
+  }
 
   void Prepare(const std::vector<Agent>& followers, const Agent& leader) override {
     // u_ff = B_i^+ ((A_0 - A_i) x_i + B_0 u_0): precompute B_i^+ (A_0 - A_i) and B_i^+ B_0.

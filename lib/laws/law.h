@@ -63,12 +63,29 @@ struct LawJacobian {
 // 1 where M is nonzero, 0 elsewhere: for JacobianStructure.
 Eigen::MatrixXd Structure(const Eigen::MatrixXd& M);
 
+// What an adaptive state is to the analysis of Theorem 1: V of (9) has (c_i - gamma_i1)^2 for the
+// gain on the consensus feedback and (beta_i - gamma_i2)^2 for the gain on B_i^T x_i. The analysis
+// finds a law's states by role, never by name.
+enum class AdaptiveRole {
+  kCouplingGain,  // c_i of (4): multiplies K_i eta_i
+  kFeedbackGain,  // beta_i of (4): multiplies B_i^T x_i
+  kOther,         // not a term of (9)
+};
+
+struct AdaptiveState {
+  std::string name;  // in outputs: trajectory columns, plots (e.g. "c", "beta")
+  AdaptiveRole role = AdaptiveRole::kOther;
+};
+
 class ControlLaw {
  public:
   virtual ~ControlLaw() = default;
   virtual std::string name() const = 0;
-  // Names of each robot's adaptive states, e.g. {"c", "beta"}.
-  virtual std::vector<std::string> AdaptiveNames() const = 0;
+  // Each robot's adaptive states, in the order of z_i.
+  virtual std::vector<AdaptiveState> AdaptiveStates() const = 0;
+  std::vector<std::string> AdaptiveNames() const;
+  // Index in z_i of the state with that role, or -1.
+  int AdaptiveIndex(AdaptiveRole role) const;
   // Called once before a run; precompute per-robot data here, never in Evaluate.
   virtual void Prepare(const std::vector<Agent>& followers, const Agent& leader) {}
   virtual void InitialAdaptive(int i, double* z) const = 0;

@@ -12,7 +12,9 @@ class LvLaw final : public ControlLaw {
   LvLaw(const LawOptions& o, int n, int m) : o_(o), c0_(o.c0.value_or(PerRobot(1.0))), tn_(n) {}
 
   std::string name() const override { return "lv"; }
-  std::vector<std::string> AdaptiveNames() const override { return {"c"}; }
+  std::vector<AdaptiveState> AdaptiveStates() const override {
+    return {{"c", AdaptiveRole::kCouplingGain}};
+  }
   void InitialAdaptive(int i, double* z) const override { z[0] = c0_.at(i); }
 
   void Evaluate(const RobotContext& ctx, const double* z, double* u_out, double* zdot) override {

@@ -9,7 +9,7 @@ class NoAdaptationLaw final : public ControlLaw {
  public:
   explicit NoAdaptationLaw(const LawOptions& o) : o_(o) {}
   std::string name() const override { return "none"; }
-  std::vector<std::string> AdaptiveNames() const override { return {}; }
+  std::vector<AdaptiveState> AdaptiveStates() const override { return {}; }
   void InitialAdaptive(int, double*) const override {}
   void Evaluate(const RobotContext& ctx, const double*, double* u_out, double*) override {
     Eigen::Map<const Eigen::VectorXd> eta(ctx.eta, ctx.agent->n());

@@ -14,7 +14,9 @@ class ProposedLaw final : public ControlLaw {
       : o_(o), c0_(o.c0.value_or(PerRobot(2.0))), tn_(n), sn_(n), gn_(n), bx_(m), ke_(m), ks_(m) {}
 
   std::string name() const override { return "proposed"; }
-  std::vector<std::string> AdaptiveNames() const override { return {"c", "beta"}; }
+  std::vector<AdaptiveState> AdaptiveStates() const override {
+    return {{"c", AdaptiveRole::kCouplingGain}, {"beta", AdaptiveRole::kFeedbackGain}};
+  }
   void InitialAdaptive(int i, double* z) const override {
     z[0] = c0_.at(i);
     z[1] = o_.beta0.at(i);

@@ -23,6 +23,19 @@ const std::vector<std::pair<std::string, Factory>>& Registry() {
 
 }  // namespace
 
+std::vector<std::string> ControlLaw::AdaptiveNames() const {
+  std::vector<std::string> out;
+  for (const auto& a : AdaptiveStates()) out.push_back(a.name);
+  return out;
+}
+
+int ControlLaw::AdaptiveIndex(AdaptiveRole role) const {
+  const auto states = AdaptiveStates();
+  for (std::size_t k = 0; k < states.size(); ++k)
+    if (states[k].role == role) return static_cast<int>(k);
+  return -1;
+}
+
 void LawJacobian::Resize(int n, int m, int na, int neighbours) {
   for (auto* M : {&du_dx, &du_dxi, &du_deta}) M->resize(m, n);
   du_dz.resize(m, na);

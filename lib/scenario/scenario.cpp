@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 #include "lib/scenario/yaml_reader.h"
 
 namespace concord {

@@ -12,6 +12,8 @@
 #include <Eigen/Dense>
 #include <yaml-cpp/yaml.h>
 
+#include "solvers/common/names.h"
+
 namespace concord {
 
 struct YamlSource {
@@ -26,8 +28,6 @@ YAML::Node LoadYamlFile(const std::string& path);
 // the way to a per-robot key becomes {all: scalar}.
 void ApplyOverride(YAML::Node& root, const std::string& assignment, YamlSource& source);
 
-// Levenshtein-nearest of candidates, or "" when nothing is close.
-std::string NearestName(const std::string& word, const std::vector<std::string>& candidates);
 
 class YamlReader {
  public:

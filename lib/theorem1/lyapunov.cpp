@@ -24,12 +24,8 @@ LyapunovSeries LyapunovAlong(const Scenario& s, const SimulationResult& r) {
   auto law = MakeLaw(s.law, r.n, r.m);
   PlatoonSystem sys(platoon, *law);
   const int n = r.n, N = r.followers;
-  const auto names = law->AdaptiveNames();
-  int ic = -1, ib = -1;
-  for (int k = 0; k < static_cast<int>(names.size()); ++k) {
-    if (names[k] == "c") ic = k;
-    if (names[k] == "beta") ib = k;
-  }
+  const int ic = law->AdaptiveIndex(AdaptiveRole::kCouplingGain);
+  const int ib = law->AdaptiveIndex(AdaptiveRole::kFeedbackGain);
   const Trajectory& tr = r.trajectory;
   LyapunovSeries out;
   std::vector<double> ydot(sys.StateSize());
@@ -76,12 +72,8 @@ BoundSeries BoundAlong(const Scenario& s, const SimulationResult& r, double qbar
   auto law = MakeLaw(s.law, r.n, r.m);
   PlatoonSystem sys(platoon, *law);
   const int n = r.n, m = r.m, N = r.followers;
-  const auto names = law->AdaptiveNames();
-  int ic = -1, ib = -1;
-  for (int k = 0; k < static_cast<int>(names.size()); ++k) {
-    if (names[k] == "c") ic = k;
-    if (names[k] == "beta") ib = k;
-  }
+  const int ic = law->AdaptiveIndex(AdaptiveRole::kCouplingGain);
+  const int ib = law->AdaptiveIndex(AdaptiveRole::kFeedbackGain);
   // Time-invariant blocks.
   Eigen::MatrixXd Pbar = Eigen::MatrixXd::Zero(n * N, n * N), BBt = Eigen::MatrixXd::Zero(n * N, n * N);
   Eigen::MatrixXd Ad = Eigen::MatrixXd::Zero(n * N, n * N), B0 = Eigen::MatrixXd::Zero(n * N, m * N);

@@ -3,7 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 #include "studies/commands/commands.h"
 
 namespace {
@@ -133,11 +133,9 @@ int main(int argc, char** argv) {
     }
     std::cout << app.help();
     return 2;
-  } catch (const concord::InputError& e) {
-    std::cerr << "concord: error: " << e.what() << "\n";
-    return 2;
   } catch (const std::exception& e) {
-    std::cerr << "concord: internal error: " << e.what() << "\n";
-    return 3;
+    const int code = concord::ExitCode(e);
+    std::cerr << (code == 2 ? "concord: error: " : "concord: internal error: ") << e.what() << "\n";
+    return code;
   }
 }

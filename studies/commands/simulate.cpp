@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 #include "lib/network/simulation.h"
 #include "solvers/versions.h"
 #include "studies/commands/commands.h"

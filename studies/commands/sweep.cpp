@@ -29,7 +29,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 #include "lib/scenario/scenario.h"
 #include "lib/scenario/yaml_reader.h"
 #include "studies/sweep/cluster.h"

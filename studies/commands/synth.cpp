@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 #include "lib/scenario/scenario.h"
 #include "solvers/linalg/certificates.h"
 #include "solvers/nlp/solver.h"

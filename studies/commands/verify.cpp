@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 #include "lib/scenario/scenario.h"
 #include "studies/commands/commands.h"
 #include "studies/common/common.h"

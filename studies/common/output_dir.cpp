@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 
 namespace concord {
 

@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 
 #ifdef CONCORD_HAVE_MPI
 #define OMPI_SKIP_MPICXX 1  // the C API only

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 #include "lib/theorem1/lyapunov.h"
 #include "lib/scenario/scenario.h"
 #include "lib/network/simulation.h"

@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 #include "lib/laws/law.h"
 #include "lib/scenario/scenario.h"
 #include "lib/scenario/yaml_reader.h"

@@ -204,7 +204,9 @@ std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const Simulatio
                                     s14min, s14max, 100.0 * s14 / K),
                         "spectral norm of the N x N matrix"));
   // c_i > gamma_i1 and the boundedness of the adaptive gains.
-  const auto names = MakeLaw(s.law, r.n, r.m)->AdaptiveNames();
+  const auto law = MakeLaw(s.law, r.n, r.m);
+  const auto names = law->AdaptiveNames();
+  const int coupling = law->AdaptiveIndex(AdaptiveRole::kCouplingGain);
   const Trajectory& tr = r.trajectory;
   const int base = r.n * (r.followers + 1), na = static_cast<int>(names.size());
   for (int a = 0; a < na; ++a) {
@@ -220,7 +222,7 @@ std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const Simulatio
           late_hi = std::max(late_hi, v);
         }
       }
-      if (names[a] == "c") {
+      if (a == coupling) {
         const double g1 = s.lyapunov.gamma1.at(i);
         out.push_back(Robot("c_gt_gamma1", i, lo > g1, lo - g1,
                             fmt::format("min c_{}(t) = {:.6g} against gamma_{}1 = {:.6g}", i, lo, i, g1), "Remark 2"));

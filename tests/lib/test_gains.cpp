@@ -2,7 +2,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "lib/model/agent.h"
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 #include "lib/model/gains.h"
 
 using namespace concord;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 #include "lib/scenario/scenario.h"
 
 using namespace concord;

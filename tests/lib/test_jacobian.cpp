@@ -165,7 +165,7 @@ class FlippedBlock final : public ControlLaw {
     return names[b];
   }
   std::string name() const override { return inner_.name(); }
-  std::vector<std::string> AdaptiveNames() const override { return inner_.AdaptiveNames(); }
+  std::vector<AdaptiveState> AdaptiveStates() const override { return inner_.AdaptiveStates(); }
   void Prepare(const std::vector<Agent>& f, const Agent& l) override { inner_.Prepare(f, l); }
   void InitialAdaptive(int i, double* z) const override { inner_.InitialAdaptive(i, z); }
   void Evaluate(const RobotContext& ctx, const double* z, double* u, double* zdot) override {

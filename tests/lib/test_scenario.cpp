@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "lib/scenario/errors.h"
+#include "solvers/common/errors.h"
 #include "lib/scenario/scenario.h"
 
 using namespace concord;
