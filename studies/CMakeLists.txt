@@ -10,8 +10,10 @@ if(MPI_CXX_FOUND)
   target_link_libraries(concord_studies PUBLIC MPI::MPI_CXX)
 endif()
 target_link_libraries(concord_studies PUBLIC concord::synthesis nlohmann_json::nlohmann_json fmt::fmt)
-target_compile_definitions(concord_studies PRIVATE CONCORD_VERSION="${PROJECT_VERSION}"
-  CONCORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Only common.cpp sees the version and the source path (so the other objects do not depend on
+# where the tree is checked out).
+set_source_files_properties(common/common.cpp PROPERTIES COMPILE_DEFINITIONS
+  "CONCORD_VERSION=\"${PROJECT_VERSION}\";CONCORD_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 if(MPI_CXX_FOUND)
   target_compile_definitions(concord_studies PRIVATE CONCORD_HAVE_MPI=1)
 endif()
