@@ -1,15 +1,26 @@
 // Hu's law [30] as interpreted in DESIGN.md: leader-dynamics feed-forward plus one adaptive gain.
 #include <fmt/format.h>
 
-#include "lib/laws/law.h"
+#include "lib/laws/registry.h"
+#include "lib/scenario/schema.h"
 
 namespace concord {
 
 namespace {
 
+struct HuOptions {
+  PerRobot c0 = 1.0;            // c_i(0): not given by the paper
+  double hu_feedforward = 1.0;  // gain on the leader-dynamics feed-forward term
+  void Serialize(Archive& a) {
+    a.Robots("c0", c0);
+    a.Number("hu_feedforward", hu_feedforward);
+  }
+};
+
 class HuLaw final : public ControlLaw {
  public:
-  HuLaw(const LawOptions& o, int n, int m) : o_(o), c0_(o.c0.value_or(PerRobot(1.0))), tn_(n), tm_(m) {}
+  HuLaw(const HuOptions& o, const LawOptions& all, int n, int m)
+      : o_(o), gains_from_(all.gains_from), tn_(n), tm_(m) {}
 
   std::string name() const override { return "hu"; }
   std::vector<AdaptiveState> AdaptiveStates() const override {
@@ -27,7 +38,7 @@ class HuLaw final : public ControlLaw {
     }
   }
 
-  void InitialAdaptive(int i, double* z) const override { z[0] = c0_.at(i); }
+  void InitialAdaptive(int i, double* z) const override { z[0] = o_.c0.at(i); }
 
   void Evaluate(const RobotContext& ctx, const double* z, double* u_out, double* zdot) override {
     const int n = ctx.agent->n(), m = ctx.agent->m();
@@ -67,24 +78,29 @@ class HuLaw final : public ControlLaw {
   }
 
   std::vector<std::pair<std::string, std::string>> Readings() const override {
-    return {{"law.c0", ToString(c0_)},
+    return {{"law.c0", ToString(o_.c0)},
             {"law.hu_feedforward", fmt::format("{}", o_.hu_feedforward)},
-            {"law.gains_from", o_.gains_from},
+            {"law.gains_from", gains_from_},
             {"interpretation",
              "u = k_ff B^+ ((A_0 - A_i) x_i + B_0 u_0) + c K eta, c' = eta^T Gamma eta"}};
   }
 
  private:
-  LawOptions o_;
-  PerRobot c0_;
+  HuOptions o_;
+  std::string gains_from_;
   std::vector<Eigen::MatrixXd> fx_, fu_;
   Eigen::VectorXd tn_, tm_;
 };
 
 }  // namespace
 
-std::unique_ptr<ControlLaw> MakeHuLaw(const LawOptions& options, int n, int m) {
-  return std::make_unique<HuLaw>(options, n, m);
+LawPlugin HuLawPlugin() {
+  LawPlugin p = MakeLawPlugin<HuLaw, HuOptions>(
+      "hu", "Hu et al., as interpreted: leader-dynamics feed-forward plus c K eta with adaptive c");
+  p.warn = [](const LawOptions& all, int followers, std::vector<std::string>& warnings) {
+    WarnC0BelowOne(all.Of<HuOptions>("hu").c0, followers, warnings);
+  };
+  return p;
 }
 
 }  // namespace concord

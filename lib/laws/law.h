@@ -1,5 +1,6 @@
 // Control laws: u_i and the adaptive states' derivatives from robot i's local information.
-// Adding a law is one file (lib/laws/<name>.cpp) plus one registration line in lib/laws/registry.cpp.
+// Adding a law is one file (lib/laws/<name>.cpp: its options struct, the law, a LawPlugin) plus
+// one registration line in lib/laws/registry.cpp; docs/extending.md shows one.
 #pragma once
 
 #include <memory>
@@ -11,22 +12,9 @@
 #include "lib/model/gains.h"
 #include "lib/model/graph.h"
 #include "lib/model/per_robot.h"
+#include "lib/laws/options.h"
 
 namespace concord {
-
-// law.* scenario keys. Readings of the paper's ambiguous forms are options (docs/laws.md).
-struct LawOptions {
-  std::string name = "proposed";   // proposed | lv | hu | none
-  PerRobot r = 5.0;                // proposed: beta adaptation rate
-  PerRobot phi = 1.0;              // proposed, lv: leakage of c
-  std::optional<PerRobot> c0;      // unset: the law's default (proposed 2, lv and hu 1)
-  PerRobot beta0 = 1.0;            // proposed
-  std::string sum_form = "eta";    // proposed: eta (the analysis' eta_i) | printed (sums of (4))
-  std::string w_source = "xi";     // proposed: xi (w = xi^T P xi, as printed) | eta (local only)
-  std::string leakage = "quadratic";  // proposed: quadratic -phi(c-1)^2 (printed) | linear -phi(c-1)
-  double hu_feedforward = 1.0;     // hu: gain on the leader-dynamics feed-forward term
-  std::string gains_from = "P";    // P: K, Gamma computed from P | file: as written in the gains file
-};
 
 // What robot i may use, as views into the network's buffers (valid during one evaluation).
 struct RobotContext {
@@ -104,15 +92,5 @@ class ControlLaw {
   // (key, value) of every reading and parameter this law applies, for the outputs.
   virtual std::vector<std::pair<std::string, std::string>> Readings() const = 0;
 };
-
-// Throws std::invalid_argument for an unknown name (listing the known ones).
-std::unique_ptr<ControlLaw> MakeLaw(const LawOptions& options, int n, int m);
-const std::vector<std::string>& LawNames();
-
-// The registered factories (one line each in lib/laws/registry.cpp).
-std::unique_ptr<ControlLaw> MakeProposedLaw(const LawOptions& options, int n, int m);
-std::unique_ptr<ControlLaw> MakeLvLaw(const LawOptions& options, int n, int m);
-std::unique_ptr<ControlLaw> MakeHuLaw(const LawOptions& options, int n, int m);
-std::unique_ptr<ControlLaw> MakeNoAdaptationLaw(const LawOptions& options, int n, int m);
 
 }  // namespace concord

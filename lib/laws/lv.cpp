@@ -1,21 +1,33 @@
 // Lv, Li, Duan and Feng (2017), as far as the paper identifies it: one adaptive gain c_i.
 #include <fmt/format.h>
 
-#include "lib/laws/law.h"
+#include "lib/laws/registry.h"
+#include "lib/scenario/schema.h"
 
 namespace concord {
 
 namespace {
 
+struct LvOptions {
+  PerRobot phi = 1.0;  // leakage of c
+  PerRobot c0 = 1.0;   // c_i(0): not given by the paper
+  void Serialize(Archive& a) {
+    a.Robots("phi", phi, [](double v) {
+      return v >= 0 ? std::string() : fmt::format("the leakage rate is >= 0, found {}", v);
+    });
+    a.Robots("c0", c0);
+  }
+};
+
 class LvLaw final : public ControlLaw {
  public:
-  LvLaw(const LawOptions& o, int n, int m) : o_(o), c0_(o.c0.value_or(PerRobot(1.0))), tn_(n) {}
+  LvLaw(const LvOptions& o, const LawOptions& all, int n, int m) : o_(o), gains_from_(all.gains_from), tn_(n) {}
 
   std::string name() const override { return "lv"; }
   std::vector<AdaptiveState> AdaptiveStates() const override {
     return {{"c", AdaptiveRole::kCouplingGain}};
   }
-  void InitialAdaptive(int i, double* z) const override { z[0] = c0_.at(i); }
+  void InitialAdaptive(int i, double* z) const override { z[0] = o_.c0.at(i); }
 
   void Evaluate(const RobotContext& ctx, const double* z, double* u_out, double* zdot) override {
     const int n = ctx.agent->n(), m = ctx.agent->m();
@@ -53,21 +65,25 @@ class LvLaw final : public ControlLaw {
 
   std::vector<std::pair<std::string, std::string>> Readings() const override {
     return {{"law.phi", ToString(o_.phi)},
-            {"law.c0", ToString(c0_)},
-            {"law.gains_from", o_.gains_from},
+            {"law.c0", ToString(o_.c0)},
+            {"law.gains_from", gains_from_},
             {"interpretation", "u = c K eta, c' = -phi (c - 1) + eta^T Gamma eta"}};
   }
 
  private:
-  LawOptions o_;
-  PerRobot c0_;
+  LvOptions o_;
+  std::string gains_from_;
   Eigen::VectorXd tn_;
 };
 
 }  // namespace
 
-std::unique_ptr<ControlLaw> MakeLvLaw(const LawOptions& options, int n, int m) {
-  return std::make_unique<LvLaw>(options, n, m);
+LawPlugin LvLawPlugin() {
+  LawPlugin p = MakeLawPlugin<LvLaw, LvOptions>("lv", "Lv et al. (2017): u = c K eta with one adaptive gain c");
+  p.warn = [](const LawOptions& all, int followers, std::vector<std::string>& warnings) {
+    WarnC0BelowOne(all.Of<LvOptions>("lv").c0, followers, warnings);
+  };
+  return p;
 }
 
 }  // namespace concord

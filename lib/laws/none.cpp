@@ -1,13 +1,18 @@
 // No adaptation (the paper's Fig. 5): u_i = K_i eta_i.
-#include "lib/laws/law.h"
+#include "lib/laws/registry.h"
+#include "lib/scenario/schema.h"
 
 namespace concord {
 
 namespace {
 
+struct NoOptions {
+  void Serialize(Archive&) {}
+};
+
 class NoAdaptationLaw final : public ControlLaw {
  public:
-  explicit NoAdaptationLaw(const LawOptions& o) : o_(o) {}
+  NoAdaptationLaw(const NoOptions&, const LawOptions& all, int, int) : gains_from_(all.gains_from) {}
   std::string name() const override { return "none"; }
   std::vector<AdaptiveState> AdaptiveStates() const override { return {}; }
   void InitialAdaptive(int, double*) const override {}
@@ -25,17 +30,17 @@ class NoAdaptationLaw final : public ControlLaw {
     J.du_deta = ctx.gains->K;
   }
   std::vector<std::pair<std::string, std::string>> Readings() const override {
-    return {{"law.gains_from", o_.gains_from}};
+    return {{"law.gains_from", gains_from_}};
   }
 
  private:
-  LawOptions o_;
+  std::string gains_from_;
 };
 
 }  // namespace
 
-std::unique_ptr<ControlLaw> MakeNoAdaptationLaw(const LawOptions& options, int, int) {
-  return std::make_unique<NoAdaptationLaw>(options);
+LawPlugin NoAdaptationLawPlugin() {
+  return MakeLawPlugin<NoAdaptationLaw, NoOptions>("none", "no adaptation (the paper's Fig. 5): u = K eta");
 }
 
 }  // namespace concord

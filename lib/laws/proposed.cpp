@@ -1,24 +1,47 @@
 // The paper's law (4): two adaptive gains c_i and beta_i.
 #include <fmt/format.h>
 
-#include "lib/laws/law.h"
+#include "lib/laws/registry.h"
+#include "lib/scenario/schema.h"
 
 namespace concord {
 
 namespace {
 
+// law.* keys of the proposed law. Readings of the paper's ambiguous forms are options (docs/laws.md).
+struct ProposedOptions {
+  PerRobot r = 5.0;                   // beta adaptation rate (Section IV)
+  PerRobot phi = 1.0;                 // leakage of c (not given by the paper)
+  PerRobot c0 = 2.0;                  // c_i(0) (Section IV)
+  PerRobot beta0 = 1.0;               // beta_i(0) (Section IV)
+  std::string sum_form = "eta";       // eta (the analysis' eta_i) | printed (the sums of (4))
+  std::string w_source = "xi";        // xi (w = xi^T P xi, as printed) | eta (local only)
+  std::string leakage = "quadratic";  // quadratic -phi (c-1)^2 (printed) | linear -phi (c-1)
+  void Serialize(Archive& a) {
+    a.Robots("r", r, Positive());
+    a.Robots("phi", phi, [](double v) {
+      return v >= 0 ? std::string() : fmt::format("the leakage rate is >= 0, found {}", v);
+    });
+    a.Robots("c0", c0);
+    a.Robots("beta0", beta0);
+    a.Choice("sum_form", sum_form, {"eta", "printed"});
+    a.Choice("w_source", w_source, {"xi", "eta"});
+    a.Choice("leakage", leakage, {"quadratic", "linear"});
+  }
+};
+
 
 class ProposedLaw final : public ControlLaw {
  public:
-  ProposedLaw(const LawOptions& o, int n, int m)
-      : o_(o), c0_(o.c0.value_or(PerRobot(2.0))), tn_(n), sn_(n), gn_(n), bx_(m), ke_(m), ks_(m) {}
+  ProposedLaw(const ProposedOptions& o, const LawOptions& all, int n, int m)
+      : o_(o), gains_from_(all.gains_from), tn_(n), sn_(n), gn_(n), bx_(m), ke_(m), ks_(m) {}
 
   std::string name() const override { return "proposed"; }
   std::vector<AdaptiveState> AdaptiveStates() const override {
     return {{"c", AdaptiveRole::kCouplingGain}, {"beta", AdaptiveRole::kFeedbackGain}};
   }
   void InitialAdaptive(int i, double* z) const override {
-    z[0] = c0_.at(i);
+    z[0] = o_.c0.at(i);
     z[1] = o_.beta0.at(i);
   }
 
@@ -172,17 +195,17 @@ class ProposedLaw final : public ControlLaw {
   std::vector<std::pair<std::string, std::string>> Readings() const override {
     return {{"law.r", ToString(o_.r)},
             {"law.phi", ToString(o_.phi)},
-            {"law.c0", ToString(c0_)},
+            {"law.c0", ToString(o_.c0)},
             {"law.beta0", ToString(o_.beta0)},
             {"law.sum_form", o_.sum_form},
             {"law.w_source", o_.w_source},
             {"law.leakage", o_.leakage},
-            {"law.gains_from", o_.gains_from}};
+            {"law.gains_from", gains_from_}};
   }
 
  private:
-  LawOptions o_;
-  PerRobot c0_;
+  ProposedOptions o_;
+  std::string gains_from_;
   static constexpr int kC = 0, kBeta = 1;  // z = [c, beta]
   Eigen::VectorXd tn_, sn_, gn_, bx_, ke_, ks_;
   double w_ = 0.0;
@@ -190,8 +213,17 @@ class ProposedLaw final : public ControlLaw {
 
 }  // namespace
 
-std::unique_ptr<ControlLaw> MakeProposedLaw(const LawOptions& options, int n, int m) {
-  return std::make_unique<ProposedLaw>(options, n, m);
+LawPlugin ProposedLawPlugin() {
+  LawPlugin p = MakeLawPlugin<ProposedLaw, ProposedOptions>(
+      "proposed", "the paper's law (4): u = beta B^T x + (c + w) K eta with adaptive c and beta");
+  p.warn = [](const LawOptions& all, int followers, std::vector<std::string>& warnings) {
+    const auto& o = all.Of<ProposedOptions>("proposed");
+    for (int i = 1; i <= followers; ++i)
+      if (o.c0.at(i) < 1 || o.beta0.at(i) < 1)
+        warnings.push_back(fmt::format("law: robot {} starts with c0 = {}, beta0 = {}; the paper asks c_i(0), "
+                                       "beta_i(0) >= 1", i, o.c0.at(i), o.beta0.at(i)));
+  };
+  return p;
 }
 
 }  // namespace concord

@@ -1,27 +1,121 @@
-#include "lib/laws/law.h"
+#include "lib/laws/registry.h"
 
-#include <functional>
 #include <sstream>
-#include <stdexcept>
-#include <utility>
+
+#include "lib/scenario/schema.h"
 
 namespace concord {
 
-namespace {
+// One line per built-in law; each file defines its plug-in function.
+LawPlugin ProposedLawPlugin();
+LawPlugin LvLawPlugin();
+LawPlugin HuLawPlugin();
+LawPlugin NoAdaptationLawPlugin();
 
-using Factory = std::function<std::unique_ptr<ControlLaw>(const LawOptions&, int, int)>;
+void RegisterBuiltinLaws(Registry<LawPlugin>& laws) {
+  for (auto plugin : {ProposedLawPlugin, LvLawPlugin, HuLawPlugin, NoAdaptationLawPlugin}) laws.Add(plugin());
+}
 
-const std::vector<std::pair<std::string, Factory>>& Registry() {
-  static const std::vector<std::pair<std::string, Factory>> registry = {
-      {"proposed", MakeProposedLaw},
-      {"lv", MakeLvLaw},
-      {"hu", MakeHuLaw},
-      {"none", MakeNoAdaptationLaw},
-  };
+Registry<LawPlugin>& Laws() {
+  static Registry<LawPlugin>& registry = *[] {
+    auto* r = new Registry<LawPlugin>("law");  // never destroyed: plug-ins outlive static teardown
+    RegisterBuiltinLaws(*r);
+    return r;
+  }();
   return registry;
 }
 
+std::vector<std::string> LawNames() { return Laws().Names(); }
+
+std::unique_ptr<ControlLaw> MakeLaw(const LawOptions& options, int n, int m) {
+  return Laws().Get(options.name, "", "law.name").make(options, n, m);
+}
+
+// ---- LawOptions -------------------------------------------------------------------------------
+
+LawOptions::LawOptions(const LawOptions& o) : name(o.name), gains_from(o.gains_from) {
+  for (const auto& [law, set] : o.sets_) sets_.emplace_back(law, set->Clone());
+}
+
+LawOptions& LawOptions::operator=(const LawOptions& o) {
+  if (this != &o) {
+    LawOptions copy(o);
+    *this = std::move(copy);
+  }
+  return *this;
+}
+
+LawOptionSet& LawOptions::Set(const std::string& law) {
+  for (auto& [name_, set] : sets_)
+    if (name_ == law) return *set;
+  sets_.emplace_back(law, Laws().Get(law, "", "law.name").defaults->Clone());
+  return *sets_.back().second;
+}
+
+namespace {
+
+// Finds one per-robot value by key.
+class FindRobots final : public VisitArchive {
+ public:
+  explicit FindRobots(std::string key) : key_(std::move(key)) {}
+  void Robots(const std::string& key, PerRobot& v, const Check&) override {
+    if (key == key_ && !found_) {
+      value_ = v;
+      found_ = true;
+    }
+  }
+  bool found() const { return found_; }
+  const PerRobot& value() const { return value_; }
+
+ private:
+  std::string key_;
+  PerRobot value_;
+  bool found_ = false;
+};
+
 }  // namespace
+
+PerRobot LawOptions::Robots(const std::string& key) const {
+  std::vector<std::string> order{name};
+  for (const auto& law : Laws().Names())
+    if (law != name) order.push_back(law);
+  for (const auto& law : order) {
+    if (!Laws().Find(law)) continue;
+    FindRobots find(key);
+    Set(law).Serialize(find);
+    if (find.found()) return find.value();
+  }
+  ThrowInternal("law option lookup", __FILE__, __LINE__, "no registered law declares a per-robot '" + key + "'");
+}
+
+LawOptions LawOptions::Parse(const std::string& yaml, int followers) {
+  auto source = std::make_shared<YamlSource>();
+  source->file = "law options";
+  YamlReadArchive a(YamlReader(YAML::Load(yaml), source, "law"));
+  a.set_followers(followers);
+  LawOptions o;
+  o.Serialize(a);
+  a.Finish();
+  return o;
+}
+
+void LawOptions::Serialize(Archive& a) {
+  const std::vector<std::string> laws = Laws().Names();
+  a.Choice("name", name, laws);
+  for (const auto& law : laws) Set(law).Serialize(a);
+  // Keys several laws share sit where the first declares them; the selected law's value wins.
+  if (!a.reading()) Set(name).Serialize(a);
+  a.Choice("gains_from", gains_from, {"P", "file"});
+}
+
+// ---- shared by the laws ---------------------------------------------------------------------
+
+void WarnC0BelowOne(const PerRobot& c0, int followers, std::vector<std::string>& warnings) {
+  for (int i = 1; i <= followers; ++i)
+    if (c0.at(i) < 1)
+      warnings.push_back("law: robot " + std::to_string(i) + " starts with c0 = " + ToString(PerRobot(c0.at(i))) +
+                         "; the paper asks c_i(0) >= 1");
+}
 
 std::vector<std::string> ControlLaw::AdaptiveNames() const {
   std::vector<std::string> out;
@@ -67,23 +161,6 @@ std::string ToString(const PerRobot& p) {
     s << ")";
   }
   return s.str();
-}
-
-const std::vector<std::string>& LawNames() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> v;
-    for (const auto& [name, f] : Registry()) v.push_back(name);
-    return v;
-  }();
-  return names;
-}
-
-std::unique_ptr<ControlLaw> MakeLaw(const LawOptions& options, int n, int m) {
-  for (const auto& [name, factory] : Registry())
-    if (name == options.name) return factory(options, n, m);
-  std::string list;
-  for (const auto& name : LawNames()) list += (list.empty() ? "" : ", ") + name;
-  throw std::invalid_argument("unknown law '" + options.name + "'; expected one of " + list);
 }
 
 }  // namespace concord

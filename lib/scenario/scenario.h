@@ -7,15 +7,17 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include "lib/model/agent.h"
 #include "lib/model/faults.h"
 #include "lib/model/gains.h"
 #include "lib/model/graph.h"
-#include "lib/laws/law.h"
+#include "lib/laws/registry.h"
 #include "lib/network/network.h"
 #include "lib/model/per_robot.h"
+#include "lib/scenario/schema.h"
 #include "solvers/ode/integrator.h"
 
 namespace concord {
@@ -48,10 +50,12 @@ struct FaultOptions {
 struct LyapunovOptions {
   PerRobot gamma1 = 1.0;  // gamma_i1 of (9)
   PerRobot gamma2 = 1.0;  // gamma_i2 of (9)
+  void Serialize(Archive& a);
 };
 
 struct MetricsOptions {
   double band = 0.01;  // convergence band of |v_xi - v_x0|, m/s
+  void Serialize(Archive& a);
 };
 
 // isolation.* (DESIGN.md, "Fault isolation"; docs/isolation.md). Armed after the first consensus
@@ -63,6 +67,7 @@ struct IsolationOptions {
   std::string reading = "cut";      // cut: every edge leaving the robot removed | stopped_broadcast
   std::string braking = "instant";  // instant: v = 0 and the state frozen | coast: u = 0
   double dwell = 1.0;               // s, >= 0
+  void Serialize(Archive& a);
 };
 double DefaultIsolationThreshold(const std::string& signal);
 
@@ -70,16 +75,14 @@ double DefaultIsolationThreshold(const std::string& signal);
 // [i, j] means robot i receives robot j; j = 0 is the leader (the pinning g_i).
 struct TopologyEdit {
   double t = 0.0;
-  struct Edge {
-    int i = 0, j = 0;
-    double w = 1.0;
-  };
+  using Edge = EdgeSpec;
   std::vector<Edge> add;
   std::vector<Edge> remove;
 };
 
 struct Scenario {
   std::string file;   // where it was read from ("" if built in code)
+  std::string name, description;  // the file's own words; read, not written back
   std::vector<std::string> overrides;  // --set assignments applied, in order
   double horizon = 100.0;
   Agent leader;
@@ -99,6 +102,8 @@ struct Scenario {
   std::vector<std::string> warnings;  // e.g. an uncontrollable robot, an allowed graph without tree
 
   int followers() const { return static_cast<int>(robots.size()); }
+  // Every key of the file, in the order the resolved YAML lists them (lib/scenario/schema.h).
+  void Serialize(Archive& a);
 };
 
 // Loads and validates; overrides ("KEY=VALUE") are applied to the YAML before validation, and
@@ -109,9 +114,11 @@ Scenario ParseScenario(const YAML::Node& root, const std::string& file,
                        const std::vector<std::string>& overrides = {},
                        const std::string& gains_override = "");
 
-// The effective scenario, every default written out (scenario.resolved.yaml).
+// The effective scenario, every default written out (scenario.resolved.yaml), and the same as
+// JSON (the "scenario" of every output), from the one description.
 YAML::Node ToYaml(const Scenario& s);
 std::string ToYamlString(const Scenario& s);
+nlohmann::json ToJson(const Scenario& s);
 
 FaultModel BuildFaults(const Scenario& s);
 Platoon BuildPlatoon(const Scenario& s);

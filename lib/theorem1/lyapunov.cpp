@@ -85,10 +85,11 @@ BoundSeries BoundAlong(const Scenario& s, const SimulationResult& r, double qbar
     B0.block(n * i, m * i, n, m) = platoon.leader.B;
   }
   const Eigen::MatrixXd H = platoon.graph.H();
-  const Eigen::MatrixXd rH = Eigen::kroneckerProduct(H * s.law.r.all, Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd rH = Eigen::kroneckerProduct(H * s.law.Robots("r").all, Eigen::MatrixXd::Identity(n, n));
   const double pa = linalg::SpectralNorm(Pbar * Ad), pb = linalg::SpectralNorm(Pbar * B0);
   double phi_min = INFINITY;
-  for (int i = 1; i <= N; ++i) phi_min = std::min(phi_min, s.law.phi.at(i));
+  const PerRobot phi = s.law.Robots("phi");
+  for (int i = 1; i <= N; ++i) phi_min = std::min(phi_min, phi.at(i));
   BoundSeries out;
   std::vector<double> ydot(sys.StateSize());
   Eigen::VectorXd xi(n * N), x(n * N), f(n * N);

@@ -413,7 +413,7 @@ int RunSweepOn(const Cluster& cluster, const SweepOptions& o) {
         {"summary.html", "self-contained summary page"}}},
       {"options", {{"jobs", o.jobs}, {"ranks", cluster.size()}, {"resume", o.resume}, {"force", o.force},
                    {"plots", o.plots}}},
-      {"base_scenario", YamlToJson(ToYaml(base))},
+      {"base_scenario", ToJson(base)},
       {"versions", VersionsJson()}};
   WriteText(out / "sweep.json", doc.dump(2) + "\n");
   WriteSweepReport(out.path(), spec, columns, results, plots);

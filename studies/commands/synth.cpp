@@ -202,7 +202,7 @@ int RunSynth(const SynthCommandOptions& o) {
   for (const std::string reading : {"eigenvalues", "symmetric_part"}) {
     const auto rr = synthesis::MinimalR(s.graph, reading);
     network.push_back({{"reading", reading}, {"r_min", rr.r ? nlohmann::json(*rr.r) : nlohmann::json(nullptr)},
-                       {"lambda", rr.lambda}, {"detail", rr.detail}, {"scenario_r", s.law.r.all}});
+                       {"lambda", rr.lambda}, {"detail", rr.detail}, {"scenario_r", s.law.Robots("r").all}});
     std::cout << fmt::format("  network: r (L + G) >= I, {} reading: {}\n", reading, rr.detail);
   }
   const nlohmann::json doc = {
@@ -213,7 +213,7 @@ int RunSynth(const SynthCommandOptions& o) {
         {"gain_convention", o.gain_convention}, {"robots", robots}}},
       {"robots", robots_json},
       {"network", network},
-      {"scenario", YamlToJson(ToYaml(s))},
+      {"scenario", ToJson(s)},
       {"overrides", o.sets},
       {"versions", VersionsJson()}};
   WriteText(out / "synth.json", doc.dump(2) + "\n");

@@ -62,7 +62,7 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
       {"simulation", {{"status", sim.ok() ? "ok" : "failed"}, {"integrator", IntegrationJson(sim.integration)}}},
       {"gains", s.gains_file},
       {"options", options},
-      {"scenario", YamlToJson(ToYaml(s))},
+      {"scenario", ToJson(s)},
       {"overrides", s.overrides},
       {"versions", VersionsJson()}};
   WriteText(dir / "report.json", doc.dump(2) + "\n");

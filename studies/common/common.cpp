@@ -164,7 +164,7 @@ nlohmann::json MetricsJson(const Scenario& s, const SimulationResult& r) {
           {"robots", robots},
           {"isolation", EventsJson(s, r)},
           {"warnings", warnings},
-          {"scenario", YamlToJson(ToYaml(s))},
+          {"scenario", ToJson(s)},
           {"overrides", s.overrides},
           {"versions", VersionsJson()}};
 }

@@ -132,7 +132,7 @@ nlohmann::json StudyAssumptions(const Study& study) {
   const fs::path file = fs::path(SourceDir()) / "data/paper/assumptions.yaml";
   const YAML::Node doc = LoadYamlFile(file.string());
   std::vector<nlohmann::json> resolved;
-  for (const auto& r : study.runs) resolved.push_back(YamlToJson(ToYaml(r.scenario)));
+  for (const auto& r : study.runs) resolved.push_back(ToJson(r.scenario));
   nlohmann::json out = nlohmann::json::array();
   for (const YAML::Node& a : doc["assumptions"]) {
     const std::string key = a["key"].as<std::string>();

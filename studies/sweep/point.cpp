@@ -176,7 +176,7 @@ std::vector<ConditionCheck> StaticConditionCache::Get(const Scenario& s) {
   for (auto& c : checks) {
     if (c.id != "r_LG_ge_I") continue;
     const auto rr = synthesis::MinimalR(s.graph, c.reading);
-    const double r = s.law.r.all;
+    const double r = s.law.Robots("r").all;
     c.margin = r * rr.lambda - 1.0;
     c.holds = c.margin >= 0;
     c.detail = fmt::format("r = {} gives r * {:.6g} - 1 = {:.6g}; {}", r, rr.lambda, c.margin, rr.detail);

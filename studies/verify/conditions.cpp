@@ -122,7 +122,7 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s) {
                         "Lemma 1 as printed"));
   for (const std::string reading : {"eigenvalues", "symmetric_part"}) {
     const auto rr = synthesis::MinimalR(gr, reading);
-    const double r = s.law.r.all;
+    const double r = s.law.Robots("r").all;
     const double margin = r * rr.lambda - 1.0;
     out.push_back(Network("r_LG_ge_I", margin >= 0, margin,
                           fmt::format("r = {} gives r * {:.6g} - 1 = {:.6g}; {}", r, rr.lambda, margin, rr.detail),

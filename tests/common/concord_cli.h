@@ -2,6 +2,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -30,16 +31,22 @@ inline std::string Slurp(const fs::path& p) {
   return s.str();
 }
 
+// The suite's folder under the temporary folder, one per process (suites of two checkouts may run
+// at once).
+inline fs::path SuiteDir(const std::string& suite) {
+  return fs::temp_directory_path() / ("concord_test_" + suite + "_" + std::to_string(getpid()));
+}
+
 // A fresh, empty path under the temporary folder (its parent exists).
 inline fs::path Scratch(const std::string& suite, const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("concord_test_" + suite) / name;
+  const fs::path d = SuiteDir(suite) / name;
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
   return d;
 }
 
 inline Run Concord(const std::string& suite, const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("concord_test_" + suite);
+  const fs::path dir = SuiteDir(suite);
   fs::create_directories(dir);
   const std::string cmd = kConcord + " " + args + " >" + (dir / "stdout").string() + " 2>" + (dir / "stderr").string();
   const int status = std::system(cmd.c_str());

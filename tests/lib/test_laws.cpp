@@ -2,7 +2,9 @@
 #include <boost/test/unit_test.hpp>
 
 #include "lib/model/agent.h"
-#include "lib/laws/law.h"
+#include "lib/laws/registry.h"
+#include "lib/scenario/schema.h"
+#include "solvers/common/errors.h"
 
 using namespace concord;
 
@@ -54,9 +56,7 @@ struct Fixture {
 }  // namespace
 
 BOOST_FIXTURE_TEST_CASE(proposed_law_default_readings, Fixture) {
-  LawOptions o;
-  o.r = 5.0;
-  o.phi = 0.7;
+  const LawOptions o = LawOptions::Parse("{r: 5, phi: 0.7}");
   auto law = MakeLaw(o, 4, 2);
   law->Prepare(robots, leader);
   double z[2];
@@ -81,12 +81,7 @@ BOOST_FIXTURE_TEST_CASE(proposed_law_default_readings, Fixture) {
 }
 
 BOOST_FIXTURE_TEST_CASE(proposed_law_printed_readings, Fixture) {
-  LawOptions o;
-  o.sum_form = "printed";
-  o.w_source = "eta";
-  o.leakage = "linear";
-  o.phi = 0.7;
-  o.r = 3.0;
+  const LawOptions o = LawOptions::Parse("{sum_form: printed, w_source: eta, leakage: linear, phi: 0.7, r: 3}");
   auto law = MakeLaw(o, 4, 2);
   law->Prepare(robots, leader);
   double z[2] = {2.5, 1.3}, u[2], zd[2];
@@ -113,9 +108,7 @@ BOOST_FIXTURE_TEST_CASE(proposed_law_printed_readings, Fixture) {
 }
 
 BOOST_FIXTURE_TEST_CASE(lv_law, Fixture) {
-  LawOptions o;
-  o.name = "lv";
-  o.phi = 0.4;
+  const LawOptions o = LawOptions::Parse("{name: lv, phi: 0.4}");
   auto law = MakeLaw(o, 4, 2);
   BOOST_TEST(law->AdaptiveNames().size() == 1u);
   double z[1];
@@ -165,7 +158,44 @@ BOOST_FIXTURE_TEST_CASE(no_adaptation, Fixture) {
 BOOST_AUTO_TEST_CASE(unknown_law_lists_the_known_ones) {
   LawOptions o;
   o.name = "propsed";
-  BOOST_CHECK_EXCEPTION(MakeLaw(o, 4, 2), std::invalid_argument, [](const std::invalid_argument& e) {
-    return std::string(e.what()).find("proposed, lv, hu, none") != std::string::npos;
+  BOOST_CHECK_EXCEPTION(MakeLaw(o, 4, 2), InputError, [](const InputError& e) {
+    const std::string m = e.what();
+    return m.find("proposed, lv, hu, none") != std::string::npos && m.find("did you mean 'proposed'") != std::string::npos;
   });
+  // The section's own reading refuses it too, and an unknown key lists every law's options.
+  BOOST_CHECK_THROW(LawOptions::Parse("{name: propsed}"), InputError);
+  BOOST_CHECK_EXCEPTION(LawOptions::Parse("{name: lv, qqqqqqq: 1}"), InputError, [](const InputError& e) {
+    const std::string m = e.what();
+    return m.find("law.qqqqqqq") != std::string::npos && m.find("hu_feedforward") != std::string::npos &&
+           m.find("sum_form") != std::string::npos;
+  });
+}
+
+BOOST_AUTO_TEST_CASE(each_law_has_its_own_defaults_and_shared_keys_are_written_once) {
+  // c0: proposed 2 (Section IV), lv and hu 1 (not given by the paper).
+  BOOST_TEST(LawOptions::Parse("{name: proposed}").Robots("c0").all == 2.0);
+  BOOST_TEST(LawOptions::Parse("{name: lv}").Robots("c0").all == 1.0);
+  BOOST_TEST(LawOptions::Parse("{name: hu, c0: 3}").Robots("c0").all == 3.0);
+  // A key of another law is accepted (one scenario runs under every law) and kept.
+  BOOST_TEST(LawOptions::Parse("{name: lv, r: 7}").Robots("r").all == 7.0);
+  LawOptions o = LawOptions::Parse("{name: lv, phi: {all: 0.5, 2: 0.25}}", 2);
+  YamlWriteArchive w;
+  o.Serialize(w);
+  std::vector<std::string> keys;
+  for (const auto& kv : w.node()) keys.push_back(kv.first.Scalar());
+  const std::vector<std::string> expected = {"name", "r", "phi", "c0", "beta0", "sum_form", "w_source",
+                                             "leakage", "hu_feedforward", "gains_from"};
+  BOOST_TEST(keys == expected, boost::test_tools::per_element());
+  BOOST_TEST(w.node()["c0"].as<double>() == 1.0);  // lv's value, where proposed first declares c0
+  BOOST_TEST(w.node()["phi"]["2"].as<double>() == 0.25);
+}
+
+BOOST_AUTO_TEST_CASE(laws_are_reached_by_name_and_never_fall_through) {
+  for (const auto& name : LawNames()) {
+    LawOptions o;
+    o.name = name;
+    BOOST_TEST(MakeLaw(o, 4, 2)->name() == name);
+    BOOST_TEST(!Laws().Get(name).summary.empty());
+  }
+  BOOST_TEST(Laws().Find("nonesuch") == nullptr);
 }

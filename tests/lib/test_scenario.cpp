@@ -58,8 +58,8 @@ BOOST_AUTO_TEST_CASE(paper_scenario_defaults) {
   BOOST_TEST(s.robots.at(2).mass == 10.0);
   BOOST_TEST(s.robots.at(3).offset(0) == -60.0);
   BOOST_TEST(s.law.name == "proposed");
-  BOOST_TEST(s.law.r.at(3) == 5.0);
-  BOOST_TEST(s.law.c0->at(1) == 2.0);
+  BOOST_TEST(s.law.Robots("r").at(3) == 5.0);
+  BOOST_TEST(s.law.Robots("c0").at(1) == 2.0);
   BOOST_TEST(s.faults.signals.size() == 6u);
   BOOST_TEST(s.graph.g(1) == 1.0);
   BOOST_TEST(s.graph.a(3, 2) == 1.0);
@@ -77,9 +77,9 @@ BOOST_AUTO_TEST_CASE(overrides_reach_every_key) {
   BOOST_TEST(s.robots.at(3).mass == 4.0);
   BOOST_TEST(s.robots.at(3).A(2, 2) == -0.25);
   BOOST_TEST(s.law.name == "lv");
-  BOOST_TEST(s.law.c0->all == 1.0);  // lv's own default
-  BOOST_TEST(s.law.phi.at(3) == 0.5);
-  BOOST_TEST(s.law.phi.at(1) == 1.0);  // the scalar became {all: 1, 3: 0.5}
+  BOOST_TEST(s.law.Robots("c0").all == 1.0);  // lv's own default
+  BOOST_TEST(s.law.Robots("phi").at(3) == 0.5);
+  BOOST_TEST(s.law.Robots("phi").at(1) == 1.0);  // the scalar became {all: 1, 3: 0.5}
   BOOST_TEST(s.faults.robot_scale.at(2) == 10.0);
   BOOST_TEST(s.graph.a(3, 1) == 1.0);
   BOOST_TEST(s.lyapunov.gamma2.at(4) == 3.0);
@@ -203,10 +203,10 @@ BOOST_AUTO_TEST_CASE(state_layout_must_fit_the_state) {
 
 BOOST_AUTO_TEST_CASE(per_robot_c0_keeps_the_law_default_elsewhere) {
   const Scenario s = LoadScenario(kPaper, {"law.c0.3=5"});
-  BOOST_TEST(s.law.c0->at(3) == 5.0);
-  BOOST_TEST(s.law.c0->at(1) == 2.0);  // proposed: c_i(0) = 2
+  BOOST_TEST(s.law.Robots("c0").at(3) == 5.0);
+  BOOST_TEST(s.law.Robots("c0").at(1) == 2.0);  // proposed: c_i(0) = 2
   const Scenario t = LoadScenario(kPaper, {"law.name=lv", "law.c0.3=5"});
-  BOOST_TEST(t.law.c0->at(1) == 1.0);
+  BOOST_TEST(t.law.Robots("c0").at(1) == 1.0);
 }
 
 BOOST_AUTO_TEST_CASE(resolved_scenario_loads_from_anywhere) {
