@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/laws/law.h"
 #include "studies/paper/study.h"
 #include "studies/common/output_dir.h"
 #include "studies/report/plots.h"
@@ -52,12 +53,12 @@ class FigureWriter {
          [&](std::size_t k, int i) { return tr.Y(k, n * i + vx); });
   }
 
-  // Adaptive gain a (by name) of every follower; nothing when the law has no such state.
-  void Gain(const StudyRun& run, const std::string& gain, const std::string& name, const std::string& paper) {
-    const auto& names = run.result.adaptive_names;
-    const auto it = std::find(names.begin(), names.end(), gain);
-    if (it == names.end()) return;
-    const int a = static_cast<int>(it - names.begin()), na = static_cast<int>(names.size());
+  // The adaptive gain with that role of every follower; nothing when the law has no such state.
+  void Gain(const StudyRun& run, AdaptiveRole role, const std::string& name, const std::string& paper) {
+    const int a = MakeLaw(run.scenario.law, run.result.n, run.result.m)->AdaptiveIndex(role);
+    if (a < 0) return;
+    const std::string& gain = run.result.adaptive_names[a];
+    const int na = static_cast<int>(run.result.adaptive_names.size());
     const int n = run.result.n, N = run.result.followers;
     const Trajectory& tr = run.result.trajectory;
     Plot(run, name, paper, "adaptive gain " + gain, gain, false,
@@ -153,44 +154,46 @@ std::string TopologySvg(const Graph& g, const std::string& title) {
 
 std::vector<StudyFigure> WriteStudyFigures(const std::filesystem::path& dir, const Study& study) {
   FigureWriter w(dir);
-  auto with = [&](const std::string& id, auto f) {
+  using L = PaperLaw;
+  using S = Severity;
+  auto with = [&](const RunId& id, auto f) {
     if (const StudyRun* r = study.Find(id)) f(*r);
   };
-  with("proposed-low", [&](const StudyRun& r) {
+  with(RunId(L::kProposed, S::kLow), [&](const StudyRun& r) {
     WriteText(dir / "fig03_topology.svg", TopologySvg(r.scenario.graph, "Fig. 3 (assumed): " + r.scenario.topology));
     w.figures_.push_back({"fig03_topology", "Fig. 3", "the communication graph of the runs (assumed: the paper does "
                                                       "not print it)"});
     w.Faults(r);
   });
-  with("none-low", [&](const StudyRun& r) { w.Positions(r, "Fig. 5", "fig05"); });
-  with("hu-low", [&](const StudyRun& r) { w.Positions(r, "Fig. 6", "fig06"); });
-  with("lv-low", [&](const StudyRun& r) { w.Positions(r, "Fig. 7", "fig07"); });
-  with("proposed-low", [&](const StudyRun& r) {
+  with(RunId(L::kNone, S::kLow), [&](const StudyRun& r) { w.Positions(r, "Fig. 5", "fig05"); });
+  with(RunId(L::kHu, S::kLow), [&](const StudyRun& r) { w.Positions(r, "Fig. 6", "fig06"); });
+  with(RunId(L::kLv, S::kLow), [&](const StudyRun& r) { w.Positions(r, "Fig. 7", "fig07"); });
+  with(RunId(L::kProposed, S::kLow), [&](const StudyRun& r) {
     w.Positions(r, "Fig. 8", "fig08");
-    w.Gain(r, "c", "fig09a_c", "Fig. 9(a)");
-    w.Gain(r, "beta", "fig09b_beta", "Fig. 9(b)");
+    w.Gain(r, AdaptiveRole::kCouplingGain, "fig09a_c", "Fig. 9(a)");
+    w.Gain(r, AdaptiveRole::kFeedbackGain, "fig09b_beta", "Fig. 9(b)");
   });
-  with("hu-high", [&](const StudyRun& r) { w.Positions(r, "Fig. 10", "fig10"); });
-  with("proposed-high", [&](const StudyRun& r) { w.Positions(r, "Fig. 11", "fig11"); });
-  with("hu-low", [&](const StudyRun& r) { w.InputX(r, "fig12a_ux_hu", "Fig. 12(a)"); });
-  with("lv-low", [&](const StudyRun& r) { w.InputX(r, "fig12b_ux_lv", "Fig. 12(b)"); });
-  with("proposed-low", [&](const StudyRun& r) { w.InputX(r, "fig12c_ux_proposed", "Fig. 12(c)"); });
+  with(RunId(L::kHu, S::kHigh), [&](const StudyRun& r) { w.Positions(r, "Fig. 10", "fig10"); });
+  with(RunId(L::kProposed, S::kHigh), [&](const StudyRun& r) { w.Positions(r, "Fig. 11", "fig11"); });
+  with(RunId(L::kHu, S::kLow), [&](const StudyRun& r) { w.InputX(r, "fig12a_ux_hu", "Fig. 12(a)"); });
+  with(RunId(L::kLv, S::kLow), [&](const StudyRun& r) { w.InputX(r, "fig12b_ux_lv", "Fig. 12(b)"); });
+  with(RunId(L::kProposed, S::kLow), [&](const StudyRun& r) { w.InputX(r, "fig12c_ux_proposed", "Fig. 12(c)"); });
   // The graph each isolation run ends with (withdrawn robots shaded, their links gone under `cut`).
   auto graph_end = [&](const StudyRun& r, const std::string& name, const std::string& paper) {
     WriteText(dir / (name + ".svg"), TopologySvg(r.result.events.graph_end, "after the run: " + r.title));
     w.figures_.push_back({name, paper, "the graph at the end of the run (shaded: withdrawn robots): " + r.title});
   };
-  with("isolation-fig3", [&](const StudyRun& r) {
+  with(RunId::Table3Case("isolation_fig3"), [&](const StudyRun& r) {
     w.Positions(r, "Fig. 13", "fig13");
     graph_end(r, "fig13c_graph_end", "Fig. 13 (graph)");
   });
-  with("isolation-fig3-stopped-broadcast", [&](const StudyRun& r) { w.Positions(r, "Fig. 13", "fig13sb"); });
-  with("isolation-fig14", [&](const StudyRun& r) {
+  with(RunId::Table3Case("isolation_fig3_stopped_broadcast"), [&](const StudyRun& r) { w.Positions(r, "Fig. 13", "fig13sb"); });
+  with(RunId::Table3Case("isolation_fig14"), [&](const StudyRun& r) {
     WriteText(dir / "fig14_topology.svg", TopologySvg(r.scenario.graph, "Fig. 14: " + r.scenario.topology));
     w.figures_.push_back({"fig14_topology", "Fig. 14", "the modified topology: Fig. 3 plus the link 1 -> 3"});
     w.Positions(r, "Fig. 15", "fig15");
-    w.Gain(r, "c", "fig15c_c", "Fig. 15(c)");
-    w.Gain(r, "beta", "fig15d_beta", "Fig. 15(d)");
+    w.Gain(r, AdaptiveRole::kCouplingGain, "fig15c_c", "Fig. 15(c)");
+    w.Gain(r, AdaptiveRole::kFeedbackGain, "fig15d_beta", "Fig. 15(d)");
     graph_end(r, "fig15e_graph_end", "Fig. 15 (graph)");
   });
   return w.figures_;

@@ -12,16 +12,100 @@ namespace concord {
 
 namespace fs = std::filesystem;
 
+std::string ToString(PaperLaw law) {
+  switch (law) {
+    case PaperLaw::kProposed: return "proposed";
+    case PaperLaw::kHu: return "hu";
+    case PaperLaw::kLv: return "lv";
+    case PaperLaw::kNone: return "none";
+  }
+  CONCORD_THROW_UNLESS(false, "unknown PaperLaw");
+}
+
+std::string Title(PaperLaw law) {
+  switch (law) {
+    case PaperLaw::kProposed: return "proposed law";
+    case PaperLaw::kHu: return "Hu's law";
+    case PaperLaw::kLv: return "Lv's law";
+    case PaperLaw::kNone: return "no adaptation";
+  }
+  CONCORD_THROW_UNLESS(false, "unknown PaperLaw");
+}
+
+std::string ToString(Severity severity) { return severity == Severity::kLow ? "low" : "high"; }
+
+RunId::RunId(PaperLaw law, Severity severity) : text_(ToString(law) + "-" + ToString(severity)) {}
+
+RunId RunId::Table3Case(const std::string& name) {
+  std::string id = name;
+  for (auto& c : id)
+    if (c == '_') c = '-';
+  return RunId(std::move(id));
+}
+
+StudyScope ParseStudyScope(const std::string& what) {
+  if (what == "table2") return StudyScope::kTable2;
+  if (what == "table3") return StudyScope::kTable3;
+  if (what == "figures") return StudyScope::kFigures;
+  if (what == "all") return StudyScope::kAll;
+  throw InputError("reproduce " + what, "", "expected table2, table3, figures or all");
+}
+
+const StudyRun* Study::Find(const RunId& id) const {
+  for (const auto& r : runs)
+    if (r.id == id) return &r;
+  return nullptr;
+}
+
 namespace {
 
-const char* kLaws[] = {"proposed", "hu", "lv", "none"};
-const char* kSeverities[] = {"low", "high"};
+// Adds a run unless one of that id is planned already.
+void AddRun(Study& st, const std::vector<std::string>& user_sets, StudyRun r) {
+  if (st.Find(r.id)) return;
+  std::vector<std::string> all = user_sets;
+  all.insert(all.end(), r.sets.begin(), r.sets.end());
+  r.scenario = LoadScenario(st.base, all);
+  st.runs.push_back(std::move(r));
+}
 
-std::string LawTitle(const std::string& law) {
-  if (law == "proposed") return "proposed law";
-  if (law == "hu") return "Hu's law";
-  if (law == "lv") return "Lv's law";
-  return "no adaptation";
+// Table 2's runs: every law at both severities; table3 alone needs only its "before isolation"
+// case, the proposed law at low severity.
+void AddTable2Runs(Study& st, const std::vector<std::string>& user_sets) {
+  const bool every = st.table2 || st.figures;
+  for (const PaperLaw law : kPaperLaws)
+    for (const Severity sev : kSeverities) {
+      if (!every && !(law == PaperLaw::kProposed && sev == Severity::kLow)) continue;
+      StudyRun r;
+      r.id = RunId(law, sev);
+      r.title = Title(law) + ", " + ToString(sev) + " severity";
+      r.sets = {"law.name=" + ToString(law)};
+      if (sev == Severity::kHigh) r.sets.push_back("faults.robot_scale.2=10");
+      r.why = sev == Severity::kLow ? "Table 2 (low severity: the faults of Section IV as given)"
+                                    : "Table 2 (high severity: f_x2 and f_y2 ten times larger)";
+      AddRun(st, user_sets, std::move(r));
+    }
+}
+
+// table3.yaml's runs: the overrides of each isolation case, and why.
+void AddTable3Runs(Study& st, const std::vector<std::string>& user_sets) {
+  const YAML::Node& t3 = st.table3_paper;  // const lookups never insert
+  const YAML::Node node = t3["runs"];
+  if (!node || !node.IsMap()) throw InputError(st.table3_file, "runs", "a map of isolation cases");
+  for (const auto& kv : node) {
+    const std::string name = kv.first.as<std::string>();
+    const std::string field = "runs." + name;
+    const YAML::Node c = kv.second;
+    if (!c["sets"] || !c["sets"].IsSequence())
+      throw InputError(st.table3_file, field + ".sets", "a list of KEY=VALUE overrides");
+    StudyRun r;
+    r.id = RunId::Table3Case(name);
+    for (const auto& v : c["sets"]) r.sets.push_back(v.as<std::string>());
+    r.title = c["title"] ? c["title"].as<std::string>() : name;
+    r.why = c["why"] ? c["why"].as<std::string>() : "";
+    r.table3_case = name;
+    r.paper_case = c["paper_case"] ? c["paper_case"].as<std::string>() : name;
+    AddRun(st, user_sets, std::move(r));
+  }
 }
 
 // The node at a dotted path of the resolved scenario; '*' maps every child. Null when absent.
@@ -48,76 +132,23 @@ std::vector<std::string> Split(const std::string& key) {
   }
 }
 
+
 }  // namespace
 
-const StudyRun* Study::Find(const std::string& id) const {
-  for (const auto& r : runs)
-    if (r.id == id) return &r;
-  return nullptr;
-}
-
-Study PlanStudy(const std::string& what, const std::string& base, const std::vector<std::string>& sets) {
-  if (what != "table2" && what != "table3" && what != "figures" && what != "all")
-    throw InputError("reproduce " + what, "", "expected table2, table3, figures or all");
+Study PlanStudy(StudyScope scope, const std::string& base, const std::vector<std::string>& sets) {
   Study st;
   st.base = base;
-  st.table2 = what == "table2" || what == "all";
-  st.table3 = what == "table3" || what == "all";
-  st.figures = what == "figures" || what == "all";
-  st.verify = what == "all";
+  st.table2 = scope == StudyScope::kTable2 || scope == StudyScope::kAll;
+  st.table3 = scope == StudyScope::kTable3 || scope == StudyScope::kAll;
+  st.figures = scope == StudyScope::kFigures || scope == StudyScope::kAll;
+  st.verify = scope == StudyScope::kAll;
   const fs::path paper = fs::path(SourceDir()) / "data/paper";
   st.table2_file = (paper / "table2.yaml").string();
   st.table3_file = (paper / "table3.yaml").string();
   st.table2_paper = LoadYamlFile(st.table2_file);
   st.table3_paper = LoadYamlFile(st.table3_file);
-
-  auto add = [&](const std::string& id, const std::string& title, std::vector<std::string> run_sets,
-                 const std::string& why) {
-    if (st.Find(id)) return;
-    StudyRun r;
-    r.id = id;
-    r.title = title;
-    r.why = why;
-    r.sets = run_sets;
-    std::vector<std::string> all = sets;
-    all.insert(all.end(), run_sets.begin(), run_sets.end());
-    r.scenario = LoadScenario(base, all);
-    st.runs.push_back(std::move(r));
-  };
-  const bool every = st.table2 || st.figures;
-  for (const std::string law : kLaws)
-    for (const std::string sev : kSeverities) {
-      if (!every && !(law == "proposed" && sev == "low")) continue;
-      std::vector<std::string> s = {"law.name=" + law};
-      if (sev == "high") s.push_back("faults.robot_scale.2=10");
-      add(law + "-" + sev, LawTitle(law) + ", " + sev + " severity", s,
-          sev == "low" ? "Table 2 (low severity: the faults of Section IV as given)"
-                       : "Table 2 (high severity: f_x2 and f_y2 ten times larger)");
-    }
-  if (st.table3 || st.figures) {
-    // table3.yaml's runs: the overrides of each isolation case, and why.
-    const YAML::Node& t3 = st.table3_paper;  // const lookups never insert
-    const YAML::Node node = t3["runs"];
-    if (!node || !node.IsMap()) throw InputError(st.table3_file, "runs", "a map of isolation cases");
-    for (const auto& kv : node) {
-      const std::string name = kv.first.as<std::string>();
-      const std::string field = "runs." + name;
-      const YAML::Node c = kv.second;
-      if (!c["sets"] || !c["sets"].IsSequence())
-        throw InputError(st.table3_file, field + ".sets", "a list of KEY=VALUE overrides");
-      std::vector<std::string> s;
-      for (const auto& v : c["sets"]) s.push_back(v.as<std::string>());
-      const std::string title = c["title"] ? c["title"].as<std::string>() : name;
-      const std::string why = c["why"] ? c["why"].as<std::string>() : "";
-      std::string id = name;
-      for (auto& c : id)
-        if (c == '_') c = '-';
-      add(id, title, s, why);
-      StudyRun& run = st.runs.back();
-      run.table3_case = name;
-      run.paper_case = c["paper_case"] ? c["paper_case"].as<std::string>() : name;
-    }
-  }
+  AddTable2Runs(st, sets);
+  if (st.table3 || st.figures) AddTable3Runs(st, sets);
   return st;
 }
 
@@ -141,14 +172,14 @@ nlohmann::json StudyAssumptions(const Study& study) {
     nlohmann::json per_run = nlohmann::json::object();
     bool same = true;
     for (std::size_t k = 0; k < resolved.size(); ++k) {
-      per_run[study.runs[k].id] = Lookup(resolved[k], path);
-      if (k && per_run[study.runs[k].id] != per_run[study.runs[0].id]) same = false;
+      per_run[study.runs[k].id.str()] = Lookup(resolved[k], path);
+      if (k && per_run[study.runs[k].id.str()] != per_run[study.runs[0].id.str()]) same = false;
     }
     nlohmann::json entry = {{"key", key}, {"what", a["what"].as<std::string>()}, {"why", a["why"].as<std::string>()}};
     if (resolved.empty())
       entry["value"] = nullptr;
     else if (same)
-      entry["value"] = per_run[study.runs[0].id];
+      entry["value"] = per_run[study.runs[0].id.str()];
     else
       entry["value_per_run"] = per_run;
     out.push_back(entry);

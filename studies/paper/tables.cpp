@@ -62,27 +62,8 @@ std::string Num(std::optional<double> v, const char* spec = "{}") {
   return v ? fmt::format(fmt::runtime(spec), *v) : std::string();
 }
 
-StudyTable Render(const std::string& name, const std::vector<std::string>& key_names, const std::vector<Row>& rows,
-                  nlohmann::json doc) {
-  StudyTable t;
-  t.name = name;
+nlohmann::json RowsJson(const std::vector<std::string>& key_names, const std::vector<Row>& rows) {
   nlohmann::json jrows = nlohmann::json::array();
-  for (const auto& k : key_names) t.csv += k + ",";
-  t.csv += "robot,ise_concord,ise_paper,ise_rel_diff,iae_concord,iae_paper,iae_rel_diff,status\n";
-  // Each key column as wide as its longest entry.
-  std::vector<std::size_t> width;
-  for (std::size_t k = 0; k < key_names.size(); ++k) {
-    width.push_back(key_names[k].size());
-    for (const auto& r : rows) width[k] = std::max(width[k], r.keys[k].size());
-  }
-  std::string head;
-  for (std::size_t k = 0; k < key_names.size(); ++k) head += fmt::format("{:<{}} ", key_names[k], width[k]);
-  t.text = head + fmt::format("{:>5} | {:>11} {:>11} {:>6} | {:>11} {:>11} {:>6}\n", "robot", "ISE concord",
-                              "ISE paper", "diff", "IAE concord", "IAE paper", "diff");
-  t.html = "<table class=\"paper-table\" id=\"" + name + "\"><tr>";
-  for (const auto& k : key_names) t.html += "<th>" + HtmlEscape(k) + "</th>";
-  t.html += "<th>robot</th><th>ISE concord</th><th>ISE paper</th><th>diff</th><th>IAE concord</th>"
-            "<th>IAE paper</th><th>diff</th><th>status</th></tr>\n";
   for (const auto& r : rows) {
     nlohmann::json j = nlohmann::json::object();
     for (std::size_t k = 0; k < key_names.size(); ++k) j[key_names[k]] = r.keys[k];
@@ -91,32 +72,75 @@ StudyTable Render(const std::string& name, const std::vector<std::string>& key_n
     j["iae"] = Cell(r.iae, r.paper, false);
     j["status"] = r.status;
     jrows.push_back(j);
-    const auto rise = Rel(r.ise, r.paper, true), riae = Rel(r.iae, r.paper, false);
-    for (const auto& k : r.keys) t.csv += k + ",";
-    t.csv += fmt::format("{},{},{},{},{},{},{},{}\n", r.robot, Num(r.ise), r.paper.present ? fmt::format("{}", r.paper.ise) : "",
-                         Num(rise), Num(r.iae), r.paper.present ? fmt::format("{}", r.paper.iae) : "", Num(riae), r.status);
-    std::string line;
-    for (std::size_t k = 0; k < r.keys.size(); ++k) line += fmt::format("{:<{}} ", r.keys[k], width[k]);
-    auto pct = [](std::optional<double> v) { return v ? fmt::format("{:+.0f}%", 100.0 * *v) : std::string(); };
-    auto val = [](std::optional<double> v) { return v ? fmt::format("{:.4g}", *v) : std::string("n/a"); };
-    t.text += line + fmt::format("{:>5} | {:>11} {:>11} {:>6} | {:>11} {:>11} {:>6}{}\n", r.robot, val(r.ise),
-                                 r.paper.present ? fmt::format("{:.4g}", r.paper.ise) : "-", pct(rise), val(r.iae),
-                                 r.paper.present ? fmt::format("{:.4g}", r.paper.iae) : "-", pct(riae),
-                                 r.status == "ok" ? "" : "  (" + r.status + ")");
-    // Within 10 % of the paper: "close"; the class only colours the cell.
-    auto cls = [](std::optional<double> v) {
-      return !v ? "" : std::abs(*v) <= 0.1 ? " class=\"pass\"" : " class=\"fail\"";
-    };
-    t.html += "<tr>";
-    for (const auto& k : r.keys) t.html += "<td>" + HtmlEscape(k) + "</td>";
-    t.html += fmt::format("<td>{}</td><td>{}</td><td>{}</td><td{}>{}</td><td>{}</td><td>{}</td><td{}>{}</td><td>{}</td></tr>\n",
-                          r.robot, val(r.ise), r.paper.present ? fmt::format("{:.4g}", r.paper.ise) : "&ndash;",
-                          cls(rise), pct(rise), val(r.iae),
-                          r.paper.present ? fmt::format("{:.4g}", r.paper.iae) : "&ndash;", cls(riae), pct(riae),
-                          HtmlEscape(r.status));
   }
-  t.html += "</table>\n";
-  doc["rows"] = jrows;
+  return jrows;
+}
+
+std::string RowsCsv(const std::vector<std::string>& key_names, const std::vector<Row>& rows) {
+  std::string csv;
+  for (const auto& k : key_names) csv += k + ",";
+  csv += "robot,ise_concord,ise_paper,ise_rel_diff,iae_concord,iae_paper,iae_rel_diff,status\n";
+  for (const auto& r : rows) {
+    for (const auto& k : r.keys) csv += k + ",";
+    csv += fmt::format("{},{},{},{},{},{},{},{}\n", r.robot, Num(r.ise), r.paper.present ? fmt::format("{}", r.paper.ise) : "",
+                       Num(Rel(r.ise, r.paper, true)), Num(r.iae),
+                       r.paper.present ? fmt::format("{}", r.paper.iae) : "", Num(Rel(r.iae, r.paper, false)), r.status);
+  }
+  return csv;
+}
+
+std::string Percent(std::optional<double> v) { return v ? fmt::format("{:+.0f}%", 100.0 * *v) : std::string(); }
+std::string Value4(std::optional<double> v) { return v ? fmt::format("{:.4g}", *v) : std::string("n/a"); }
+
+std::string RowsText(const std::vector<std::string>& key_names, const std::vector<Row>& rows) {
+  // Each key column as wide as its longest entry.
+  std::vector<std::size_t> width;
+  for (std::size_t k = 0; k < key_names.size(); ++k) {
+    width.push_back(key_names[k].size());
+    for (const auto& r : rows) width[k] = std::max(width[k], r.keys[k].size());
+  }
+  std::string text;
+  for (std::size_t k = 0; k < key_names.size(); ++k) text += fmt::format("{:<{}} ", key_names[k], width[k]);
+  text += fmt::format("{:>5} | {:>11} {:>11} {:>6} | {:>11} {:>11} {:>6}\n", "robot", "ISE concord", "ISE paper",
+                      "diff", "IAE concord", "IAE paper", "diff");
+  for (const auto& r : rows) {
+    for (std::size_t k = 0; k < r.keys.size(); ++k) text += fmt::format("{:<{}} ", r.keys[k], width[k]);
+    text += fmt::format("{:>5} | {:>11} {:>11} {:>6} | {:>11} {:>11} {:>6}{}\n", r.robot, Value4(r.ise),
+                        r.paper.present ? fmt::format("{:.4g}", r.paper.ise) : "-", Percent(Rel(r.ise, r.paper, true)),
+                        Value4(r.iae), r.paper.present ? fmt::format("{:.4g}", r.paper.iae) : "-",
+                        Percent(Rel(r.iae, r.paper, false)), r.status == "ok" ? "" : "  (" + r.status + ")");
+  }
+  return text;
+}
+
+std::string RowsHtml(const std::string& name, const std::vector<std::string>& key_names, const std::vector<Row>& rows) {
+  std::string html = "<table class=\"paper-table\" id=\"" + name + "\"><tr>";
+  for (const auto& k : key_names) html += "<th>" + HtmlEscape(k) + "</th>";
+  html += "<th>robot</th><th>ISE concord</th><th>ISE paper</th><th>diff</th><th>IAE concord</th>"
+          "<th>IAE paper</th><th>diff</th><th>status</th></tr>\n";
+  // Within 10 % of the paper: "close"; the class only colours the cell.
+  auto cls = [](std::optional<double> v) { return !v ? "" : std::abs(*v) <= 0.1 ? " class=\"pass\"" : " class=\"fail\""; };
+  for (const auto& r : rows) {
+    const auto rise = Rel(r.ise, r.paper, true), riae = Rel(r.iae, r.paper, false);
+    html += "<tr>";
+    for (const auto& k : r.keys) html += "<td>" + HtmlEscape(k) + "</td>";
+    html += fmt::format("<td>{}</td><td>{}</td><td>{}</td><td{}>{}</td><td>{}</td><td>{}</td><td{}>{}</td><td>{}</td></tr>\n",
+                        r.robot, Value4(r.ise), r.paper.present ? fmt::format("{:.4g}", r.paper.ise) : "&ndash;",
+                        cls(rise), Percent(rise), Value4(r.iae),
+                        r.paper.present ? fmt::format("{:.4g}", r.paper.iae) : "&ndash;", cls(riae), Percent(riae),
+                        HtmlEscape(r.status));
+  }
+  return html + "</table>\n";
+}
+
+StudyTable Render(const std::string& name, const std::vector<std::string>& key_names, const std::vector<Row>& rows,
+                  nlohmann::json doc) {
+  StudyTable t;
+  t.name = name;
+  t.csv = RowsCsv(key_names, rows);
+  t.text = RowsText(key_names, rows);
+  t.html = RowsHtml(name, key_names, rows);
+  doc["rows"] = RowsJson(key_names, rows);
   doc["versions"] = VersionsJson();
   t.json = doc;
   return t;
@@ -138,12 +162,13 @@ StudyTable Table2(const Study& study) {
   std::vector<Row> rows;
   nlohmann::json runs = nlohmann::json::object();
   double horizon = 0.0;
-  for (const std::string law : {"proposed", "hu", "lv", "none"})
-    for (const std::string sev : {"low", "high"}) {
-      const StudyRun* run = study.Find(law + "-" + sev);
+  for (const PaperLaw paper_law : kPaperLaws)
+    for (const Severity severity : kSeverities) {
+      const StudyRun* run = study.Find(RunId(paper_law, severity));
       if (!run) continue;
+      const std::string law = ToString(paper_law), sev = ToString(severity);
       horizon = run->scenario.horizon;
-      runs[run->id] = {{"overrides", run->scenario.overrides}, {"readings", Readings(*run)}, {"status", RunStatus(*run)}};
+      runs[run->id.str()] = {{"overrides", run->scenario.overrides}, {"readings", Readings(*run)}, {"status", RunStatus(*run)}};
       for (const auto& m : run->result.robots) {
         Row r;
         r.keys = {law, sev};
@@ -175,14 +200,14 @@ StudyTable Table3(const Study& study) {
   std::vector<Row> rows;
   nlohmann::json runs = nlohmann::json::object();
   // The paper's "before isolation" case, then every isolation run of table3.yaml in its order.
-  std::vector<std::tuple<std::string, std::string, std::string>> cases = {
-      {"before_isolation", "proposed-low", "before_isolation"}};
+  std::vector<std::tuple<std::string, RunId, std::string>> cases = {
+      {"before_isolation", RunId(PaperLaw::kProposed, Severity::kLow), "before_isolation"}};
   for (const auto& r : study.runs)
     if (!r.table3_case.empty()) cases.emplace_back(r.table3_case, r.id, r.paper_case);
   for (const auto& [name, id, paper_case] : cases) {
     const StudyRun* run = study.Find(id);
     if (!run) continue;
-    runs[name] = {{"run", id}, {"paper_case", paper_case}, {"overrides", run->scenario.overrides},
+    runs[name] = {{"run", id.str()}, {"paper_case", paper_case}, {"overrides", run->scenario.overrides},
                   {"status", RunStatus(*run)}};
     for (const auto& m : run->result.robots) {
       Row r;
