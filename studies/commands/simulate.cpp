@@ -19,6 +19,40 @@ std::string VersionText() {
                      v.sundials, v.ipopt, v.nlopt, v.eigen);
 }
 
+namespace {
+
+void PrintMetrics(const Scenario& s, const SimulationResult& r) {
+  std::cout << fmt::format("simulate: law {}, integrator {}: {} at t = {} ({} steps, {} RHS evaluations, {:.3f} s)\n",
+                           s.law.name, s.integrator.name, ode::ToString(r.integration.status), r.integration.t_reached,
+                           r.integration.stats.steps, r.integration.stats.rhs_evals, r.integration.stats.wall_time_s);
+  std::cout << fmt::format("{:>6} {:>14} {:>14} {:>14} {:>12}\n", "robot", "ISE", "IAE", "energy", "peak |u|");
+  for (const auto& m : r.robots)
+    std::cout << fmt::format("{:>6} {:>14.6g} {:>14.6g} {:>14.6g} {:>12.6g}\n", m.id, m.ise, m.iae, m.energy, m.peak_u);
+}
+
+// Withdrawals and planned edits change who follows whom: say so beside the numbers.
+void PrintEvents(const EventLog& ev) {
+  if (ev.options.enabled)
+    std::cout << (ev.armed_at ? fmt::format("isolation: armed at t = {:.4f} s (every follower in the band from {:.4f} s)\n",
+                                            *ev.armed_at, ev.converged_at.value_or(0.0))
+                              : std::string("isolation: never armed (the followers never were all inside the band for the dwell)\n"));
+  for (const auto& iso : ev.isolations) {
+    std::string lost;
+    for (int j : iso.unreachable) lost += (lost.empty() ? "" : ", ") + std::to_string(j);
+    std::cout << fmt::format("isolation: robot {} withdrew at t = {:.6f} s (signal {:.4g} >= threshold {:.4g}){}\n",
+                             iso.robot, iso.t, iso.signal, iso.threshold,
+                             iso.spanning_tree ? "" : "; the leader no longer reaches robots " + lost);
+  }
+  for (const auto& e : ev.edits) {
+    std::string applied;
+    for (const auto& a : e.applied) applied += (applied.empty() ? "" : ", ") + a;
+    std::cout << fmt::format("topology edit at t = {}: {}{}\n", e.t, applied.empty() ? "nothing applied" : applied,
+                             e.spanning_tree ? "" : " (spanning tree lost)");
+  }
+}
+
+}  // namespace
+
 int RunSimulate(const SimulateOptions& o) {
   // Validate everything the user gave before any output exists.
   const Scenario s = LoadScenario(o.scenario, o.sets, o.gains);
@@ -30,33 +64,8 @@ int RunSimulate(const SimulateOptions& o) {
   WriteSimulationOutputs(out.path(), s, r, o.plots);
   out.Commit();
   if (!o.quiet) {
-    std::cout << fmt::format("simulate: law {}, integrator {}: {} at t = {} ({} steps, {} RHS evaluations, {:.3f} s)\n",
-                             s.law.name, s.integrator.name, ode::ToString(r.integration.status),
-                             r.integration.t_reached, r.integration.stats.steps,
-                             r.integration.stats.rhs_evals, r.integration.stats.wall_time_s);
-    std::cout << fmt::format("{:>6} {:>14} {:>14} {:>14} {:>12}\n", "robot", "ISE", "IAE", "energy", "peak |u|");
-    for (const auto& m : r.robots)
-      std::cout << fmt::format("{:>6} {:>14.6g} {:>14.6g} {:>14.6g} {:>12.6g}\n", m.id, m.ise, m.iae,
-                               m.energy, m.peak_u);
-    // Withdrawals and planned edits change who follows whom: say so beside the numbers.
-    const EventLog& ev = r.events;
-    if (ev.options.enabled)
-      std::cout << (ev.armed_at ? fmt::format("isolation: armed at t = {:.4f} s (every follower in the band from {:.4f} s)\n",
-                                              *ev.armed_at, ev.converged_at.value_or(0.0))
-                                : std::string("isolation: never armed (the followers never were all inside the band for the dwell)\n"));
-    for (const auto& iso : ev.isolations) {
-      std::string lost;
-      for (int j : iso.unreachable) lost += (lost.empty() ? "" : ", ") + std::to_string(j);
-      std::cout << fmt::format("isolation: robot {} withdrew at t = {:.6f} s (signal {:.4g} >= threshold {:.4g}){}\n",
-                               iso.robot, iso.t, iso.signal, iso.threshold,
-                               iso.spanning_tree ? "" : "; the leader no longer reaches robots " + lost);
-    }
-    for (const auto& e : ev.edits) {
-      std::string applied;
-      for (const auto& a : e.applied) applied += (applied.empty() ? "" : ", ") + a;
-      std::cout << fmt::format("topology edit at t = {}: {}{}\n", e.t, applied.empty() ? "nothing applied" : applied,
-                               e.spanning_tree ? "" : " (spanning tree lost)");
-    }
+    PrintMetrics(s, r);
+    PrintEvents(r.events);
     std::cout << "outputs: " << out.final_path().string() << "\n";
   }
   if (!r.ok()) {
