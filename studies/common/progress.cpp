@@ -26,11 +26,11 @@ Progress::Progress(std::string what, std::size_t total, std::size_t done, std::F
   if (!tty_ && done > 0) std::fprintf(stream_, "%s: resuming, %zu of %zu already done\n", what_.c_str(), done, total);
 }
 
-void Progress::Tick(const std::string& note) {
+void Progress::Tick(PointStatus status) {
   std::lock_guard<std::mutex> lock(mutex_);
   ++done_;
-  if (note == "diverged") ++diverged_;
-  if (note == "failed") ++failed_;
+  if (status == PointStatus::kDiverged) ++diverged_;
+  if (status == PointStatus::kFailed) ++failed_;
   Draw(false);
 }
 

@@ -1,5 +1,5 @@
-// Progress of a long command on stderr: a bar with rate and ETA on a terminal, plain lines
-// (about every 5 % or 10 s) otherwise. The only thing a study prints while it runs.
+// Progress of a sweep on stderr: a bar with rate and ETA on a terminal, plain lines (about every
+// 5 % or 10 s) otherwise. The only thing a sweep prints while it runs.
 #pragma once
 
 #include <chrono>
@@ -7,14 +7,16 @@
 #include <mutex>
 #include <string>
 
+#include "studies/sweep/status.h"
+
 namespace concord {
 
 class Progress {
  public:
   // total: every unit of work; done: already done before this run (a resumed sweep).
   Progress(std::string what, std::size_t total, std::size_t done, std::FILE* stream = stderr);
-  // One unit finished; note (e.g. "diverged") is counted and shown.
-  void Tick(const std::string& note = "");
+  // One point finished; diverged and failed points are counted and shown.
+  void Tick(PointStatus status = PointStatus::kOk);
   void Finish();
 
  private:

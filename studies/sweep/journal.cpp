@@ -1,0 +1,201 @@
+#include "studies/sweep/journal.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "solvers/common/errors.h"
+#include "studies/common/output_dir.h"
+#include "studies/sweep/status.h"
+
+namespace concord {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kJournalSchema = "concord.sweep-journal/1";
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::uint64_t Fnv1a(const std::string& text, std::uint64_t h = 1469598103934665603ull) {
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+// Temporary output folders of killed runs (".NAME.tmp-PID" with no such process) are garbage.
+void RemoveStaleTemporaries(const fs::path& parent, const std::string& name) {
+  std::error_code ec;
+  const std::string prefix = "." + name + ".tmp-";
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind(prefix, 0) != 0) continue;
+    const std::string pid = f.substr(prefix.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (pid == std::to_string(getpid())) continue;
+    if (::kill(std::stoi(pid), 0) == 0 || errno == EPERM) continue;  // still running
+    fs::remove_all(e.path(), ec);
+  }
+}
+
+// Reads an interrupted sweep's journal into journal.done. False when it holds no complete first
+// line (start afresh); InputError when that line names another sweep.
+bool ReadJournal(const fs::path& file, const SweepJournalRequest& req, SweepJournal& journal) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  bool header = false;
+  while (std::getline(in, line)) {
+    if (in.eof()) break;  // no newline: a torn last line
+    if (header) {
+      if (auto e = ParseJournalLine(line, req.columns, req.points)) journal.done[e->result.index] = *e;
+      continue;
+    }
+    nlohmann::json h;
+    try {
+      h = nlohmann::json::parse(line);
+    } catch (const std::exception&) {
+    }
+    if (!h.is_object() || h.value("schema", "") != kJournalSchema || h.value("fingerprint", "") != req.fingerprint)
+      throw InputError("--resume", "",
+                       fmt::format("the interrupted sweep in {} is not of this spec (its points, columns or "
+                                   "base scenario differ): pass --force without --resume to start over",
+                                   journal.partial.string()));
+    header = true;
+  }
+  return header;
+}
+
+// A torn last line is cut off, so that the lines appended next start on their own line.
+void CutTornLine(const fs::path& file) {
+  const std::string text = Slurp(file);
+  const auto last = text.find_last_of('\n');
+  std::error_code ec;
+  if (last + 1 != text.size()) fs::resize_file(file, last == std::string::npos ? 0 : last + 1, ec);
+}
+
+}  // namespace
+
+std::string SweepFingerprint(const SweepSpec& spec, const std::vector<SweepPoint>& points,
+                             const std::vector<std::string>& columns, const std::string& gains_file) {
+  std::string text = spec.gains + "|" + ExactNumber(spec.divergence_threshold) + "|" + ExactNumber(spec.analysis_dt) +
+                     "|" + spec.synthesis.form + "|" + spec.synthesis.objective + "|" +
+                     ExactNumber(spec.synthesis.qmin) + "|" + ExactNumber(spec.synthesis.epsilon) + "|" +
+                     spec.synthesis.backend + "|" + spec.synthesis.gain_convention +
+                     (spec.synthesis.normalise ? "|n" : "|-");
+  for (const auto& p : points) {
+    text += '\n';
+    text += std::to_string(p.index);
+    for (const auto& s : p.sets) {
+      text += '\t';
+      text += s;
+    }
+  }
+  for (const auto& c : columns) {
+    text += ',';
+    text += c;
+  }
+  text += Slurp(spec.base) + Slurp(gains_file);
+  return fmt::format("{:016x}", Fnv1a(text));
+}
+
+std::string JournalLine(const SweepPointResult& r, int rank) {
+  const nlohmann::json j = {{"index", r.index}, {"status", r.status}, {"cells", r.cells},
+                            {"json", r.json},   {"wall_s", r.wall_s}, {"rank", rank}};
+  return j.dump() + "\n";
+}
+
+std::optional<JournalEntry> ParseJournalLine(const std::string& line, std::size_t ncols, std::size_t npoints) {
+  try {
+    const auto j = nlohmann::json::parse(line);
+    JournalEntry e;
+    SweepPointResult& r = e.result;
+    r.index = j.at("index").get<int>();
+    r.status = j.at("status").get<std::string>();
+    r.cells = j.at("cells").get<std::vector<std::string>>();
+    r.json = j.at("json").get<std::string>();
+    r.wall_s = j.at("wall_s").get<double>();
+    e.rank = j.value("rank", 0);
+    if (r.index < 0 || static_cast<std::size_t>(r.index) >= npoints || r.cells.size() != ncols) return std::nullopt;
+    if (!ParsePointStatus(r.status)) return std::nullopt;
+    return e;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+JournalFile::~JournalFile() { Close(); }
+
+void JournalFile::Open(const fs::path& file) {
+  fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(fmt::format("cannot open {}: {}", file.string(), std::strerror(errno)));
+}
+
+void JournalFile::Close() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+void JournalFile::Append(const std::string& line) {
+  std::size_t off = 0;
+  while (off < line.size()) {
+    const ssize_t w = ::write(fd_, line.data() + off, line.size() - off);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(fmt::format("writing the sweep journal: {}", std::strerror(errno)));
+    }
+    off += static_cast<std::size_t>(w);
+  }
+  ::fdatasync(fd_);
+}
+
+void OpenSweepJournal(const SweepJournalRequest& req, SweepJournal& journal) {
+  {
+    OutputDir probe(req.out, req.force);  // the checks of every command; removed at once
+    journal.final_dir = probe.final_path();
+  }
+  const fs::path& dir = journal.final_dir;
+  journal.partial = dir.parent_path() / fmt::format(".{}.sweep-partial", dir.filename().string());
+  const fs::path file = journal.partial / "journal.jsonl";
+  std::error_code ec;
+  if (fs::exists(journal.partial, ec) && !req.resume) {
+    if (!req.force)
+      throw InputError("--out " + req.out, "",
+                       fmt::format("an interrupted sweep of this folder is in {}: pass --resume to continue it, "
+                                   "or --force to start over",
+                                   journal.partial.string()));
+    fs::remove_all(journal.partial, ec);
+  }
+  const bool fresh = !(req.resume && fs::exists(file, ec) && ReadJournal(file, req, journal));
+  if (!fresh) CutTornLine(file);
+  fs::create_directories(journal.partial, ec);
+  if (ec)
+    throw InputError("--out " + req.out, "", fmt::format("cannot create {}: {}", journal.partial.string(), ec.message()));
+  RemoveStaleTemporaries(dir.parent_path(), dir.filename().string());
+  journal.file.Open(file);
+  if (fresh) {
+    fs::resize_file(file, 0, ec);
+    journal.file.Append(nlohmann::json({{"schema", kJournalSchema}, {"fingerprint", req.fingerprint},
+                                        {"spec", fs::absolute(req.spec_file).string()}, {"points", req.points}})
+                            .dump() +
+                        "\n");
+  }
+}
+
+}  // namespace concord

@@ -1,0 +1,67 @@
+#define BOOST_TEST_MODULE sweep_parts
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+
+#include "studies/sweep/cluster.h"
+#include "studies/sweep/journal.h"
+#include "studies/sweep/runner.h"
+#include "studies/sweep/status.h"
+
+using namespace concord;
+
+BOOST_AUTO_TEST_CASE(point_statuses_parse_and_print_as_the_outputs_write_them) {
+  for (const PointStatus s : kPointStatuses) BOOST_TEST((ParsePointStatus(ToString(s)) == s));
+  BOOST_TEST(ToString(PointStatus::kDiverged) == "diverged");
+  BOOST_TEST(!ParsePointStatus("OK").has_value());
+  BOOST_CHECK_THROW(PointStatusOf("exploded"), std::logic_error);
+}
+
+BOOST_AUTO_TEST_CASE(status_counts_list_only_the_statuses_that_occur) {
+  StatusCounts c;
+  BOOST_TEST(c.ToJson().dump() == "{}");
+  c.Add(PointStatus::kOk);
+  c.Add(PointStatus::kOk);
+  c.Add(PointStatus::kFailed);
+  BOOST_TEST(c[PointStatus::kOk] == 2);
+  BOOST_TEST(c[PointStatus::kDiverged] == 0);
+  BOOST_TEST(c.ToJson().dump() == "{\"failed\":1,\"ok\":2}");
+}
+
+BOOST_AUTO_TEST_CASE(a_journal_line_reads_back_and_foreign_lines_are_refused) {
+  SweepPointResult r;
+  r.index = 3;
+  r.status = "diverged";
+  r.cells = {"3", "proposed", "diverged"};
+  r.json = "{\"index\":3}";
+  r.wall_s = 0.25;
+  const std::string line = JournalLine(r, 2);
+  BOOST_TEST(line.back() == '\n');
+  const auto e = ParseJournalLine(line, 3, 10);
+  BOOST_TEST_REQUIRE(e.has_value());
+  BOOST_TEST(e->rank == 2);
+  BOOST_TEST(e->result.index == 3);
+  BOOST_TEST(e->result.status == "diverged");
+  BOOST_TEST(e->result.cells == r.cells);
+  BOOST_TEST(e->result.json == r.json);
+  BOOST_TEST(e->result.wall_s == 0.25);
+
+  BOOST_TEST(!ParseJournalLine(line.substr(0, line.size() / 2), 3, 10));  // torn
+  BOOST_TEST(!ParseJournalLine(line, 4, 10));                             // another width
+  BOOST_TEST(!ParseJournalLine(line, 3, 3));                              // index outside the points
+  r.status = "exploded";
+  BOOST_TEST(!ParseJournalLine(JournalLine(r, 0), 3, 10));                // unknown status
+}
+
+BOOST_AUTO_TEST_CASE(one_rank_runs_every_point_not_done) {
+  Cluster cluster;  // not under a launcher: one rank
+  std::vector<SweepPoint> points(5);
+  for (int k = 0; k < 5; ++k) points[k].index = k;
+  const SweepShare share = ShareOfRank(points, {1, 3}, cluster);
+  BOOST_TEST(share.todo == 3u);
+  BOOST_TEST(share.remote == 0u);
+  BOOST_TEST_REQUIRE(share.mine.size() == 3u);
+  BOOST_TEST(share.mine[0]->index == 0);
+  BOOST_TEST(share.mine[1]->index == 2);
+  BOOST_TEST(share.mine[2]->index == 4);
+}
