@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "studies/sweep/cluster.h"
+#include "studies/sweep/heatmap.h"
 #include "studies/sweep/journal.h"
 #include "studies/sweep/runner.h"
 #include "studies/sweep/status.h"
@@ -64,4 +65,27 @@ BOOST_AUTO_TEST_CASE(one_rank_runs_every_point_not_done) {
   BOOST_TEST(share.mine[0]->index == 0);
   BOOST_TEST(share.mine[1]->index == 2);
   BOOST_TEST(share.mine[2]->index == 4);
+}
+
+BOOST_AUTO_TEST_CASE(cells_reach_halfway_to_the_neighbours) {
+  SweepAxis lin;
+  lin.values = {"1", "2", "4"};
+  const auto e = CellEdges(lin);
+  BOOST_TEST_REQUIRE(e.size() == 4u);
+  BOOST_TEST(e[0] == 0.5);
+  BOOST_TEST(e[1] == 1.5);
+  BOOST_TEST(e[2] == 3.0);
+  BOOST_TEST(e[3] == 5.0);
+
+  SweepAxis lg = lin;
+  lg.scale = "log";
+  lg.values = {"1", "100"};
+  const auto g = CellEdges(lg);
+  BOOST_TEST(g[0] == 0.1, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(g[1] == 10.0, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(g[2] == 1000.0, boost::test_tools::tolerance(1e-12));
+
+  BOOST_TEST(CellNumber("2.5") == 2.5);
+  BOOST_TEST(std::isnan(CellNumber("")));
+  BOOST_TEST(std::isnan(CellNumber("fig3")));
 }
