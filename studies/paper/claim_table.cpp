@@ -70,40 +70,41 @@ std::function<ClaimOutcome(const ClaimRuns&)> LvSlowerThan(std::vector<PaperLaw>
   };
 }
 
-// After f_2's window closes at high severity: Hu's law (runs[0]) takes more than twice the
-// proposed law's time (runs[1]) to enter the band for good.
-ClaimOutcome HuTwiceSlowerAtHighSeverity(const ClaimRuns& r) {
+// Per follower from `from` on: the time from the close of f_2's window (in runs[window_run]) to
+// entering the band for good, in runs[0] (named a) and runs[1] (named b), judged robot by robot.
+struct Named {
+  std::string json, text;  // the key in claims.json, the word in the evidence
+};
+ClaimOutcome AfterF2Window(const ClaimRuns& r, std::size_t window_run, int from, const Named& a, const Named& b,
+                           const std::function<Decision(double, double)>& judge) {
   ClaimOutcome o;
-  const double t0 = FaultWindowClose(*r[1], 2);
+  const double t0 = FaultWindowClose(*r[window_run], 2);
   Tally tally;
-  for (int i : Followers(*r[0], 2)) {
-    const double hu = ConvergedAt(*r[0], i, t0) - t0, pr = ConvergedAt(*r[1], i, t0) - t0;
-    o.values[Key(i)] = {{"hu", TimeJson(hu)}, {"proposed", TimeJson(pr)}};
-    o.evidence += fmt::format("robot {}: Hu {}, proposed {}; ", i, T(hu), T(pr));
-    tally.Add(std::isinf(pr) ? (std::isinf(hu) ? Decision::kNotDecided : Decision::kNotSupported)
-                             : DecisionOf(hu > 2.0 * pr));
+  for (int i : Followers(*r[0], from)) {
+    const double ta = ConvergedAt(*r[0], i, t0) - t0, tb = ConvergedAt(*r[1], i, t0) - t0;
+    o.values[Key(i)] = {{a.json, TimeJson(ta)}, {b.json, TimeJson(tb)}};
+    o.evidence += fmt::format("robot {}: {} {}, {} {}; ", i, a.text, T(ta), b.text, T(tb));
+    tally.Add(judge(ta, tb));
   }
   o.decision = tally.Verdict();
   o.evidence = fmt::format("after t = {} s: ", t0) + o.evidence;
   return o;
 }
 
-// The proposed law's convergence time after f_2's window, high (runs[0]) against low (runs[1]).
+// Hu's law (runs[0]) takes more than twice the proposed law's time (runs[1]) at high severity.
+ClaimOutcome HuTwiceSlowerAtHighSeverity(const ClaimRuns& r) {
+  return AfterF2Window(r, 1, 2, {"hu", "Hu"}, {"proposed", "proposed"}, [](double hu, double pr) {
+    if (std::isinf(pr)) return std::isinf(hu) ? Decision::kNotDecided : Decision::kNotSupported;
+    return DecisionOf(hu > 2.0 * pr);
+  });
+}
+
+// The proposed law's time at high severity (runs[0]) is within 10 % of the low-severity one (runs[1]).
 ClaimOutcome ProposedSameConvergenceTime(const ClaimRuns& r) {
-  ClaimOutcome o;
-  const double t0 = FaultWindowClose(*r[0], 2);
-  Tally tally;
-  for (int i : Followers(*r[0])) {
-    const double hi = ConvergedAt(*r[0], i, t0) - t0, lo = ConvergedAt(*r[1], i, t0) - t0;
-    o.values[Key(i)] = {{"high", TimeJson(hi)}, {"low", TimeJson(lo)}};
-    o.evidence += fmt::format("robot {}: high {}, low {}; ", i, T(hi), T(lo));
-    tally.Add(std::isinf(hi) && std::isinf(lo)
-                  ? Decision::kNotDecided
-                  : DecisionOf(!std::isinf(hi) && !std::isinf(lo) && std::abs(hi - lo) <= 0.1 * lo));
-  }
-  o.decision = tally.Verdict();
-  o.evidence = fmt::format("after t = {} s: ", t0) + o.evidence;
-  return o;
+  return AfterF2Window(r, 0, 1, {"high", "high"}, {"low", "low"}, [](double hi, double lo) {
+    if (std::isinf(hi) && std::isinf(lo)) return Decision::kNotDecided;
+    return DecisionOf(!std::isinf(hi) && !std::isinf(lo) && std::abs(hi - lo) <= 0.1 * lo);
+  });
 }
 
 // ---- Performance indices --------------------------------------------------------------------

@@ -34,6 +34,7 @@ std::string ToString(Severity severity);  // low | high
 // every output.
 class RunId {
  public:
+  RunId() = default;  // no run yet
   RunId(PaperLaw law, Severity severity);
   static RunId Table3Case(const std::string& name);  // isolation_fig3 -> isolation-fig3
   const std::string& str() const { return text_; }
@@ -45,7 +46,7 @@ class RunId {
 };
 
 struct StudyRun {
-  RunId id = RunId(PaperLaw::kProposed, Severity::kLow);
+  RunId id;
   std::string title;              // e.g. "proposed law, low severity"
   std::vector<std::string> sets;  // applied to the base scenario, after the user's
   std::string why;                // where the run's setup comes from

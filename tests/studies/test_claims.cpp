@@ -159,3 +159,34 @@ BOOST_AUTO_TEST_CASE(the_chain_claim_wants_every_other_robot_outside_or_withdraw
   st.runs[0].result.trajectory.y[4 * 5 + 2] = 1.0;  // robot 5 back in the band
   BOOST_TEST((CheckClaim(spec, st).decision == Decision::kNotSupported));
 }
+
+BOOST_AUTO_TEST_CASE(hu_twice_slower_measures_from_the_close_of_f2s_window) {
+  // f_2's window closes at 50 s; robot 2 enters the band for good 9 s later under Hu's law and
+  // 4 s later under the proposed law; robot 3 only under Hu's law (counts against).
+  auto run = [](RunId id, std::optional<double> robot2, std::optional<double> robot3) {
+    StudyRun r = RunWithIse(id, {1.0, 1.0, 1.0});
+    r.scenario.horizon = 100.0;
+    FaultSpec f;
+    f.robot = 2;
+    f.t_on = 20.0;
+    f.t_off = 50.0;
+    r.scenario.faults.signals = {f};
+    r.result.robots[1].convergence = {{0.0, 20.0, std::nullopt}, {50.0, 100.0, robot2}};
+    r.result.robots[2].convergence = {{0.0, 20.0, std::nullopt}, {50.0, 100.0, robot3}};
+    return r;
+  };
+  const ClaimSpec& spec = Spec("hu-twice-slower-at-high-severity");
+  Study st;
+  st.runs.push_back(run(RunId(PaperLaw::kHu, Severity::kHigh), 9.0, std::nullopt));
+  st.runs.push_back(run(RunId(PaperLaw::kProposed, Severity::kHigh), 4.0, std::nullopt));
+  Claim c = CheckClaim(spec, st);
+  BOOST_TEST((c.decision == Decision::kNotDecided));  // robot 3: neither law brings it in
+  BOOST_TEST(c.evidence == "after t = 50 s: robot 2: Hu 9.00 s, proposed 4.00 s; robot 3: Hu never, proposed never; ");
+  BOOST_TEST(c.values["2"]["hu"].get<double>() == 9.0);
+  BOOST_TEST(c.values["3"]["proposed"].is_null());
+
+  st.runs[0] = run(RunId(PaperLaw::kHu, Severity::kHigh), 9.0, 3.0);
+  BOOST_TEST((CheckClaim(spec, st).decision == Decision::kNotSupported));
+  st.runs[1] = run(RunId(PaperLaw::kProposed, Severity::kHigh), 4.0, 1.0);
+  BOOST_TEST((CheckClaim(spec, st).decision == Decision::kSupported));
+}
