@@ -139,9 +139,9 @@ SweepSpec LoadSweepSpec(const std::string& path) {
     else if (l.IsSequence()) for (const auto& e : l) names.push_back(e.IsScalar() ? e.Scalar() : FlowText(e));
     else top.Fail("laws", "expected a law or a list of laws");
     for (const auto& n : names) {
-      if (std::find(LawNames().begin(), LawNames().end(), n) == LawNames().end()) {
+      if (!Laws().Find(n)) {
         const std::string near = NearestName(n, LawNames());
-        top.Fail("laws", fmt::format("unknown law '{}'; expected one of proposed, lv, hu, none{}", n,
+        top.Fail("laws", fmt::format("unknown law '{}'; expected one of {}{}", n, JoinNames(LawNames()),
                                      near.empty() ? "" : "; did you mean '" + near + "'?"));
       }
       spec.laws.push_back(n);
