@@ -30,10 +30,9 @@ constexpr double kGoalThousandS = 20.0;   // Ipopt, 1,000 robots
 // A request each form can meet (form8 admits lambda_min(Q) < 2 / (1 + m^2) only).
 SynthOptions Case(const std::string& backend, const std::string& form, const std::string& c, double m) {
   SynthOptions o;
-  o.backend = backend.substr(0, backend.find('/'));
-  if (backend.find('/') != std::string::npos) o.algorithm = backend.substr(backend.find('/') + 1);
-  o.form = form;
-  o.objective = c.substr(0, c.find('/'));
+  o.backend = backend;
+  o.form = concord::synthesis::ParseForm(form);
+  o.objective = concord::synthesis::ParseObjective(c.substr(0, c.find('/')));
   o.normalise = c.find("/normalised") != std::string::npos;
   o.qmin = form == "form8" ? 0.5 * 2.0 / (1.0 + m * m) : 1.0;
   return o;
@@ -73,9 +72,9 @@ int main(int argc, char** argv) {
     for (const auto& c : cases)
       for (std::size_t k = 0; k < masses.size(); ++k)
         for (const std::string b : {"ipopt", "nlopt/slsqp", "nlopt/cobyla", "care"}) {
-          if (!concord::synthesis::Supports(b, form, c.substr(0, c.find('/')))) continue;
-          const concord::Agent ag = concord::DoubleIntegratorAgent(static_cast<int>(k) + 1, masses[k]);
           const SynthOptions o = Case(b, form, c, masses[k]);
+          if (!concord::synthesis::Supports(b, o.form, o.objective)) continue;
+          const concord::Agent ag = concord::DoubleIntegratorAgent(static_cast<int>(k) + 1, masses[k]);
           std::vector<double> t;
           AgentResult r;
           for (int i = 0; i < runs; ++i) {
@@ -85,7 +84,7 @@ int main(int argc, char** argv) {
           }
           const double med = Median(t);
           // Analytic answers (unbounded) take no solve; they are not the solver's time.
-          if (b == "ipopt" && r.status != "unbounded" && med > worst_ipopt) {
+          if (b == "ipopt" && r.status != concord::synthesis::Status::kUnbounded && med > worst_ipopt) {
             worst_ipopt = med;
             worst_ipopt_case = fmt::format("{} {} robot {}", form, c, ag.id);
           }
@@ -112,7 +111,7 @@ int main(int argc, char** argv) {
       const AgentResult r = concord::synthesis::SynthesizeAgent(ag.id, ag.A, ag.B,
                                                                 Case("ipopt", form, objective, random_masses[k]));
       slowest = std::max(slowest, Seconds(t1));
-      certified += r.certificate.passed && (r.status == "optimal" || r.status == "feasible");
+      certified += concord::synthesis::Usable(r);
     }
     const double total = Seconds(t0);
     const double per = total / randoms;

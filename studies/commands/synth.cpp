@@ -4,14 +4,14 @@
 
 #include <fmt/format.h>
 
-#include "solvers/common/errors.h"
 #include "lib/scenario/scenario.h"
+#include "solvers/common/errors.h"
 #include "solvers/linalg/certificates.h"
-#include "solvers/nlp/solver.h"
 #include "studies/commands/commands.h"
 #include "studies/common/common.h"
 #include "studies/common/output_dir.h"
 #include "synthesis/network_r.h"
+#include "synthesis/request.h"
 #include "synthesis/synthesis.h"
 
 namespace concord {
@@ -19,7 +19,6 @@ namespace concord {
 namespace {
 
 using synthesis::AgentResult;
-using synthesis::SynthOptions;
 
 nlohmann::json Mat(const Eigen::MatrixXd& M) {
   nlohmann::json a = nlohmann::json::array();
@@ -33,95 +32,80 @@ nlohmann::json Mat(const Eigen::MatrixXd& M) {
 
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(v > 0 ? "inf" : "-inf"); }
 
-nlohmann::json ResultJson(const AgentResult& r) {
-  const auto& c = r.certificate;
+nlohmann::json OrNull(const Eigen::MatrixXd& M) { return M.size() ? Mat(M) : nlohmann::json(nullptr); }
+
+nlohmann::json CertificateJson(const synthesis::Certificate& c) {
   nlohmann::json ev = nlohmann::json::array();
   for (int k = 0; k < c.p_eigenvalues.size(); ++k) ev.push_back(c.p_eigenvalues(k));
+  return {{"passed", c.passed},
+          {"reason", c.reason},
+          {"P_eigenvalues", ev},
+          {"P_asymmetry", c.p_asymmetry},
+          {"condition_max_eigenvalue", c.condition_max_eig},
+          {"qmin_admitted", c.qmin_admitted},
+          {"convergence_rate", c.rate},
+          {"trace_P", c.trace},
+          {"cond_P", Num(c.cond)},
+          {"closed_loop_abscissa", std::isnan(c.closed_loop_abscissa) ? nlohmann::json(nullptr) : Num(c.closed_loop_abscissa)},
+          {"riccati_residual", c.riccati_residual >= 0 ? nlohmann::json(c.riccati_residual) : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json ResultJson(const AgentResult& r) {
+  const int block = r.P.rows() / r.axis_copies;
   return {{"robot", r.robot},
-          {"status", r.status},
+          {"status", ToString(r.status)},
           {"backend", r.backend},
-          {"objective", r.options.objective},
+          {"objective", ToString(r.options.objective)},
           {"objective_value", Num(r.objective)},
           {"supremum_qmin", r.supremum ? Num(*r.supremum) : nlohmann::json(nullptr)},
           {"evidence", r.evidence},
           {"message", r.message},
-          {"certificate",
-           {{"passed", c.passed},
-            {"reason", c.reason},
-            {"P_eigenvalues", ev},
-            {"P_asymmetry", c.p_asymmetry},
-            {"condition_max_eigenvalue", c.condition_max_eig},
-            {"qmin_admitted", c.qmin_admitted},
-            {"convergence_rate", c.rate},
-            {"trace_P", c.trace},
-            {"cond_P", Num(c.cond)},
-            {"closed_loop_abscissa", std::isnan(c.closed_loop_abscissa) ? nlohmann::json(nullptr) : Num(c.closed_loop_abscissa)},
-            {"riccati_residual", c.riccati_residual >= 0 ? nlohmann::json(c.riccati_residual) : nlohmann::json(nullptr)}}},
-          {"P", r.P.size() ? Mat(r.P) : nlohmann::json(nullptr)},
-          {"K", r.K.size() ? Mat(r.K) : nlohmann::json(nullptr)},
-          {"Gamma", r.Gamma.size() ? Mat(r.Gamma) : nlohmann::json(nullptr)},
-          {"Q", r.Q.size() ? Mat(r.Q) : nlohmann::json(nullptr)},
+          {"certificate", CertificateJson(r.certificate)},
+          {"P", OrNull(r.P)},
+          {"K", OrNull(r.K)},
+          {"Gamma", OrNull(r.Gamma)},
+          {"Q", OrNull(r.Q)},
           {"iterations", r.iterations},
           // > 1: the axes decouple exactly and one block of size n / axis_copies was solved.
           {"axis_copies", r.axis_copies},
-          {"solved_as", r.axis_copies > 1 ? fmt::format("{} copies of a {}x{} block", r.axis_copies,
-                                                        r.P.rows() / r.axis_copies, r.P.rows() / r.axis_copies)
+          {"solved_as", r.axis_copies > 1 ? fmt::format("{} copies of a {}x{} block", r.axis_copies, block, block)
                                           : std::string("full problem")},
           {"solver_status", r.solver_status},
           {"wall_time_s", r.wall_time_s}};
 }
 
-}  // namespace
+// Every backend's answer against the first's (--backend all).
+nlohmann::json BackendsJson(const std::vector<AgentResult>& results) {
+  const AgentResult& main = results.front();
+  nlohmann::json cmp = nlohmann::json::array();
+  for (const auto& r : results) {
+    const double d = std::abs(r.objective - main.objective) / std::max(std::abs(main.objective), 1e-300);
+    cmp.push_back({{"backend", r.backend}, {"status", ToString(r.status)}, {"objective_value", Num(r.objective)},
+                   {"relative_difference", std::isfinite(d) ? nlohmann::json(d) : nlohmann::json(nullptr)},
+                   {"certificate_passed", r.certificate.passed}});
+  }
+  return cmp;
+}
 
-int RunSynth(const SynthCommandOptions& o) {
-  const Scenario s = LoadScenario(o.scenario, o.sets);
-  // Validate the request before any output exists.
-  auto bad = [](const std::string& flag, const std::string& what) { throw InputError(flag, "", what); };
-  if (o.form != "form8" && o.form != "proof") bad("--form " + o.form, "expected form8 or proof");
-  bool known = false;
-  for (const auto& name : synthesis::ObjectiveNames()) known |= name == o.objective;
-  if (!known) bad("--objective " + o.objective, "expected feasible, max-qmin, max-rate, min-trace or min-cond");
-  if (!(o.qmin > 0) || !std::isfinite(o.qmin)) bad("--qmin", fmt::format("expected a positive number, found {}", o.qmin));
-  if (!(o.epsilon > 0) || !std::isfinite(o.epsilon)) bad("--epsilon", fmt::format("expected a positive number, found {}", o.epsilon));
-  if (o.gain_convention != "paper" && o.gain_convention != "inverse") bad("--gain-convention " + o.gain_convention, "expected paper or inverse");
-  if (o.backend == "nlopt" || o.backend == "all") {
-    bool ok = false;
-    for (const auto& a : nlp::NloptAlgorithmNames()) ok |= a == o.algorithm;
-    if (!ok) bad("--algorithm " + o.algorithm, "expected slsqp, mma or cobyla");
-    if (o.algorithm == "mma")
-      bad("--algorithm mma", "MMA takes no equality constraints (the Cholesky-slack form of the matrix inequalities) "
-                             "and their eigenvalue form is not smooth: use slsqp, or ipopt");
-  }
-  std::vector<std::string> backends;
-  // Supports() tells NLopt's algorithms apart (COBYLA takes fewer objectives).
-  auto key = [&](const std::string& b) { return b == "nlopt" ? "nlopt/" + o.algorithm : b; };
-  if (o.backend == "all") {
-    for (const auto& b : synthesis::BackendNames())
-      if (synthesis::Supports(key(b), o.form, o.objective)) backends.push_back(b);
-  } else {
-    bool ok = false;
-    for (const auto& b : synthesis::BackendNames()) ok |= b == o.backend;
-    if (!ok) bad("--backend " + o.backend, "expected ipopt, nlopt, care or all");
-    if (!synthesis::Supports(key(o.backend), o.form, o.objective))
-      bad("--backend " + o.backend, fmt::format("the {} backend cannot solve objective {} of form {}{}", key(o.backend),
-                                               o.objective, o.form, o.backend == "care" ? " (care: form proof; feasible, min-trace, max-qmin)"
-                                               : key(o.backend) == "nlopt/cobyla" ? synthesis::CobylaScope() : synthesis::SlsqpScope()));
-    backends.push_back(o.backend);
-  }
-  for (const auto& b : backends) {
-    if (b == "care") continue;
-    try {
-      auto solver = nlp::MakeSolver(b);
-      if (!solver->enabled()) bad("--backend " + b, "this backend is not usable in this build");
-    } catch (const std::invalid_argument& e) {
-      bad("--backend " + b, e.what());
-    }
-  }
+std::string RobotLine(int id, const std::vector<AgentResult>& results) {
+  const AgentResult& main = results.front();
+  const Eigen::VectorXd& ev = main.certificate.p_eigenvalues;
+  std::string line = fmt::format("  robot {}: {:<10} {:<12} objective {:<14.9g}", id, main.status, main.backend, main.objective);
+  line += fmt::format(" lambda(P) [{:.4g}, {:.4g}]", ev.size() ? ev(0) : NAN, ev.size() ? ev.maxCoeff() : NAN);
+  if (main.supremum) line += fmt::format(" sup lambda_min(Q) {:.9g}", *main.supremum);
+  for (std::size_t k = 1; k < results.size(); ++k)
+    line += fmt::format("  | {} {} {:.9g}", results[k].backend, results[k].status, results[k].objective);
+  return line;
+}
+
+// The robots to synthesise, each controllable (Assumption 2) and stabilisable.
+std::vector<int> CheckedRobots(const Scenario& s, const SynthCommandOptions& o) {
   std::vector<int> robots = o.robots;
   if (robots.empty())
     for (const auto& [id, a] : s.robots) robots.push_back(id);
   for (int id : robots) {
-    if (!s.robots.count(id)) bad(fmt::format("--robots {}", id), fmt::format("the scenario has robots 1..{}", s.followers()));
+    if (!s.robots.count(id))
+      throw InputError(fmt::format("--robots {}", id), "", fmt::format("the scenario has robots 1..{}", s.followers()));
     const Agent& a = s.robots.at(id);
     const auto ctrb = linalg::ControllabilityRank(a.A, a.B);
     if (!ctrb.full_rank) {
@@ -138,66 +122,11 @@ int RunSynth(const SynthCommandOptions& o) {
       throw InputError(o.scenario, fmt::format("robots.{}", id),
                        fmt::format("(A, B) of robot {} is not stabilisable: {}", id, stab.message));
   }
-  OutputDir out(o.out, o.force);
+  return robots;
+}
 
-  SynthOptions so;
-  so.form = o.form;
-  so.objective = o.objective;
-  so.qmin = o.qmin;
-  so.epsilon = o.epsilon;
-  so.normalise = o.normalise;
-  so.algorithm = o.algorithm;
-  so.gain_convention = o.gain_convention;
-
-  GainSet gains = s.gains;  // robots not synthesised keep the scenario's gains
-  gains.convention = o.gain_convention;
-  std::map<int, std::string> notes;
-  for (const auto& [id, g] : gains.robots) notes[id] = "from the scenario's gains file " + s.gains_file;
-  nlohmann::json robots_json = nlohmann::json::array();
-  int failed = 0;
-  std::cout << fmt::format("synth: form {}, objective {}{}, backend {}\n", o.form, o.objective,
-                           o.objective == "max-qmin" ? "" : fmt::format(" (qmin {})", o.qmin), o.backend);
-  for (int id : robots) {
-    const Agent& a = s.robots.at(id);
-    std::vector<AgentResult> results;
-    for (const auto& b : backends) {
-      so.backend = b;
-      results.push_back(synthesis::SynthesizeAgent(id, a.A, a.B, so));
-    }
-    const AgentResult& main = results.front();
-    nlohmann::json rj = ResultJson(main);
-    if (results.size() > 1) {
-      nlohmann::json cmp = nlohmann::json::array();
-      for (const auto& r : results) {
-        const double d = std::abs(r.objective - main.objective) / std::max(std::abs(main.objective), 1e-300);
-        cmp.push_back({{"backend", r.backend}, {"status", r.status}, {"objective_value", Num(r.objective)},
-                       {"relative_difference", std::isfinite(d) ? nlohmann::json(d) : nlohmann::json(nullptr)},
-                       {"certificate_passed", r.certificate.passed}});
-      }
-      rj["backends"] = cmp;
-    }
-    robots_json.push_back(rj);
-    const bool usable = main.certificate.passed && (main.status == "optimal" || main.status == "feasible");
-    if (usable) {
-      AgentGains g;
-      g.P = main.P;
-      g.K = main.K;
-      g.Gamma = main.Gamma;
-      g.Q = main.Q;
-      gains.robots[id] = g;
-      notes[id] = fmt::format("synthesised: {} {} by {}, {}", o.form, o.objective, main.backend, main.status);
-    } else {
-      notes[id] = fmt::format("synthesis {} ({}); kept the scenario's gains", main.status, main.backend);
-    }
-    if (main.status == "failed") ++failed;
-    std::string line = fmt::format("  robot {}: {:<10} {:<12} objective {:<14.9g}", id, main.status, main.backend, main.objective);
-    line += fmt::format(" lambda(P) [{:.4g}, {:.4g}]", main.certificate.p_eigenvalues.size() ? main.certificate.p_eigenvalues(0) : NAN,
-                        main.certificate.p_eigenvalues.size() ? main.certificate.p_eigenvalues.maxCoeff() : NAN);
-    if (main.supremum) line += fmt::format(" sup lambda_min(Q) {:.9g}", *main.supremum);
-    for (std::size_t k = 1; k < results.size(); ++k)
-      line += fmt::format("  | {} {} {:.9g}", results[k].backend, results[k].status, results[k].objective);
-    std::cout << line << "\n";
-  }
+// r (L + G) >= I under both readings, printed and for synth.json.
+nlohmann::json NetworkJson(const Scenario& s) {
   nlohmann::json network = nlohmann::json::array();
   for (const std::string reading : {"eigenvalues", "symmetric_part"}) {
     const auto rr = synthesis::MinimalR(s.graph, reading);
@@ -205,23 +134,83 @@ int RunSynth(const SynthCommandOptions& o) {
                        {"lambda", rr.lambda}, {"detail", rr.detail}, {"scenario_r", s.law.r.all}});
     std::cout << fmt::format("  network: r (L + G) >= I, {} reading: {}\n", reading, rr.detail);
   }
-  const nlohmann::json doc = {
-      {"schema", "concord.synth/1"},
-      {"options",
-       {{"form", o.form}, {"objective", o.objective}, {"qmin", o.qmin}, {"epsilon", o.epsilon},
-        {"normalise", o.normalise}, {"backend", o.backend}, {"algorithm", o.algorithm},
-        {"gain_convention", o.gain_convention}, {"robots", robots}}},
-      {"robots", robots_json},
-      {"network", network},
-      {"scenario", YamlToJson(ToYaml(s))},
-      {"overrides", o.sets},
-      {"versions", VersionsJson()}};
-  WriteText(out / "synth.json", doc.dump(2) + "\n");
+  return network;
+}
+
+// The request as written, every robot's answer, the network's r, the scenario.
+nlohmann::json SynthJson(const SynthCommandOptions& o, const Scenario& s, const std::vector<int>& robots,
+                         const nlohmann::json& robots_json) {
+  return {{"schema", "concord.synth/1"},
+          {"options",
+           {{"form", o.form}, {"objective", o.objective}, {"qmin", o.qmin}, {"epsilon", o.epsilon},
+            {"normalise", o.normalise}, {"backend", o.backend}, {"algorithm", o.algorithm},
+            {"gain_convention", o.gain_convention}, {"robots", robots}}},
+          {"robots", robots_json},
+          {"network", NetworkJson(s)},
+          {"scenario", YamlToJson(ToYaml(s))},
+          {"overrides", o.sets},
+          {"versions", VersionsJson()}};
+}
+
+// The synthesised gains replace the scenario's where the answer is usable.
+struct GainsOut {
+  GainSet gains;
+  std::map<int, std::string> notes;
+  void Take(int id, const AgentResult& main) {
+    if (!synthesis::Usable(main)) {
+      notes[id] = fmt::format("synthesis {} ({}); kept the scenario's gains", main.status, main.backend);
+      return;
+    }
+    AgentGains g;
+    g.P = main.P;
+    g.K = main.K;
+    g.Gamma = main.Gamma;
+    g.Q = main.Q;
+    gains.robots[id] = g;
+    notes[id] = fmt::format("synthesised: {} {} by {}, {}", main.options.form, main.options.objective, main.backend,
+                            main.status);
+  }
+};
+
+}  // namespace
+
+int RunSynth(const SynthCommandOptions& o) {
+  const Scenario s = LoadScenario(o.scenario, o.sets);
+  // Validate the request before any output exists.
+  const synthesis::ResolvedRequest request = synthesis::ResolveRequest(
+      {o.form, o.objective, o.qmin, o.epsilon, o.normalise, o.backend, o.algorithm, o.gain_convention}, {});
+  const std::vector<int> robots = CheckedRobots(s, o);
+  OutputDir out(o.out, o.force);
+
+  GainsOut g{s.gains, {}};  // robots not synthesised keep the scenario's gains
+  g.gains.convention = o.gain_convention;
+  for (const auto& [id, gains] : g.gains.robots) g.notes[id] = "from the scenario's gains file " + s.gains_file;
+  nlohmann::json robots_json = nlohmann::json::array();
+  int failed = 0;
+  std::cout << fmt::format("synth: form {}, objective {}{}, backend {}\n", o.form, o.objective,
+                           request.options.objective == synthesis::Objective::kMaxQmin ? "" : fmt::format(" (qmin {})", o.qmin),
+                           o.backend);
+  for (int id : robots) {
+    const Agent& a = s.robots.at(id);
+    std::vector<AgentResult> results;
+    synthesis::SynthOptions so = request.options;
+    for (const auto& b : request.backends) {
+      so.backend = b;
+      results.push_back(synthesis::SynthesizeAgent(id, a.A, a.B, so));
+    }
+    nlohmann::json rj = ResultJson(results.front());
+    if (results.size() > 1) rj["backends"] = BackendsJson(results);
+    robots_json.push_back(rj);
+    g.Take(id, results.front());
+    failed += results.front().status == synthesis::Status::kFailed;
+    std::cout << RobotLine(id, results) << "\n";
+  }
+  WriteText(out / "synth.json", SynthJson(o, s, robots, robots_json).dump(2) + "\n");
   WriteText(out / "gains.yaml",
-            GainsToYaml(gains, fmt::format("Gains written by concord synth {}: form {}, objective {}, backend {}.\n"
-                                           "K = -B^T P and Gamma = P B B^T P under convention '{}' (inverse: with P^-1).",
-                                           ConcordVersion(), o.form, o.objective, o.backend, o.gain_convention),
-                        notes));
+            GainsToYaml(g.gains, fmt::format("Gains written by concord synth {}: form {}, objective {}, backend {}.\n"
+                                             "K = -B^T P and Gamma = P B B^T P under convention '{}' (inverse: with P^-1).",
+                                             ConcordVersion(), o.form, o.objective, o.backend, o.gain_convention),
+                        g.notes));
   out.Commit();
   std::cout << "outputs: " << out.final_path().string() << "\n";
   return failed ? 1 : 0;

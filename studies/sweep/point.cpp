@@ -11,6 +11,7 @@
 #include "lib/scenario/scenario.h"
 #include "lib/network/simulation.h"
 #include "synthesis/network_r.h"
+#include "synthesis/request.h"
 #include "synthesis/synthesis.h"
 
 namespace concord {
@@ -87,20 +88,16 @@ void AppendMatrix(std::string& key, const Eigen::MatrixXd& M) {
 
 // Robots' gains re-designed by the synthesis library (synth's choices, the spec's options).
 void Resynthesise(const SweepSpec& spec, Scenario& s) {
-  synthesis::SynthOptions so;
-  so.form = spec.synthesis.form;
-  so.objective = spec.synthesis.objective;
-  so.qmin = spec.synthesis.qmin;
-  so.epsilon = spec.synthesis.epsilon;
-  so.normalise = spec.synthesis.normalise;
-  so.backend = spec.synthesis.backend;
-  so.gain_convention = spec.synthesis.gain_convention;
+  const SweepSynthesis& w = spec.synthesis;
+  const synthesis::SynthOptions so = synthesis::ResolveRequest(
+      {w.form, w.objective, w.qmin, w.epsilon, w.normalise, w.backend, "slsqp", w.gain_convention},
+      {"sweep spec", "synthesis"}).options;
   GainSet gains = s.gains;
   gains.convention = so.gain_convention;
   gains.source = "resynthesised per point";
   for (const auto& [id, a] : s.robots) {
     const auto r = synthesis::SynthesizeAgent(id, a.A, a.B, so);
-    if (!r.certificate.passed || (r.status != "optimal" && r.status != "feasible"))
+    if (!synthesis::Usable(r))
       throw std::runtime_error(fmt::format("synthesis of robot {} ({} {} by {}): {}{}", id, so.form, so.objective,
                                            r.backend, r.status, r.message.empty() ? "" : ", " + r.message));
     AgentGains g;

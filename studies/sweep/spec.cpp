@@ -172,8 +172,8 @@ SweepSpec LoadSweepSpec(const std::string& path) {
   spec.synthesis.normalise = syn.Bool("normalise", false);
   spec.synthesis.backend = syn.Choice("backend", "ipopt", {"ipopt", "nlopt", "care"});
   spec.synthesis.gain_convention = syn.Choice("gain_convention", "paper", {"paper", "inverse"});
-  if (!synthesis::Supports(spec.synthesis.backend == "nlopt" ? "nlopt/slsqp" : spec.synthesis.backend,
-                           spec.synthesis.form, spec.synthesis.objective))
+  if (!synthesis::Supports(synthesis::BackendName(spec.synthesis.backend, "slsqp"), synthesis::ParseForm(spec.synthesis.form),
+                           synthesis::ParseObjective(spec.synthesis.objective)))
     syn.Fail("backend", fmt::format("the {} backend cannot solve objective {} of form {}", spec.synthesis.backend,
                                     spec.synthesis.objective, spec.synthesis.form));
   syn.Finish();

@@ -59,7 +59,7 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s) {
                         "symmetric part (P is used as given)"));
     lmax_p.push_back(ev(ev.size() - 1));
     for (const std::string form : {"form8", "proof"}) {
-      const double q = synthesis::AdmittedQmin(form, a.A, a.B, P);
+      const double q = synthesis::AdmittedQmin(synthesis::ParseForm(form), a.A, a.B, P);
       (form == "form8" ? admitted_form8 : admitted_proof).push_back(q);
       out.push_back(Robot(form == "form8" ? "lmi_form8" : "lmi_proof_form", i, q > 0, q,
                           fmt::format("-lambda_max of the symmetric part of {} = {:.6g}: the largest lambda_min(Q) "
@@ -73,8 +73,8 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s) {
       if (form == "form8") {
         const auto bound = synthesis::Form8NullSpaceBound(a.A, a.B);
         synthesis::SynthOptions o;
-        o.form = "form8";
-        o.objective = "max-qmin";
+        o.form = synthesis::Form::kForm8;
+        o.objective = synthesis::Objective::kMaxQmin;
         const auto best = synthesis::SynthesizeAgent(i, a.A, a.B, o);
         sup = fmt::format("supremum over every P: {}{}",
                           best.supremum ? fmt::format("{:.9g} (concord synth max-qmin, {})", *best.supremum, best.status)
@@ -133,7 +133,7 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s) {
 
 double ProofQbarMin(const Scenario& s) {
   double qbar = INFINITY;
-  for (const auto& [i, a] : s.robots) qbar = std::min(qbar, synthesis::AdmittedQmin("proof", a.A, a.B, s.gains.robots.at(i).P));
+  for (const auto& [i, a] : s.robots) qbar = std::min(qbar, synthesis::AdmittedQmin(synthesis::Form::kProof, a.A, a.B, s.gains.robots.at(i).P));
   return qbar;
 }
 

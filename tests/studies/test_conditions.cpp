@@ -33,7 +33,7 @@ Scenario Make(const Eigen::MatrixXd& P1, const std::string& topology, const Eige
   const Agent a = DoubleIntegratorAgent(2, 1.0);
   synthesis::SynthOptions o;
   o.backend = "care";
-  o.objective = "min-trace";
+  o.objective = synthesis::Objective::kMinTrace;
   const Eigen::MatrixXd P2 = synthesis::SynthesizeAgent(2, a.A, a.B, o).P;
   std::ofstream(dir / "gains.yaml") << "robots:\n  1: {P: " << MatrixText(P1)
                                     << (K1.size() ? ", K: " + MatrixText(K1) : std::string()) << "}\n  2: {P: "
@@ -54,7 +54,7 @@ Eigen::MatrixXd Riccati(double q) {
   const Agent a = DoubleIntegratorAgent(1, 1.0);
   synthesis::SynthOptions o;
   o.backend = "care";
-  o.objective = "feasible";
+  o.objective = synthesis::Objective::kFeasible;
   o.qmin = q;
   return synthesis::SynthesizeAgent(1, a.A, a.B, o).P;
 }
@@ -104,7 +104,7 @@ BOOST_AUTO_TEST_CASE(a_P_violating_each_form) {
   // and a form-8 answer passes form 8
   const Agent a = DoubleIntegratorAgent(1, 1.0);
   synthesis::SynthOptions o;
-  o.form = "form8";
+  o.form = synthesis::Form::kForm8;
   o.qmin = 0.5;
   const auto r = synthesis::SynthesizeAgent(1, a.A, a.B, o);
   BOOST_REQUIRE(r.certificate.passed);

@@ -7,6 +7,7 @@
 
 #include "lib/model/agent.h"
 #include "lib/model/graph.h"
+#include "solvers/common/errors.h"
 #include "solvers/linalg/certificates.h"
 #include "solvers/nlp/solver.h"
 #include "synthesis/network_r.h"
@@ -24,10 +25,9 @@ double Rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 
 
 SynthOptions Opt(const std::string& backend, const std::string& form, const std::string& objective, double qmin = 1.0) {
   SynthOptions o;
-  o.backend = backend.substr(0, backend.find('/'));
-  if (backend.find('/') != std::string::npos) o.algorithm = backend.substr(backend.find('/') + 1);
-  o.form = form;
-  o.objective = objective;
+  o.backend = backend;
+  o.form = ParseForm(form);
+  o.objective = ParseObjective(objective);
   o.qmin = qmin;
   return o;
 }
@@ -58,7 +58,7 @@ BOOST_DATA_TEST_CASE(scalar_proof_min_trace, bdata::make(std::vector<std::string
   SynthOptions o = Opt(backend, "proof", "min-trace", q);
   const AgentResult r = SynthesizeAgent(1, M1(a), M1(b), o);
   BOOST_TEST_INFO(r.message);
-  BOOST_REQUIRE(r.status == "optimal");
+  BOOST_REQUIRE(r.status == Status::kOptimal);
   const double qe = q + o.epsilon;
   const double p = (a + std::sqrt(a * a + 2 * b * b * qe)) / (2 * b * b);
   BOOST_TEST(Rel(r.P(0, 0), p) < 1e-6, backend << ": " << r.P(0, 0) << " vs " << p);
@@ -74,14 +74,14 @@ BOOST_DATA_TEST_CASE(scalar_proof_normalised_max_qmin, bdata::make(std::vector<s
   o.normalise = true;
   const AgentResult r = SynthesizeAgent(1, M1(a), M1(b), o);
   BOOST_TEST_INFO(r.message);
-  BOOST_REQUIRE(r.status == "optimal");
+  BOOST_REQUIRE(r.status == Status::kOptimal);
   BOOST_TEST(Rel(r.objective, 2 * b * b - 2 * a) < 1e-6, backend << ": " << r.objective);
 }
 
 BOOST_AUTO_TEST_CASE(proof_max_qmin_is_unbounded_without_normalising) {
   const Agent ag = DoubleIntegratorAgent(1, 0.5);
   const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, Opt("ipopt", "proof", "max-qmin"));
-  BOOST_TEST(r.status == "unbounded");
+  BOOST_TEST(r.status == Status::kUnbounded);
   BOOST_TEST(r.evidence.find("every q") != std::string::npos);
 }
 
@@ -102,7 +102,7 @@ BOOST_DATA_TEST_CASE(form8_max_qmin_reaches_the_bound, bdata::make(std::vector<s
   const Agent ag = DoubleIntegratorAgent(1, m);
   const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, Opt(backend, "form8", "max-qmin"));
   BOOST_TEST_INFO(r.message << " " << r.evidence);
-  BOOST_TEST((r.status == "optimal" || r.status == "feasible"));
+  BOOST_TEST((r.status == Status::kOptimal || r.status == Status::kFeasible));
   BOOST_TEST(r.certificate.passed);
   BOOST_TEST(r.objective <= 2.0 / (1 + m * m) + 1e-9);
   BOOST_TEST(Rel(r.objective, 2.0 / (1 + m * m)) < 1e-4, backend << ": " << r.objective);
@@ -112,7 +112,7 @@ BOOST_AUTO_TEST_CASE(form8_infeasible_request_reports_the_supremum) {
   // Theorem 1 asks lambda_min(Q) > 2; form (8) never admits it for these robots.
   const Agent ag = DoubleIntegratorAgent(1, 0.2);
   const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, Opt("ipopt", "form8", "feasible", 2.5));
-  BOOST_TEST(r.status == "infeasible", r.status << ": " << r.message);
+  BOOST_TEST(r.status == Status::kInfeasible, r.status << ": " << r.message);
   BOOST_REQUIRE(r.supremum.has_value());
   BOOST_TEST(*r.supremum <= 2.0 / (1 + 0.04) + 1e-9);
   BOOST_TEST(r.evidence.find("null space") != std::string::npos);
@@ -123,11 +123,11 @@ BOOST_DATA_TEST_CASE(backends_agree_on_the_paper_robots_min_trace,
   for (double m : {0.2, 10.0, 2.0, 0.5}) {
     const Agent ag = DoubleIntegratorAgent(1, m);
     const AgentResult ref = SynthesizeAgent(1, ag.A, ag.B, Opt("care", "proof", "min-trace", 3.0));
-    BOOST_REQUIRE(ref.status == "optimal");
+    BOOST_REQUIRE(ref.status == Status::kOptimal);
     BOOST_TEST(ref.certificate.riccati_residual < 1e-10);
     const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, Opt(backend, "proof", "min-trace", 3.0));
     BOOST_TEST_INFO(backend << " m = " << m << ": " << r.message);
-    BOOST_TEST(r.status == "optimal");
+    BOOST_TEST(r.status == Status::kOptimal);
     BOOST_TEST(Rel(r.objective, ref.objective) < 1e-6, backend << " m = " << m << ": " << r.objective << " vs " << ref.objective);
   }
 }
@@ -156,8 +156,8 @@ BOOST_AUTO_TEST_CASE(every_objective_on_a_paper_robot) {
       const double q = form == "form8" ? 0.2 : 1.0;  // form8's supremum here is 0.4
       const AgentResult r = SynthesizeAgent(3, ag.A, ag.B, Opt("ipopt", form, obj, q));
       BOOST_TEST_INFO(form << " " << obj << ": " << r.status << " " << r.message << " " << r.evidence);
-      BOOST_TEST((r.status == "optimal" || r.status == "feasible" || r.status == "unbounded"));
-      if (r.status != "unbounded") BOOST_TEST(r.certificate.passed);
+      BOOST_TEST((r.status == Status::kOptimal || r.status == Status::kFeasible || r.status == Status::kUnbounded));
+      if (r.status != Status::kUnbounded) BOOST_TEST(r.certificate.passed);
     }
 }
 
@@ -206,7 +206,7 @@ BOOST_DATA_TEST_CASE(backends_agree_on_the_paper_robots,
     const Agent ag = DoubleIntegratorAgent(static_cast<int>(k) + 1, m);
     std::vector<std::string> backends;
     for (const std::string b : {"care", "ipopt", "nlopt/slsqp", "nlopt/cobyla"})
-      if (Supports(b, form, c.substr(0, c.find('/')))) backends.push_back(b);
+      if (Supports(b, ParseForm(form), ParseObjective(c.substr(0, c.find('/'))))) backends.push_back(b);
     BOOST_REQUIRE(!backends.empty());
     const AgentResult ref = SynthesizeAgent(ag.id, ag.A, ag.B, PaperCase(backends.front(), form, c, m));
     for (const auto& b : backends) {
@@ -217,12 +217,12 @@ BOOST_DATA_TEST_CASE(backends_agree_on_the_paper_robots,
       BOOST_TEST_MESSAGE(form << " " << c << " m=" << m << " " << b << ": " << r.status << " " << std::setprecision(10)
                               << r.objective << " ref " << ref.objective << " | " << r.message << " | " << r.evidence);
       BOOST_TEST(r.status == ref.status);
-      BOOST_TEST(r.status != "failed");
-      if (r.status == "unbounded") continue;
+      BOOST_TEST(r.status != Status::kFailed);
+      if (r.status == Status::kUnbounded) continue;
       BOOST_TEST(r.certificate.passed, r.certificate.reason);
       // Feasible answers (the feasibility objective, and optima that are not attained, e.g. proof
       // min-cond, whose infimum 1 is approached as P grows) are certified, not compared.
-      if (r.status == "feasible") continue;
+      if (r.status == Status::kFeasible) continue;
       const double tol = b == "nlopt/cobyla" ? 1e-4 : 1e-6;
       BOOST_TEST(Rel(r.objective, ref.objective) < tol);
     }
@@ -257,18 +257,19 @@ BOOST_AUTO_TEST_CASE(care_solutions_are_stabilising_on_the_paper_robots) {
 // min-cond", "--backend nlopt --form form8 --objective max-rate"): backends that do not reach the
 // agreement bar are not offered.
 BOOST_AUTO_TEST_CASE(supports_refuses_what_does_not_reach_the_bar) {
-  for (const std::string form : {"form8", "proof"})
-    for (const auto& obj : ObjectiveNames())
-      BOOST_TEST(Supports("nlopt/cobyla", form, obj) == !(form == "proof" && obj == "min-cond"), form << " " << obj);
-  for (const std::string obj : {"max-rate", "min-cond"}) BOOST_TEST(!Supports("nlopt/slsqp", "form8", obj));
-  for (const std::string obj : {"max-qmin", "min-cond"}) BOOST_TEST(!Supports("nlopt/slsqp", "proof", obj));
-  for (const std::string obj : {"feasible", "max-qmin", "min-trace"}) BOOST_TEST(Supports("nlopt/slsqp", "form8", obj));
-  for (const std::string obj : {"feasible", "max-rate", "min-trace"}) BOOST_TEST(Supports("nlopt/slsqp", "proof", obj));
+  using O = Objective;
+  for (Form form : AllForms())
+    for (Objective obj : AllObjectives())
+      BOOST_TEST(Supports("nlopt/cobyla", form, obj) == !(form == Form::kProof && obj == O::kMinCond), form << " " << obj);
+  for (O obj : {O::kMaxRate, O::kMinCond}) BOOST_TEST(!Supports("nlopt/slsqp", Form::kForm8, obj));
+  for (O obj : {O::kMaxQmin, O::kMinCond}) BOOST_TEST(!Supports("nlopt/slsqp", Form::kProof, obj));
+  for (O obj : {O::kFeasible, O::kMaxQmin, O::kMinTrace}) BOOST_TEST(Supports("nlopt/slsqp", Form::kForm8, obj));
+  for (O obj : {O::kFeasible, O::kMaxRate, O::kMinTrace}) BOOST_TEST(Supports("nlopt/slsqp", Form::kProof, obj));
   const Agent ag = DoubleIntegratorAgent(1, 2.0);
-  BOOST_CHECK_THROW(SynthesizeAgent(1, ag.A, ag.B, Opt("nlopt/cobyla", "proof", "min-cond")), std::invalid_argument);
-  BOOST_CHECK_THROW(SynthesizeAgent(1, ag.A, ag.B, Opt("nlopt/slsqp", "form8", "max-rate", 0.2)), std::invalid_argument);
-  BOOST_TEST(CobylaScope().find("min-cond") != std::string::npos);
-  BOOST_TEST(SlsqpScope().find("max-rate") != std::string::npos);
+  BOOST_CHECK_THROW(SynthesizeAgent(1, ag.A, ag.B, Opt("nlopt/cobyla", "proof", "min-cond")), InputError);
+  BOOST_CHECK_THROW(SynthesizeAgent(1, ag.A, ag.B, Opt("nlopt/slsqp", "form8", "max-rate", 0.2)), InputError);
+  BOOST_TEST(SynthBackends().Get("nlopt/cobyla").scope.find("min-cond") != std::string::npos);
+  BOOST_TEST(SynthBackends().Get("nlopt/slsqp").scope.find("max-rate") != std::string::npos);
 }
 
 // The paper's robots, state (x, y, vx, vy): A = A1 ⊗ I2 with A1 = [[0, 1], [0, −1/m]], B Bᵀ =
@@ -293,7 +294,7 @@ BOOST_AUTO_TEST_CASE(axis_decoupling_only_where_exact) {
   BOOST_TEST(P(0, 1) == 0.0);
   BOOST_TEST(P(0, 3) == 0.0);
   // M(P1 ⊗ I) = M1(P1) ⊗ I for both forms.
-  for (const std::string form : {"form8", "proof"})
+  for (Form form : AllForms())
     BOOST_TEST((ConditionMatrix(form, ag.A, ag.B, P) - d->Expand(ConditionMatrix(form, d->A1, d->B1, P1))).norm() < 1e-14);
   // Per-axis Q = diag(1, 3) ⊗ I2 still decouples; a coupling or unequal axes do not.
   Eigen::MatrixXd Q = Eigen::Vector4d(1, 1, 3, 3).asDiagonal();
@@ -322,8 +323,8 @@ BOOST_AUTO_TEST_CASE(reduced_and_full_problems_agree) {
       BOOST_TEST_INFO(c << " m = " << m << ": " << reduced.objective << " vs " << full.objective << " " << full.message);
       BOOST_TEST(reduced.axis_copies == 2);
       BOOST_TEST(full.axis_copies == 1);
-      BOOST_TEST(reduced.status == "optimal");
-      BOOST_TEST(full.status == "optimal");
+      BOOST_TEST(reduced.status == Status::kOptimal);
+      BOOST_TEST(full.status == Status::kOptimal);
       BOOST_TEST(Rel(reduced.objective, full.objective) < 1e-6);
     }
   // A Q coupling the axes: solved in full, and certified for that Q.
@@ -334,9 +335,9 @@ BOOST_AUTO_TEST_CASE(reduced_and_full_problems_agree) {
   o.Q = Q;
   const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, o);
   BOOST_TEST(r.axis_copies == 1);
-  BOOST_TEST(r.status == "optimal", r.message);
+  BOOST_TEST(r.status == Status::kOptimal, r.message);
   BOOST_TEST(r.certificate.passed);
-  BOOST_TEST(linalg::MaxEigSym(ConditionMatrix("form8", ag.A, ag.B, r.P) + Q) < 0.0);
+  BOOST_TEST(linalg::MaxEigSym(ConditionMatrix(Form::kForm8, ag.A, ag.B, r.P) + Q) < 0.0);
 }
 
 // Form (8) max-rate over floors from 10% to 90% of the supremum 2 / (1 + m²): Ipopt on the full
@@ -351,8 +352,8 @@ BOOST_AUTO_TEST_CASE(form8_max_rate_over_floors) {
       const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, o);
       const AgentResult c = SynthesizeAgent(1, ag.A, ag.B, Opt("nlopt/cobyla", "form8", "max-rate", o.qmin));
       BOOST_TEST_INFO("m = " << m << " floor " << o.qmin << ": " << r.objective << " vs " << c.objective << " " << r.message);
-      BOOST_TEST(r.status == "optimal");
-      BOOST_TEST(c.status == "optimal");
+      BOOST_TEST(r.status == Status::kOptimal);
+      BOOST_TEST(c.status == Status::kOptimal);
       BOOST_TEST(r.certificate.qmin_admitted >= o.qmin * (1 - 1e-9));
       BOOST_TEST(Rel(c.objective, r.objective) < 1e-4);
     }
@@ -366,12 +367,12 @@ BOOST_AUTO_TEST_CASE(cobyla_in_full_never_claims_optimal) {
   o.decouple = false;
   const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, o);
   BOOST_TEST(r.axis_copies == 1);
-  BOOST_TEST(r.status != "optimal");
-  if (r.status == "feasible") BOOST_TEST(r.certificate.passed);
+  BOOST_TEST(r.status != Status::kOptimal);
+  if (r.status == Status::kFeasible) BOOST_TEST(r.certificate.passed);
   o.decouple = true;
   const AgentResult b = SynthesizeAgent(1, ag.A, ag.B, o);
   BOOST_TEST(b.axis_copies == 2);
-  BOOST_TEST(b.status == "optimal", b.message);
+  BOOST_TEST(b.status == Status::kOptimal, b.message);
 }
 
 // Form (8), scalar: 2 a p − 2 b² < −q. For a < 0 the largest q at p is 2 b² + 2 |a| p, so
@@ -382,16 +383,16 @@ BOOST_AUTO_TEST_CASE(cobyla_in_full_never_claims_optimal) {
 BOOST_AUTO_TEST_CASE(scalar_form8_max_rate_runs_to_p_zero) {
   const AgentResult r = SynthesizeAgent(1, M1(-1.0), M1(1.0), Opt("ipopt", "form8", "max-rate", 0.5));
   BOOST_TEST_INFO(r.status << " " << r.message << " " << r.evidence << " P = " << r.P);
-  BOOST_TEST(r.status == "unbounded");
+  BOOST_TEST(r.status == Status::kUnbounded);
 }
 
 BOOST_AUTO_TEST_CASE(supports_names_each_nlopt_algorithm) {
-  for (const std::string form : {"form8", "proof"})
-    for (const auto& obj : ObjectiveNames()) {
+  for (Form form : AllForms())
+    for (Objective obj : AllObjectives()) {
       BOOST_TEST(!Supports("nlopt/mma", form, obj));
-      BOOST_TEST(Supports("nlopt", form, obj) == Supports("nlopt/slsqp", form, obj));
+      BOOST_TEST(Supports(BackendName("nlopt", "slsqp"), form, obj) == Supports("nlopt/slsqp", form, obj));
       BOOST_TEST(Supports("ipopt", form, obj));
     }
-  BOOST_TEST(!Supports("gurobi", "proof", "feasible"));
-  BOOST_TEST(!Supports("care", "form8", "feasible"));
+  BOOST_TEST(!Supports("gurobi", Form::kProof, Objective::kFeasible));
+  BOOST_TEST(!Supports("care", Form::kForm8, Objective::kFeasible));
 }

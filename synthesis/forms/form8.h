@@ -1,0 +1,28 @@
+// Condition (8) as printed: A P + P Aᵀ − 2 B Bᵀ < −Q. Linear in P, so every formulation of it is
+// convex; its natural gain is −BᵀP⁻¹ (DESIGN.md), and λ_min(Q) is bounded for every P where A is
+// singular (Form8NullSpaceBound).
+#pragma once
+
+#include <optional>
+
+#include "synthesis/forms/form.h"
+
+namespace concord::synthesis {
+
+class Form8Form final : public ConditionForm {
+ public:
+  Form id() const override { return Form::kForm8; }
+  Eigen::MatrixXd Matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& P) const override;
+  PolyMatrix Matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const PolyMatrix& P) const override;
+  // The inverse of the proof form's Riccati solution X: A X⁻¹ + X⁻¹ Aᵀ − 2 B Bᵀ = −X⁻¹ Q X⁻¹ < 0.
+  Eigen::MatrixXd StartingP(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double q) const override;
+  bool ConvexInP() const override { return true; }
+  std::optional<double> QminBound(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const override;
+};
+
+// A bound valid for every P: with Aᵀ v = 0, vᵀ M(P) v = −2 vᵀ B Bᵀ v whatever P, so
+// λ_min(Q) <= 2 λ_min(Vᵀ B Bᵀ V) over an orthonormal basis V of the left null space of A.
+// Empty when A is nonsingular (no such bound).
+std::optional<double> Form8NullSpaceBound(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
+
+}  // namespace concord::synthesis
