@@ -234,22 +234,10 @@ void SetOptions(OptionWriter& w, const SolverOptions& o, bool exact_hessian) {
   w.Number("nlp_upper_bound_inf", kIpoptInfinity);
   w.String("mu_strategy", "monotone");
   // MUMPS's workspace over its estimate (Ipopt's default 1000%): allocated and freed in every
-  // solve, it dominated small solves (perf: brk and page faults; 4x4 proof min-trace 6.7 -> 3.8 ms).
-  // When MUMPS asks for more (INFO -8/-9) Ipopt doubles it and refactorises, so answers do not
-  // change (0 would never grow).
+  // solve, it dominated small solves. When MUMPS asks for more (INFO -8/-9) Ipopt doubles it and
+  // refactorises, so answers do not change (0 would never grow). The measurements, and the
+  // options tried and not set: docs/synthesis.md, "Ipopt's options".
   w.Integer("mumps_mem_percent", 20);
-  // What is left per iteration is fixed cost, about 0.45 ms whatever the size (10-42 variables
-  // here): perf on proof min-cond (m = 0.2, process start included) puts 20% of the samples in
-  // MUMPS 5.5's DMUMPS_COMPUTE_MEMORY_SAVE (the size of its save file, computed at the end of
-  // every MUMPS call by string SELECT CASE over the structure's fields; no control turns it off)
-  // and 17% in getrusage from Ipopt 3.11's timing statistics (CpuTime, SysTime; 3.11 has no option
-  // to skip them); our evaluations take 4% (Ipopt's own timing). min_refinement_steps = 0 (one MUMPS solve less per iteration)
-  // made form (8) max-rate and min-cond 8-21% faster but proof min-cond at m = 0.2 17x slower
-  // (129 -> 2207 ms: it chases an infimum that is not attained), so it is not set. Nor are the
-  // barrier updates tried on bench_synth --quick: mu_linear_decrease_factor 0.5 took proof
-  // min-cond at m = 0.2 from 125 to 36 ms but m = 2 from 29 to 61 and form (8) max-rate at m = 0.2
-  // from 40 to 65; mu_superlinear_decrease_power 1.2 and mu_strategy adaptive were slower overall
-  // (form (8) max-rate at m = 2: 462 ms; m = 10: 111 ms).
 }
 
 std::string ToString(Ipopt::ApplicationReturnStatus s) {
