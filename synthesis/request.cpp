@@ -58,7 +58,7 @@ std::vector<std::string> Backends(const SynthRequestText& t, Form form, Objectiv
   std::vector<std::string> out;
   if (t.backend == "all") {
     for (const auto& b : SynthBackends().Entries())
-      if (b.name == BackendName(b.family, t.algorithm) && b.refusal.empty() && b.supports(form, objective))
+      if (b.name == BackendName(b.family, t.algorithm) && b.refusal.empty() && Supports(b.name, form, objective))
         out.push_back(b.name);
     return out;
   }
@@ -68,7 +68,7 @@ std::vector<std::string> Backends(const SynthRequestText& t, Form form, Objectiv
     throw source.Error("backend", t.backend, ExpectedOneOf(families));
   }
   const SynthBackend& b = SynthBackends().Get(BackendName(t.backend, t.algorithm));
-  if (!b.supports(form, objective))
+  if (!Supports(b.name, form, objective))
     throw source.Error("backend", t.backend, fmt::format("the {} backend cannot solve objective {} of form {}{}", b.name,
                                                          objective, form, b.scope));
   return {b.name};

@@ -25,9 +25,10 @@ const SynthBackend& Check(int robot, const Eigen::MatrixXd& A, const Eigen::Matr
   if (o.Q && !(linalg::MinEigSym(*o.Q) > 0)) throw InputError(who, "Q", "must be positive definite");
   const SynthBackend& b = SynthBackends().Get(o.backend, who, "backend");
   if (!b.refusal.empty()) throw InputError(who, "backend", b.name + ": " + b.refusal);
-  if (!b.supports(o.form, o.objective))
+  if (!Supports(b.name, o.form, o.objective))
     throw InputError(who, "backend",
                      fmt::format("{} cannot solve objective {} of form {}{}", b.name, o.objective, o.form, b.scope));
+  CONCORD_THROW_UNLESS(static_cast<bool>(b.solve), "synthesis backend '" + b.name + "' has no solve");
   return b;
 }
 
