@@ -1,4 +1,6 @@
-// One Integrator interface, one implementation per backend. Nothing here knows what a robot is.
+// The ODE problem (OdeSystem), the options and results of an integration, and the short entry
+// point Integrate. The work is done by one event driver (solvers/ode/driver.h) over one of the
+// registered backends (solvers/ode/backend.h). Nothing here knows what a robot is.
 #pragma once
 
 #include <functional>
@@ -56,7 +58,8 @@ class OdeSystem {
 };
 
 struct IntegratorOptions {
-  std::string name = "dopri5";  // cvode-bdf | cvode-adams | dopri5 | euler | rk4
+  // A registered backend (Integrators()): cvode-bdf | cvode-adams | dopri5 | euler | rk4 built in.
+  std::string name = "dopri5";
   double rtol = 1e-8;
   double atol = 1e-10;
   double step = 1e-3;       // fixed-step methods (euler, rk4)
@@ -68,7 +71,7 @@ struct IntegratorOptions {
   bool output_at_t0 = true;  // the grid point at t0, when t0 is one
   bool output_at_t1 = true;  // t1 itself even when it is off the grid (a grid point at t1 always)
   long max_steps = 5'000'000;  // over the whole run
-  std::string linear_solver = "dense";  // cvode-bdf: dense | klu | spgmr
+  std::string linear_solver = "dense";  // one the backend lists (cvode-bdf: dense | klu | spgmr)
   // CVODES: quadratures in the error test. On by default: off, the metrics are integrated with
   // steps chosen for the state alone, which can be far too long for them.
   bool quadrature_error_control = true;
@@ -82,6 +85,7 @@ enum class IntegratorStatus {
   kConvergenceFailures,
   kNonFinite,
   kFailed,
+  kCancelled,  // the run's cancellation flag was raised (checked between steps)
 };
 std::string ToString(IntegratorStatus s);
 
@@ -92,7 +96,7 @@ struct IntegratorStats {
   long linear_setups = 0;
   long error_test_failures = 0;
   long nonlinear_conv_failures = 0;
-  long restarts = 0;  // re-initialisations at breakpoints
+  long restarts = 0;  // re-initialisations: at breakpoints, and after each handled event
   double wall_time_s = 0.0;
 };
 
@@ -104,13 +108,22 @@ struct StateEvent {
   bool Found(int k) const { return roots.at(k) != 0; }
 };
 
+// Where a run stopped at a time event (solvers/ode/driver.h).
+struct TimeEventStop {
+  double t = 0.0;
+  std::vector<int> sources;  // the time-event sources due at t, by the order they were added
+};
+
 struct IntegrationResult {
   IntegratorStatus status = IntegratorStatus::kOk;
   std::string message;  // empty when kOk
   double t_reached = 0.0;
   // Set when the run stopped early, still kOk, at a state event: t_reached == event->t.
   std::optional<StateEvent> event;
-  // State and quadratures at t_reached (to restart from); empty when the integration failed.
+  // Set when the run stopped early, still kOk, at a time event: t_reached == time_event->t.
+  std::optional<TimeEventStop> time_event;
+  // State and quadratures at t_reached (to restart from); empty when the integration failed
+  // (kept when it was cancelled: the state at t_reached is good).
   std::vector<double> y_end, q_end;
   IntegratorStats stats;
   IntegratorOptions options;
@@ -123,17 +136,27 @@ struct IntegrationResult {
 // an event gives the grid points up to the event time only.
 using OutputFn = std::function<void(double t, const double* y, const double* q)>;
 
+// The short entry point: one run of the driver from t0 to t1 that stops at the first state event.
 class Integrator {
  public:
-  virtual ~Integrator() = default;
-  virtual std::string Name() const = 0;
-  // Never throws on numerical failure: the status says what happened and where.
-  virtual IntegrationResult Integrate(OdeSystem& system, double t0, double t1,
-                                      const std::vector<double>& y0, const OutputFn& output) = 0;
+  // Throws as MakeIntegrator does.
+  explicit Integrator(IntegratorOptions options);
+  const std::string& Name() const { return options_.name; }
+  const IntegratorOptions& options() const { return options_; }
+  // Never throws on numerical failure: the status says what happened and where. Throws
+  // std::invalid_argument for a malformed problem or a system the backend cannot take.
+  IntegrationResult Integrate(OdeSystem& system, double t0, double t1,
+                              const std::vector<double>& y0, const OutputFn& output) const;
+
+ private:
+  IntegratorOptions options_;
 };
 
-// Throws std::invalid_argument for an unknown name or an option out of range.
+// InputError (solvers/common/errors.h) for a name no backend is registered under, listing the
+// names; std::invalid_argument for an option out of range or one the backend does not take.
 std::unique_ptr<Integrator> MakeIntegrator(const IntegratorOptions& options);
-const std::vector<std::string>& IntegratorNames();
+void CheckIntegratorOptions(const IntegratorOptions& options);
+// The registered backends' names, in registration order.
+std::vector<std::string> IntegratorNames();
 
 }  // namespace concord::ode

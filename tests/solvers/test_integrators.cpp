@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "solvers/common/errors.h"
 #include "solvers/ode/integrator.h"
 
 namespace bdata = boost::unit_test::data;
@@ -408,8 +409,16 @@ BOOST_AUTO_TEST_CASE(make_integrator_rejects_bad_options) {
     rejects(o, "output_dt");
   }
   IntegratorOptions o;
+  // An unknown name is an input error that lists the registered names; it never runs another.
   o.name = "cvode";
-  rejects(o, "name");
+  try {
+    MakeIntegrator(o);
+    BOOST_ERROR("no InputError for an unknown integrator name");
+  } catch (const concord::InputError& e) {
+    BOOST_TEST_INFO("message: " << e.what());
+    BOOST_TEST(std::string(e.what()).find("integrator.name") != std::string::npos);
+    BOOST_TEST(std::string(e.what()).find("cvode-bdf, cvode-adams, dopri5, euler, rk4") != std::string::npos);
+  }
   o = {};
   o.name = "cvode-bdf";
   o.linear_solver = "lapack";

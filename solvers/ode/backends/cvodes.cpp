@@ -1,5 +1,7 @@
 // CVODES backends: BDF with Newton (dense, KLU or SPGMR linear solver) and Adams with fixed-point
-// iteration. One set of SUNDIALS objects per Integrate call; breakpoints only re-initialise them.
+// iteration. A fresh start makes a new set of SUNDIALS objects; breakpoints only re-initialise them
+// (CVodeReInit after a stop time, as in SUNDIALS' cvDisc_dns example). CVODES locates state events
+// itself (native_state_events), with its own Illinois iteration on its own interpolant.
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -21,9 +23,11 @@
 #include <utility>
 #include <vector>
 
-#include "solvers/ode/integrator_impl.h"
+#include "solvers/common/errors.h"
+#include "solvers/ode/backend.h"
+#include "solvers/ode/backend_support.h"
 
-namespace concord::ode::detail {
+namespace concord::ode {
 namespace {
 
 // ---- RAII for the SUNDIALS handles ------------------------------------------------------------
@@ -189,17 +193,6 @@ void LoadJacobianPattern(const OdeSystem& system, int n, bool sparse, CallbackDa
   }
 }
 
-class CvodesIntegrator final : public Integrator {
- public:
-  explicit CvodesIntegrator(IntegratorOptions options) : options_(std::move(options)) {}
-  std::string Name() const override { return options_.name; }
-  IntegrationResult Integrate(OdeSystem& system, double t0, double t1,
-                              const std::vector<double>& y0, const OutputFn& output) override;
-
- private:
-  IntegratorOptions options_;
-};
-
 // CVODES counters restart at every CVodeReInit (the linear solver's at the first step after it),
 // so each segment's counts are read at its end and added up.
 void AddSegmentStats(void* mem, bool has_linear_solver, IntegratorStats& s) {
@@ -216,342 +209,375 @@ void AddSegmentStats(void* mem, bool has_linear_solver, IntegratorStats& s) {
   }
 }
 
-IntegrationResult CvodesIntegrator::Integrate(OdeSystem& system, double t0, double t1,
-                                              const std::vector<double>& y0,
-                                              const OutputFn& output) {
-  const Stopwatch clock;
-  CheckProblem(system, t0, t1, y0);
-  const bool bdf = options_.name == "cvode-bdf";
-  const std::string& ls_name = options_.linear_solver;
-  if (bdf && ls_name == "klu" && !system.HasJacobian()) {
+
+class CvodesBackend final : public Backend {
+ public:
+  CvodesBackend(const IntegratorOptions& options, bool bdf) : o_(options), bdf_(bdf) {}
+  ~CvodesBackend() override { Release(); }
+
+  void Bind(OdeSystem& system) override;
+  StepResult Reinitialise(double t, const double* y, const double* q, Restart how) override;
+  StepResult Step(double t_stop, double tol) override;
+  bool DenseOutput(double t, double* y, double* q) override;
+  void EndStepAt(double, const double*, const double*) override {
+    CONCORD_THROW_UNLESS(false, "CVODES locates its state events itself");
+  }
+  const double* State() override { return yv_; }
+  const double* Quadratures() override;
+  IntegratorStats Stats() const override;
+
+ private:
+  StepResult Create(double t, const double* y, const double* q);
+  StepResult CreateSolvers();
+  StepResult CreateQuadraturesAndRoots();
+  StepResult Failed(std::string message) const {
+    return StepResult::Failure(IntegratorStatus::kFailed, o_.name + ": " + std::move(message), t_now_);
+  }
+  StepResult SetupFailed(const char* call, int flag) const {
+    return Failed("setup failed: " + std::string(call) + " returned " + FlagName(flag) +
+                  (data_.last_error.empty() ? "" : ": ") + data_.last_error);
+  }
+  StepResult FailureFromFlag(int flag) const;
+  void Accumulate();  // the session's counters into accumulated_ (before they restart)
+  void Release();     // CVODES memory first, the context last
+
+  IntegratorOptions o_;
+  bool bdf_;
+  bool use_jacobian_ = false, sparse_ = false;
+  OdeSystem* system_ = nullptr;
+  int n_ = 0, nq_ = 0, nr_ = 0;
+  CallbackData data_;
+  ContextPtr ctx_;
+  VectorPtr y_, y_out_, q_, q_out_;
+  MatrixPtr matrix_;
+  LinearSolverPtr linear_solver_;
+  NonlinearSolverPtr nonlinear_solver_;
+  CvodePtr mem_;
+  double* yv_ = nullptr;
+  double* yov_ = nullptr;
+  double* qv_ = nullptr;   // q_dummy_ when there are no quadratures
+  double* qov_ = nullptr;
+  std::vector<double> q_dummy_ = std::vector<double>(1, 0.0);
+  std::vector<int> root_dirs_, roots_found_;
+  double t_prev_ = 0.0, t_now_ = 0.0;  // the last step: [t_prev_, t_now_]
+  double stop_ = 0.0;
+  bool stop_set_ = false;
+  bool q_current_ = false;        // qv_ holds q(t_now_)
+  bool session_stepped_ = false;  // CVode was called since the last (re)initialisation
+  IntegratorStats accumulated_;
+};
+
+void CvodesBackend::Bind(OdeSystem& system) {
+  const std::string& ls_name = o_.linear_solver;
+  if (bdf_ && ls_name == "klu" && !system.HasJacobian()) {
     throw std::invalid_argument(
         "cvode-bdf with linear_solver 'klu' needs the system's analytic sparse Jacobian, but the "
         "system has none (HasJacobian() is false); use linear_solver 'dense' or 'spgmr'");
   }
   // The dense solver uses the analytic Jacobian when there is one, CVODES' difference quotients
   // otherwise; SPGMR is matrix-free (difference-quotient Jacobian-vector products).
-  const bool use_jacobian = bdf && system.HasJacobian() && ls_name != "spgmr";
-  const bool sparse = bdf && ls_name == "klu";
-  const int n = system.StateSize();
-  const int nq = system.QuadratureSize();
+  use_jacobian_ = bdf_ && system.HasJacobian() && ls_name != "spgmr";
+  sparse_ = bdf_ && ls_name == "klu";
+  system_ = &system;
+  n_ = system.StateSize();
+  nq_ = system.QuadratureSize();
+  nr_ = system.RootCount();
+  data_.system = &system;
+  data_.n = n_;
+  data_.nq = nq_;
+  data_.nr = nr_;
+  data_.sparse = sparse_;
+  if (use_jacobian_) LoadJacobianPattern(system, n_, sparse_, data_);
+}
 
-  CallbackData data;
-  data.system = &system;
-  data.n = n;
-  data.nq = nq;
-  data.sparse = sparse;
-  if (use_jacobian) LoadJacobianPattern(system, n, sparse, data);
+void CvodesBackend::Release() {
+  mem_.reset();
+  nonlinear_solver_.reset();
+  linear_solver_.reset();
+  matrix_.reset();
+  q_out_.reset();
+  q_.reset();
+  y_out_.reset();
+  y_.reset();
+  ctx_.reset();
+}
 
-  IntegrationResult result;
-  result.options = options_;
-  result.t_reached = t0;
-  IntegratorStats& stats = result.stats;
-
-  const std::vector<double> ends = SegmentEnds(system, t0, t1);
-  const double seg_tol = TimeTolerance(t0, t1);
-  OutputGrid grid(options_, t0, t1);
-  const int nr = system.RootCount();
-  if (nr < 0) throw std::invalid_argument("ODE system root count must be >= 0, got " + std::to_string(nr));
-  data.nr = nr;
-
-  system.BeginSegment(t0, ends.size() > 1 ? ends[1] : t1);
-  {
-    const std::vector<double> q0(std::max(nq, 1), 0.0);
-    while (!grid.Done() && grid.Next() <= t0 + seg_tol) {
-      output(grid.Next(), y0.data(), q0.data());
-      grid.Advance();
-    }
+StepResult CvodesBackend::Reinitialise(double t, const double* y, const double* q, Restart how) {
+  Accumulate();
+  t_prev_ = t_now_ = t;
+  stop_set_ = false;
+  q_current_ = true;
+  if (how == Restart::kFresh || !mem_) return Create(t, y, q);
+  std::copy(y, y + n_, yv_);
+  std::copy(q, q + nq_, qv_);
+  int flag = CVodeReInit(mem_.get(), t, y_.get());
+  if (flag != CV_SUCCESS) return SetupFailed("CVodeReInit", flag);
+  if (nq_ > 0) {
+    flag = CVodeQuadReInit(mem_.get(), q_.get());
+    if (flag != CV_SUCCESS) return SetupFailed("CVodeQuadReInit", flag);
   }
-  if (ends.size() == 1) {
-    result.y_end = y0;
-    result.q_end.assign(nq, 0.0);
-    result.stats.wall_time_s = clock.Seconds();
-    return result;
-  }
+  data_.tracker.Accepted(t);
+  return {};
+}
 
-  auto finish = [&](IntegratorStatus status, std::string message) {
-    result.status = status;
-    result.message = std::move(message);
-    stats.wall_time_s = clock.Seconds();
-    return result;
-  };
-  auto setup_failed = [&](const char* call, int flag) {
-    return finish(IntegratorStatus::kFailed, options_.name + ": setup failed: " + call +
-                                                 " returned " + FlagName(flag) +
-                                                 (data.last_error.empty() ? "" : ": ") +
-                                                 data.last_error);
-  };
-
-  // Declaration order is the reverse of the release order: CVODES memory goes first.
+// A new set of SUNDIALS objects at (t, y, q), as at the start of a run.
+StepResult CvodesBackend::Create(double t, const double* y, const double* q) {
+  Release();
+  data_.tracker = FailureTracker();
+  data_.failure = FailureKind::kNone;
+  data_.last_error.clear();
   SUNContext raw_ctx = nullptr;
-  if (SUNContext_Create(nullptr, &raw_ctx) != 0 || raw_ctx == nullptr) {
-    return finish(IntegratorStatus::kFailed, options_.name + ": SUNContext_Create failed");
+  if (SUNContext_Create(nullptr, &raw_ctx) != 0 || raw_ctx == nullptr) return Failed("SUNContext_Create failed");
+  ctx_.reset(raw_ctx);
+  y_.reset(N_VNew_Serial(n_, ctx_.get()));
+  y_out_.reset(N_VNew_Serial(n_, ctx_.get()));
+  if (nq_ > 0) {
+    q_.reset(N_VNew_Serial(nq_, ctx_.get()));
+    q_out_.reset(N_VNew_Serial(nq_, ctx_.get()));
   }
-  ContextPtr ctx(raw_ctx);
-  VectorPtr y(N_VNew_Serial(n, ctx.get()));
-  VectorPtr y_out(N_VNew_Serial(n, ctx.get()));
-  VectorPtr q(nq > 0 ? N_VNew_Serial(nq, ctx.get()) : nullptr);
-  VectorPtr q_out(nq > 0 ? N_VNew_Serial(nq, ctx.get()) : nullptr);
-  if (!y || !y_out || (nq > 0 && (!q || !q_out))) {
-    return finish(IntegratorStatus::kFailed, options_.name + ": N_VNew_Serial failed");
-  }
-  double* yv = N_VGetArrayPointer(y.get());
-  double* yov = N_VGetArrayPointer(y_out.get());
-  std::copy(y0.begin(), y0.end(), yv);
-  std::vector<double> q_dummy(1, 0.0);  // stands in for q when there are no quadratures
-  double* qv = nq > 0 ? N_VGetArrayPointer(q.get()) : q_dummy.data();
-  double* qov = nq > 0 ? N_VGetArrayPointer(q_out.get()) : q_dummy.data();
-  std::fill(qv, qv + nq, 0.0);
+  if (!y_ || !y_out_ || (nq_ > 0 && (!q_ || !q_out_))) return Failed("N_VNew_Serial failed");
+  yv_ = N_VGetArrayPointer(y_.get());
+  yov_ = N_VGetArrayPointer(y_out_.get());
+  qv_ = nq_ > 0 ? N_VGetArrayPointer(q_.get()) : q_dummy_.data();
+  qov_ = nq_ > 0 ? N_VGetArrayPointer(q_out_.get()) : q_dummy_.data();
+  std::copy(y, y + n_, yv_);
+  std::copy(q, q + nq_, qv_);
 
-  MatrixPtr matrix;
-  LinearSolverPtr linear_solver;
-  NonlinearSolverPtr nonlinear_solver;
-  CvodePtr mem(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx.get()));
-  if (!mem) return finish(IntegratorStatus::kFailed, options_.name + ": CVodeCreate failed");
-  void* cv = mem.get();
-
-  int flag = CVodeSetErrHandlerFn(cv, ErrorHandler, &data);
-  if (flag != CV_SUCCESS) return setup_failed("CVodeSetErrHandlerFn", flag);
-  flag = CVodeInit(cv, RhsCallback, t0, y.get());
-  if (flag != CV_SUCCESS) return setup_failed("CVodeInit", flag);
-  flag = CVodeSetUserData(cv, &data);
-  if (flag != CV_SUCCESS) return setup_failed("CVodeSetUserData", flag);
-  flag = CVodeSStolerances(cv, options_.rtol, options_.atol);
-  if (flag != CV_SUCCESS) return setup_failed("CVodeSStolerances", flag);
-  if (options_.max_step > 0.0) {
-    flag = CVodeSetMaxStep(cv, options_.max_step);
-    if (flag != CV_SUCCESS) return setup_failed("CVodeSetMaxStep", flag);
+  mem_.reset(CVodeCreate(bdf_ ? CV_BDF : CV_ADAMS, ctx_.get()));
+  if (!mem_) return Failed("CVodeCreate failed");
+  void* cv = mem_.get();
+  int flag = CVodeSetErrHandlerFn(cv, ErrorHandler, &data_);
+  if (flag != CV_SUCCESS) return SetupFailed("CVodeSetErrHandlerFn", flag);
+  flag = CVodeInit(cv, RhsCallback, t, y_.get());
+  if (flag != CV_SUCCESS) return SetupFailed("CVodeInit", flag);
+  flag = CVodeSetUserData(cv, &data_);
+  if (flag != CV_SUCCESS) return SetupFailed("CVodeSetUserData", flag);
+  flag = CVodeSStolerances(cv, o_.rtol, o_.atol);
+  if (flag != CV_SUCCESS) return SetupFailed("CVodeSStolerances", flag);
+  if (o_.max_step > 0.0) {
+    flag = CVodeSetMaxStep(cv, o_.max_step);
+    if (flag != CV_SUCCESS) return SetupFailed("CVodeSetMaxStep", flag);
   }
-  if (bdf) {
-    if (ls_name == "dense") {
-      matrix.reset(SUNDenseMatrix(n, n, ctx.get()));
-      if (matrix) linear_solver.reset(SUNLinSol_Dense(y.get(), matrix.get(), ctx.get()));
-    } else if (ls_name == "klu") {
-      matrix.reset(SUNSparseMatrix(n, n, static_cast<sunindextype>(data.rowind.size()), CSC_MAT,
-                                   ctx.get()));
-      if (matrix) linear_solver.reset(SUNLinSol_KLU(y.get(), matrix.get(), ctx.get()));
-    } else {
-      linear_solver.reset(SUNLinSol_SPGMR(y.get(), SUN_PREC_NONE, 0, ctx.get()));
-    }
-    if (!linear_solver) {
-      return finish(IntegratorStatus::kFailed,
-                    options_.name + ": could not create the " + ls_name + " linear solver");
-    }
-    flag = CVodeSetLinearSolver(cv, linear_solver.get(), matrix.get());
-    if (flag != CV_SUCCESS) return setup_failed("CVodeSetLinearSolver", flag);
-    if (use_jacobian) {
-      flag = CVodeSetJacFn(cv, JacobianCallback);
-      if (flag != CV_SUCCESS) return setup_failed("CVodeSetJacFn", flag);
-    }
+  StepResult r = CreateSolvers();
+  if (r.failed()) return r;
+  r = CreateQuadraturesAndRoots();
+  if (r.failed()) return r;
+  data_.tracker.Accepted(t);
+  return {};
+}
+
+// BDF: Newton with the dense, KLU or SPGMR linear solver; Adams: fixed-point iteration.
+StepResult CvodesBackend::CreateSolvers() {
+  void* cv = mem_.get();
+  int flag = CV_SUCCESS;
+  if (!bdf_) {
+    nonlinear_solver_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_.get()));
+    if (!nonlinear_solver_) return Failed("SUNNonlinSol_FixedPoint failed");
+    flag = CVodeSetNonlinearSolver(cv, nonlinear_solver_.get());
+    if (flag != CV_SUCCESS) return SetupFailed("CVodeSetNonlinearSolver", flag);
+    return {};
+  }
+  const std::string& ls_name = o_.linear_solver;
+  if (ls_name == "dense") {
+    matrix_.reset(SUNDenseMatrix(n_, n_, ctx_.get()));
+    if (matrix_) linear_solver_.reset(SUNLinSol_Dense(y_.get(), matrix_.get(), ctx_.get()));
+  } else if (ls_name == "klu") {
+    matrix_.reset(SUNSparseMatrix(n_, n_, static_cast<sunindextype>(data_.rowind.size()), CSC_MAT,
+                                  ctx_.get()));
+    if (matrix_) linear_solver_.reset(SUNLinSol_KLU(y_.get(), matrix_.get(), ctx_.get()));
   } else {
-    nonlinear_solver.reset(SUNNonlinSol_FixedPoint(y.get(), 0, ctx.get()));
-    if (!nonlinear_solver) {
-      return finish(IntegratorStatus::kFailed, options_.name + ": SUNNonlinSol_FixedPoint failed");
-    }
-    flag = CVodeSetNonlinearSolver(cv, nonlinear_solver.get());
-    if (flag != CV_SUCCESS) return setup_failed("CVodeSetNonlinearSolver", flag);
+    linear_solver_.reset(SUNLinSol_SPGMR(y_.get(), SUN_PREC_NONE, 0, ctx_.get()));
   }
-  if (nq > 0) {
-    flag = CVodeQuadInit(cv, QuadratureCallback, q.get());
-    if (flag != CV_SUCCESS) return setup_failed("CVodeQuadInit", flag);
-    if (options_.quadrature_error_control) {
-      flag = CVodeQuadSStolerances(cv, options_.rtol, options_.atol);
-      if (flag != CV_SUCCESS) return setup_failed("CVodeQuadSStolerances", flag);
-    }
-    flag = CVodeSetQuadErrCon(cv, options_.quadrature_error_control ? SUNTRUE : SUNFALSE);
-    if (flag != CV_SUCCESS) return setup_failed("CVodeSetQuadErrCon", flag);
+  if (!linear_solver_) return Failed("could not create the " + ls_name + " linear solver");
+  flag = CVodeSetLinearSolver(cv, linear_solver_.get(), matrix_.get());
+  if (flag != CV_SUCCESS) return SetupFailed("CVodeSetLinearSolver", flag);
+  if (use_jacobian_) {
+    flag = CVodeSetJacFn(cv, JacobianCallback);
+    if (flag != CV_SUCCESS) return SetupFailed("CVodeSetJacFn", flag);
   }
-  std::vector<int> root_dirs(nr), roots_found(nr);
-  if (nr > 0) {
-    // CVODES' own root finding (Illinois to 100 epsilons of t); it survives CVodeReInit, and a
-    // root exactly zero at a (re)start is inactive until it leaves zero.
-    flag = CVodeRootInit(cv, nr, RootCallback);
-    if (flag != CV_SUCCESS) return setup_failed("CVodeRootInit", flag);
-    for (int k = 0; k < nr; ++k) {
-      const int d = system.RootDirection(k);
-      root_dirs[k] = d > 0 ? 1 : (d < 0 ? -1 : 0);
-    }
-    flag = CVodeSetRootDirection(cv, root_dirs.data());
-    if (flag != CV_SUCCESS) return setup_failed("CVodeSetRootDirection", flag);
-    flag = CVodeSetNoInactiveRootWarn(cv);
-    if (flag != CV_SUCCESS) return setup_failed("CVodeSetNoInactiveRootWarn", flag);
-  }
+  return {};
+}
 
-  const bool has_ls = bdf;
-  long steps_taken = 0;
-  for (std::size_t s = 0; s + 1 < ends.size(); ++s) {
-    const double ta = ends[s];
-    const double tb = ends[s + 1];
-    if (s > 0) {
-      system.BeginSegment(ta, tb);
-      flag = CVodeReInit(cv, ta, y.get());
-      if (flag != CV_SUCCESS) return setup_failed("CVodeReInit", flag);
-      if (nq > 0) {
-        flag = CVodeQuadReInit(cv, q.get());
-        if (flag != CV_SUCCESS) return setup_failed("CVodeQuadReInit", flag);
-      }
-      ++stats.restarts;
+StepResult CvodesBackend::CreateQuadraturesAndRoots() {
+  void* cv = mem_.get();
+  int flag = CV_SUCCESS;
+  if (nq_ > 0) {
+    flag = CVodeQuadInit(cv, QuadratureCallback, q_.get());
+    if (flag != CV_SUCCESS) return SetupFailed("CVodeQuadInit", flag);
+    if (o_.quadrature_error_control) {
+      flag = CVodeQuadSStolerances(cv, o_.rtol, o_.atol);
+      if (flag != CV_SUCCESS) return SetupFailed("CVodeQuadSStolerances", flag);
     }
-    flag = CVodeSetStopTime(cv, tb);
-    if (flag != CV_SUCCESS) return setup_failed("CVodeSetStopTime", flag);
-    data.tracker.Accepted(ta);
-    double t_prev = ta;
-    bool reached = false;
-    while (!reached) {
-      if (steps_taken >= options_.max_steps) {
-        AddSegmentStats(cv, has_ls, stats);
-        result.t_reached = t_prev;
-        return finish(IntegratorStatus::kTooMuchWork,
-                      TooMuchWorkMessage(options_.name, options_.max_steps, t1, t_prev));
-      }
-      realtype tret = t_prev;
-      flag = CVode(cv, tb, y.get(), &tret, CV_ONE_STEP);
-      // The fixed-point solver treats an unrecoverable right-hand side failure as a convergence
-      // failure and carries on with ever smaller steps; a failure given up on is final here.
-      if (flag >= 0 && data.failure != FailureKind::kNone) {
-        flag = data.failure == FailureKind::kQuadrature ? CV_UNREC_QRHSFUNC_ERR
-               : data.failure == FailureKind::kJacobian ? CV_LSETUP_FAIL
-                                                        : CV_UNREC_RHSFUNC_ERR;
-      }
-      if (flag < 0) {
-        AddSegmentStats(cv, has_ls, stats);
-        result.t_reached = data.tracker.AcceptedTime();
-        IntegratorStatus status = IntegratorStatus::kFailed;
-        std::string what;
-        switch (flag) {
-          case CV_TOO_MUCH_WORK:
-            status = IntegratorStatus::kTooMuchWork;
-            break;
-          case CV_ERR_FAILURE:
-            status = IntegratorStatus::kErrorTestFailures;
-            break;
-          case CV_CONV_FAILURE:
-          case CV_LSETUP_FAIL:
-          case CV_LSOLVE_FAIL:
-          case CV_NLS_FAIL:
-          case CV_NLS_SETUP_FAIL:
-            status = IntegratorStatus::kConvergenceFailures;
-            break;
-          case CV_RHSFUNC_FAIL:
-          case CV_FIRST_RHSFUNC_ERR:
-          case CV_REPTD_RHSFUNC_ERR:
-          case CV_UNREC_RHSFUNC_ERR:
-          case CV_QRHSFUNC_FAIL:
-          case CV_FIRST_QRHSFUNC_ERR:
-          case CV_REPTD_QRHSFUNC_ERR:
-          case CV_UNREC_QRHSFUNC_ERR:
-            status = IntegratorStatus::kNonFinite;
-            break;
-          default:
-            break;
-        }
-        switch (data.failure) {
-          case FailureKind::kRhs:
-            what = "right-hand side not finite";
-            break;
-          case FailureKind::kQuadrature:
-            what = "quadrature right-hand side not finite";
-            break;
-          case FailureKind::kJacobian:
-            what = "Jacobian not finite";
-            status = IntegratorStatus::kNonFinite;  // a Jacobian failure surfaces as LSETUP_FAIL
-            break;
-          case FailureKind::kRoots:
-            what = "root functions not finite";
-            status = IntegratorStatus::kNonFinite;
-            break;
-          case FailureKind::kNone:
-            break;
-        }
-        std::string message = options_.name + ": " + FlagName(flag) + " after t = " +
-                              FormatTime(result.t_reached);
-        if (!what.empty()) message += ": " + what + " at t = " + FormatTime(data.tracker.FailureTime());
-        if (!data.last_error.empty()) message += " (" + data.last_error + ")";
-        return finish(status, message);
-      }
-      if (flag == CV_ROOT_RETURN) {
-        // y holds y(tret) at the root; outputs up to it, then stop there.
-        StateEvent ev;
-        ev.t = tret;
-        ev.roots.assign(nr, 0);
-        CVodeGetRootInfo(cv, roots_found.data());
-        for (int k = 0; k < nr; ++k) ev.roots[k] = roots_found[k];
-        data.tracker.Accepted(tret);
-        system.OnStep(tret, yv);
-        if (nq > 0) {
-          realtype tq = 0.0;
-          CVodeGetQuad(cv, &tq, q.get());
-        }
-        const double bound = tret + OutputGrid::BoundaryTolerance(options_.output_dt, tret);
-        while (!grid.Done() && grid.Next() <= bound) {
-          const double t = grid.Next();
-          if (t >= tret || Coincide(t, tret, tret - t_prev)) {
-            output(t, yv, qv);
-          } else {
-            if (CVodeGetDky(cv, t, 0, y_out.get()) != CV_SUCCESS) std::copy(yv, yv + n, yov);
-            if (nq > 0 && CVodeGetQuadDky(cv, t, 0, q_out.get()) != CV_SUCCESS) {
-              std::copy(qv, qv + nq, qov);
-            }
-            output(t, yov, qov);
-          }
-          grid.Advance();
-        }
-        AddSegmentStats(cv, has_ls, stats);
-        result.t_reached = tret;
-        result.event = std::move(ev);
-        result.y_end.assign(yv, yv + n);
-        result.q_end.assign(qv, qv + nq);
-        return finish(IntegratorStatus::kOk, "");
-      }
-      ++steps_taken;
-      reached = flag == CV_TSTOP_RETURN || tret >= tb;
-      if (reached) tret = tb;
-      data.tracker.Accepted(tret);
-      system.OnStep(tret, yv);
-
-      // Outputs in (t_prev, tret]; at the segment end also those within seg_tol past it.
-      bool have_q_end = false;
-      while (!grid.Done()) {
-        const double t = grid.Next();
-        if (!(t <= tret || (reached && t <= tb + seg_tol))) break;
-        if (t >= tret || Coincide(t, tret, tret - t_prev)) {
-          if (nq > 0 && !have_q_end) {
-            realtype tq = 0.0;
-            CVodeGetQuad(cv, &tq, q.get());
-            have_q_end = true;
-          }
-          output(t, yv, qv);
-        } else {
-          // Dense output: CVODES' interpolating polynomial over the last step.
-          if (CVodeGetDky(cv, t, 0, y_out.get()) != CV_SUCCESS) std::copy(yv, yv + n, yov);
-          if (nq > 0 && CVodeGetQuadDky(cv, t, 0, q_out.get()) != CV_SUCCESS) {
-            realtype tq = 0.0;
-            CVodeGetQuad(cv, &tq, q_out.get());
-          }
-          output(t, yov, qov);
-        }
-        grid.Advance();
-      }
-      if (reached && nq > 0 && !have_q_end) {
-        realtype tq = 0.0;
-        CVodeGetQuad(cv, &tq, q.get());  // q(tb) restarts the next segment
-      }
-      t_prev = tret;
-    }
-    AddSegmentStats(cv, has_ls, stats);
-    result.t_reached = tb;
-    if (s + 2 < ends.size()) system.AtBreakpoint(tb, yv);
+    flag = CVodeSetQuadErrCon(cv, o_.quadrature_error_control ? SUNTRUE : SUNFALSE);
+    if (flag != CV_SUCCESS) return SetupFailed("CVodeSetQuadErrCon", flag);
   }
-  result.t_reached = t1;
-  result.y_end.assign(yv, yv + n);
-  result.q_end.assign(qv, qv + nq);  // q(tb) of the last segment
-  return finish(IntegratorStatus::kOk, "");
+  root_dirs_.assign(nr_, 0);
+  roots_found_.assign(nr_, 0);
+  if (nr_ == 0) return {};
+  // CVODES' own root finding (Illinois to 100 epsilons of t); it survives CVodeReInit, and a
+  // root exactly zero at a (re)start is inactive until it leaves zero.
+  flag = CVodeRootInit(cv, nr_, RootCallback);
+  if (flag != CV_SUCCESS) return SetupFailed("CVodeRootInit", flag);
+  for (int k = 0; k < nr_; ++k) {
+    const int d = system_->RootDirection(k);
+    root_dirs_[k] = d > 0 ? 1 : (d < 0 ? -1 : 0);
+  }
+  flag = CVodeSetRootDirection(cv, root_dirs_.data());
+  if (flag != CV_SUCCESS) return SetupFailed("CVodeSetRootDirection", flag);
+  flag = CVodeSetNoInactiveRootWarn(cv);
+  if (flag != CV_SUCCESS) return SetupFailed("CVodeSetNoInactiveRootWarn", flag);
+  return {};
+}
+
+StepResult CvodesBackend::Step(double tb, double) {
+  void* cv = mem_.get();
+  if (!stop_set_ || tb != stop_) {
+    const int flag = CVodeSetStopTime(cv, tb);
+    if (flag != CV_SUCCESS) return SetupFailed("CVodeSetStopTime", flag);
+    stop_ = tb;
+    stop_set_ = true;
+  }
+  realtype tret = t_now_;
+  int flag = CVode(cv, tb, y_.get(), &tret, CV_ONE_STEP);
+  session_stepped_ = true;
+  // The fixed-point solver treats an unrecoverable right-hand side failure as a convergence
+  // failure and carries on with ever smaller steps; a failure given up on is final here.
+  if (flag >= 0 && data_.failure != FailureKind::kNone) {
+    flag = data_.failure == FailureKind::kQuadrature ? CV_UNREC_QRHSFUNC_ERR
+           : data_.failure == FailureKind::kJacobian ? CV_LSETUP_FAIL
+                                                     : CV_UNREC_RHSFUNC_ERR;
+  }
+  if (flag < 0) return FailureFromFlag(flag);
+  StepResult r;
+  if (flag == CV_ROOT_RETURN) {
+    // y holds y(tret) at the root.
+    r.outcome = StepResult::Outcome::kRoot;
+    CVodeGetRootInfo(cv, roots_found_.data());
+    r.roots.assign(roots_found_.begin(), roots_found_.end());
+  } else {
+    r.reached = flag == CV_TSTOP_RETURN || tret >= tb;
+    if (r.reached) tret = tb;
+  }
+  r.t = tret;
+  data_.tracker.Accepted(tret);
+  t_prev_ = t_now_;
+  t_now_ = tret;
+  q_current_ = false;
+  return r;
+}
+
+StepResult CvodesBackend::FailureFromFlag(int flag) const {
+  const double t_good = data_.tracker.AcceptedTime();
+  IntegratorStatus status = IntegratorStatus::kFailed;
+  switch (flag) {
+    case CV_TOO_MUCH_WORK:
+      status = IntegratorStatus::kTooMuchWork;
+      break;
+    case CV_ERR_FAILURE:
+      status = IntegratorStatus::kErrorTestFailures;
+      break;
+    case CV_CONV_FAILURE:
+    case CV_LSETUP_FAIL:
+    case CV_LSOLVE_FAIL:
+    case CV_NLS_FAIL:
+    case CV_NLS_SETUP_FAIL:
+      status = IntegratorStatus::kConvergenceFailures;
+      break;
+    case CV_RHSFUNC_FAIL:
+    case CV_FIRST_RHSFUNC_ERR:
+    case CV_REPTD_RHSFUNC_ERR:
+    case CV_UNREC_RHSFUNC_ERR:
+    case CV_QRHSFUNC_FAIL:
+    case CV_FIRST_QRHSFUNC_ERR:
+    case CV_REPTD_QRHSFUNC_ERR:
+    case CV_UNREC_QRHSFUNC_ERR:
+      status = IntegratorStatus::kNonFinite;
+      break;
+    default:
+      break;
+  }
+  std::string what;
+  switch (data_.failure) {
+    case FailureKind::kRhs:
+      what = "right-hand side not finite";
+      break;
+    case FailureKind::kQuadrature:
+      what = "quadrature right-hand side not finite";
+      break;
+    case FailureKind::kJacobian:
+      what = "Jacobian not finite";
+      status = IntegratorStatus::kNonFinite;  // a Jacobian failure surfaces as LSETUP_FAIL
+      break;
+    case FailureKind::kRoots:
+      what = "root functions not finite";
+      status = IntegratorStatus::kNonFinite;
+      break;
+    case FailureKind::kNone:
+      break;
+  }
+  std::string message = o_.name + ": " + FlagName(flag) + " after t = " + FormatTime(t_good);
+  if (!what.empty()) message += ": " + what + " at t = " + FormatTime(data_.tracker.FailureTime());
+  if (!data_.last_error.empty()) message += " (" + data_.last_error + ")";
+  return StepResult::Failure(status, message, t_good);
+}
+
+bool CvodesBackend::DenseOutput(double t, double* y, double* q) {
+  if (t >= t_now_ || Coincide(t, t_now_, t_now_ - t_prev_)) {
+    const double* qe = Quadratures();
+    std::copy(yv_, yv_ + n_, y);
+    std::copy(qe, qe + nq_, q);
+    return true;
+  }
+  // Dense output: CVODES' interpolating polynomial over the last step.
+  void* cv = mem_.get();
+  if (CVodeGetDky(cv, t, 0, y_out_.get()) != CV_SUCCESS) std::copy(yv_, yv_ + n_, yov_);
+  if (nq_ > 0 && CVodeGetQuadDky(cv, t, 0, q_out_.get()) != CV_SUCCESS) {
+    realtype tq = 0.0;
+    CVodeGetQuad(cv, &tq, q_out_.get());
+  }
+  std::copy(yov_, yov_ + n_, y);
+  std::copy(qov_, qov_ + nq_, q);
+  return true;
+}
+
+const double* CvodesBackend::Quadratures() {
+  if (!q_current_ && nq_ > 0) {
+    realtype tq = 0.0;
+    CVodeGetQuad(mem_.get(), &tq, q_.get());
+  }
+  q_current_ = true;
+  return qv_;
+}
+
+IntegratorStats CvodesBackend::Stats() const {
+  IntegratorStats s = accumulated_;
+  if (mem_ && session_stepped_) AddSegmentStats(mem_.get(), bdf_, s);
+  return s;
+}
+
+void CvodesBackend::Accumulate() {
+  if (mem_ && session_stepped_) AddSegmentStats(mem_.get(), bdf_, accumulated_);
+  session_stepped_ = false;
 }
 
 }  // namespace
 
-std::unique_ptr<Integrator> MakeCvodesIntegrator(const IntegratorOptions& options) {
-  return std::make_unique<CvodesIntegrator>(options);
+void RegisterCvodesIntegrators(Registry<IntegratorEntry>& registry) {
+  IntegratorCapabilities caps;
+  caps.native_state_events = true;
+  caps.quadrature_error_control = true;
+  caps.dense_output = "CVODES' Nordsieck interpolating polynomial (CVodeGetDky)";
+  IntegratorCapabilities bdf = caps;
+  bdf.implicit = true;
+  bdf.analytic_jacobian = true;
+  bdf.linear_solvers = {"dense", "klu", "spgmr"};
+  auto factory = [](bool is_bdf) {
+    return [is_bdf](const IntegratorOptions& o) { return std::make_unique<CvodesBackend>(o, is_bdf); };
+  };
+  registry.Add({"cvode-bdf", "SUNDIALS CVODES BDF with Newton (stiff; dense, KLU or SPGMR)", bdf,
+                factory(true)});
+  registry.Add({"cvode-adams", "SUNDIALS CVODES Adams with fixed-point iteration (non-stiff)", caps,
+                factory(false)});
 }
 
-}  // namespace concord::ode::detail
+}  // namespace concord::ode
