@@ -2,13 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <map>
+#include <limits>
 #include <memory>
+#include <optional>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "lib/network/network.h"
+#include "solvers/ode/driver.h"
 
 namespace concord {
 
@@ -68,22 +70,53 @@ std::string EdgeText(const TopologyEdit::Edge& e, bool weighted) {
   return fmt::format("[{}, {}]", e.i, e.j);
 }
 
-// The piecewise run: each state event (band entry or exit before isolation is armed, a threshold
-// crossing after) or time event (arming, planned edit) ends a piece; the platoon is edited and a
-// new PlatoonSystem (which assumes a fixed graph) continues from the state and quadratures.
-class PiecewiseRun {
+// Appends each output sample to the trajectory, with the controls of the current observer (a
+// PlatoonSystem of its own, so it never disturbs the integrator's; controls do not depend on the
+// faults, so it needs no segment).
+class TrajectorySink final : public ode::OutputSink {
+ public:
+  explicit TrajectorySink(Trajectory& tr) : tr_(tr) {}
+  void Observe(PlatoonSystem& observer) { observer_ = &observer; }
+  void Sample(double t, const double* y, const double* q) override {
+    const double* u = observer_->Controls(t, y);
+    tr_.t.push_back(t);
+    tr_.y.insert(tr_.y.end(), y, y + tr_.state_size);
+    tr_.q.insert(tr_.q.end(), q, q + tr_.quadratures);
+    tr_.u.insert(tr_.u.end(), u, u + tr_.inputs);
+  }
+
+ private:
+  Trajectory& tr_;
+  PlatoonSystem* observer_ = nullptr;
+};
+
+// The piecewise run, as the event handler of one driver run. Each state event (band entry or exit
+// before isolation is armed, a threshold crossing after) or time event (arming, planned edit)
+// ends a piece; the platoon is edited and a new PlatoonSystem (which assumes a fixed graph)
+// continues from the state, the driver adding up the quadratures.
+class PiecewiseRun final : public ode::EventHandler {
  public:
   PiecewiseRun(const Scenario& s, Platoon& platoon, ControlLaw& law, SimulationResult& r)
-      : s_(s), p_(platoon), law_(law), r_(r), N_(static_cast<int>(platoon.followers.size())) {
+      : s_(s), p_(platoon), law_(law), r_(r), N_(static_cast<int>(platoon.followers.size())),
+        tol_(1e-12 * std::max(1.0, s.horizon)) {
     p_.participation.assign(N_, Participation::kActive);
   }
 
-  // record(t, y, q, u) for each output sample.
-  using Record = std::function<void(double, const double*, const double*, const double*)>;
-  void Run(std::vector<double> y, std::vector<double>& q_total, std::vector<double>& peak_u,
-           const Record& record);
+  // Integrates from y0 over the horizon; the run's quadratures (when it succeeded) and the peaks
+  // of ||u_i|| over its steps come back in q_total and peak_u.
+  void Run(std::vector<double> y0, TrajectorySink& sink, std::vector<double>& q_total,
+           std::vector<double>& peak_u);
+  ode::EventAction OnEvent(const ode::Event& event, ode::EventContext& context) override;
 
  private:
+  enum Source { kEdits = 0, kArming = 1 };  // time-event sources, in the order they are added
+  double NextEdit() const;
+  double NextArming() const;
+  void StartPiece();  // a system and an observer for the platoon as it is now
+  void MergePeaks();
+  std::string AtStateEvent(const std::vector<int>& roots, double t, std::vector<double>& y);
+  void DueTimeEvents(double t, std::vector<double>& y);  // arming and edits due at t
+  void RecordFailure();
   std::vector<RootMonitor> Monitors() const;
   void Withdraw(int i, double t, double signal, std::vector<double>& y);
   void WithdrawAbove(double t, std::vector<double>& y);  // signals already at the threshold
@@ -95,12 +128,158 @@ class PiecewiseRun {
   ControlLaw& law_;
   SimulationResult& r_;
   int N_;
+  double tol_;  // times this close to the horizon are the horizon
   bool armed_ = false;
   std::optional<double> all_in_since_;
   std::size_t next_edit_ = 0;
   std::vector<int> withdrawn_now_;
   const std::vector<double>* q_ = nullptr;  // quadratures so far
+  // The current piece's system and observer; the previous ones stay alive until the driver has
+  // moved on to the new ones.
+  std::unique_ptr<PlatoonSystem> system_, observer_, retired_system_, retired_observer_;
+  TrajectorySink* sink_ = nullptr;
+  std::vector<double>* peak_u_ = nullptr;
+  double piece_t0_ = 0.0;
+  long piece_steps0_ = 0;
 };
+
+void PiecewiseRun::Run(std::vector<double> y, TrajectorySink& sink, std::vector<double>& q_total,
+                       std::vector<double>& peak_u) {
+  sink_ = &sink;
+  peak_u_ = &peak_u;
+  if (s_.isolation.enabled) {
+    PlatoonSystem sys(p_, law_);
+    sys.SetMonitors(Monitors());
+    bool inside = true;
+    for (int k = 0; k < sys.RootCount() && inside; ++k)
+      inside = !(sys.MonitorSignal(k, 0.0, y.data()) > s_.metrics.band);
+    if (inside) all_in_since_ = 0.0;
+  }
+  DueTimeEvents(0.0, y);  // a zero dwell can arm at t = 0
+  StartPiece();
+  ode::Driver driver(s_.integrator);
+  const ode::FunctionTimeEvents edits([this](double) { return NextEdit(); });
+  const ode::FunctionTimeEvents arming([this](double) { return NextArming(); });
+  driver.AddTimeEvents(edits);
+  driver.AddTimeEvents(arming);
+  driver.SetEventHandler(this);
+  r_.integration = driver.Run(*system_, 0.0, s_.horizon, y, sink);
+  MergePeaks();
+  if (r_.integration.ok()) {
+    q_total = r_.integration.q_end;
+  } else {
+    RecordFailure();
+  }
+}
+
+double PiecewiseRun::NextEdit() const {
+  const auto& edits = s_.topology_edits;
+  return next_edit_ < edits.size() ? edits[next_edit_].t : std::numeric_limits<double>::infinity();
+}
+
+double PiecewiseRun::NextArming() const {
+  if (!s_.isolation.enabled || armed_ || !all_in_since_) return std::numeric_limits<double>::infinity();
+  return *all_in_since_ + s_.isolation.dwell;  // dwell seconds after the last band entry
+}
+
+void PiecewiseRun::StartPiece() {
+  retired_system_ = std::move(system_);
+  retired_observer_ = std::move(observer_);
+  system_ = std::make_unique<PlatoonSystem>(p_, law_);
+  system_->SetMonitors(Monitors());
+  observer_ = std::make_unique<PlatoonSystem>(p_, law_);
+  sink_->Observe(*observer_);
+}
+
+void PiecewiseRun::MergePeaks() {
+  for (int i = 0; i < N_; ++i) (*peak_u_)[i] = std::max((*peak_u_)[i], system_->peak_u()[i]);
+}
+
+ode::EventAction PiecewiseRun::OnEvent(const ode::Event& event, ode::EventContext& context) {
+  MergePeaks();
+  q_ = &context.q;
+  PieceRecord piece;
+  piece.t0 = piece_t0_;
+  piece.t1 = event.t;
+  piece.steps = context.stats.steps - piece_steps0_;
+  double t = event.t;
+  switch (event.kind) {
+    case ode::Event::Kind::kState:
+      piece.end = AtStateEvent(event.roots, t, context.y);
+      break;
+    case ode::Event::Kind::kTime: {
+      const auto& due = event.sources;
+      piece.end = std::find(due.begin(), due.end(), kEdits) != due.end() ? "edit" : "armed";
+      break;
+    }
+    case ode::Event::Kind::kEnd:
+      piece.end = "horizon";
+      t = s_.horizon;
+      break;
+  }
+  DueTimeEvents(t, context.y);
+  piece.withdrawn = withdrawn_now_;
+  withdrawn_now_.clear();
+  piece.spanning_tree = Unreachable(p_).empty();
+  r_.events.pieces.push_back(piece);
+  if (event.kind != ode::Event::Kind::kEnd) {
+    StartPiece();
+    context.next_system = system_.get();
+    piece_t0_ = t;
+    piece_steps0_ = context.stats.steps;
+  }
+  return ode::EventAction::kContinue;
+}
+
+// Band entries and exits before the arming (who is inside now, crossings by their direction);
+// threshold crossings after it (withdrawals). Returns how the piece ended.
+std::string PiecewiseRun::AtStateEvent(const std::vector<int>& found, double t, std::vector<double>& y) {
+  PlatoonSystem& system = *system_;  // the system of the piece that ended
+  if (!armed_) {
+    bool all = true;
+    for (int k = 0; k < system.RootCount(); ++k) {
+      const bool in = found[k] != 0 ? found[k] > 0 : system.MonitorSignal(k, t, y.data()) <= s_.metrics.band;
+      all = all && in;
+    }
+    if (!all) all_in_since_.reset();
+    else if (!all_in_since_) all_in_since_ = t;
+    return "band";
+  }
+  std::vector<std::pair<int, double>> out;
+  for (int k = 0; k < system.RootCount(); ++k)
+    if (found[k] > 0) out.push_back({system.monitors()[k].robot, system.MonitorSignal(k, t, y.data())});
+  for (const auto& [i, v] : out) Withdraw(i, t, v, y);
+  WithdrawAbove(t, y);
+  return "isolation";
+}
+
+void PiecewiseRun::DueTimeEvents(double t, std::vector<double>& y) {
+  const IsolationOptions& iso = s_.isolation;
+  if (iso.enabled && !armed_ && all_in_since_ && *all_in_since_ + iso.dwell <= t + tol_) {
+    armed_ = true;
+    r_.events.converged_at = all_in_since_;
+    r_.events.armed_at = t;
+    WithdrawAbove(t, y);
+  }
+  if (next_edit_ < s_.topology_edits.size() && s_.topology_edits[next_edit_].t <= t + tol_) {
+    ApplyEdits(t);
+    if (armed_) WithdrawAbove(t, y);
+  }
+}
+
+void PiecewiseRun::RecordFailure() {
+  const ode::IntegrationResult& res = r_.integration;
+  const long steps = res.stats.steps - piece_steps0_;
+  // Out of steps (or events) exactly at an event: the next piece never began.
+  if (res.status == ode::IntegratorStatus::kTooMuchWork && steps == 0) return;
+  PieceRecord piece;
+  piece.t0 = piece_t0_;
+  piece.t1 = res.t_reached;
+  piece.steps = steps;
+  piece.end = "failed";
+  piece.spanning_tree = Unreachable(p_).empty();
+  r_.events.pieces.push_back(piece);
+}
 
 std::vector<RootMonitor> PiecewiseRun::Monitors() const {
   std::vector<RootMonitor> m;
@@ -226,140 +405,6 @@ void PiecewiseRun::ApplyEdits(double t) {
   }
 }
 
-void PiecewiseRun::Run(std::vector<double> y, std::vector<double>& q_total, std::vector<double>& peak_u,
-                       const Record& record) {
-  const double horizon = s_.horizon;
-  const double tol = 1e-12 * std::max(1.0, horizon);
-  ode::IntegrationResult& total = r_.integration;
-  total = ode::IntegrationResult();
-  total.options = s_.integrator;
-  const IsolationOptions& iso = s_.isolation;
-  const int Q = kMetricCount * N_;
-  q_total.assign(Q, 0.0);
-  q_ = &q_total;
-  ode::IntegratorOptions opt = s_.integrator;
-  opt.output_origin = 0.0;  // one grid k * dt over every piece
-  double t = 0.0;
-
-  auto inside_now = [&](PlatoonSystem& sys, const std::vector<double>& yy, double tt) {
-    for (int k = 0; k < sys.RootCount(); ++k)
-      if (sys.MonitorSignal(k, tt, yy.data()) > s_.metrics.band) return false;
-    return true;
-  };
-  if (iso.enabled) {
-    PlatoonSystem sys(p_, law_);
-    sys.SetMonitors(Monitors());
-    if (inside_now(sys, y, 0.0)) all_in_since_ = 0.0;
-  }
-
-  // Time events due at t: the arming (dwell seconds after the last band entry), planned edits.
-  auto time_events = [&]() {
-    if (iso.enabled && !armed_ && all_in_since_ && *all_in_since_ + iso.dwell <= t + tol) {
-      armed_ = true;
-      r_.events.converged_at = all_in_since_;
-      r_.events.armed_at = t;
-      WithdrawAbove(t, y);
-    }
-    if (next_edit_ < s_.topology_edits.size() && s_.topology_edits[next_edit_].t <= t + tol) {
-      ApplyEdits(t);
-      if (armed_) WithdrawAbove(t, y);
-    }
-  };
-  time_events();  // a zero dwell can arm at t = 0
-
-  bool first = true;
-  while (t < horizon - tol) {
-    double t_stop = horizon;
-    std::string end = "horizon";
-    if (next_edit_ < s_.topology_edits.size() && s_.topology_edits[next_edit_].t < t_stop) {
-      t_stop = s_.topology_edits[next_edit_].t;
-      end = "edit";
-    }
-    if (iso.enabled && !armed_ && all_in_since_ && *all_in_since_ + iso.dwell < t_stop) {
-      t_stop = *all_in_since_ + iso.dwell;
-      end = "armed";
-    }
-    // One step budget for the whole run, as for a single integration.
-    opt.max_steps = s_.integrator.max_steps - total.stats.steps;
-    if (opt.max_steps < 1 || r_.events.pieces.size() >= 1'000'000) {
-      total.status = ode::IntegratorStatus::kTooMuchWork;
-      total.message = fmt::format("{}: more than max_steps = {} steps (or 1e6 pieces) before t = {} (stopped at "
-                                  "t = {})", s_.integrator.name, s_.integrator.max_steps, horizon, t);
-      return;
-    }
-    PlatoonSystem system(p_, law_);
-    system.SetMonitors(Monitors());
-    PlatoonSystem observer(p_, law_);
-    opt.output_at_t0 = first;
-    opt.output_at_t1 = end == "horizon";
-    first = false;
-    const std::vector<double> q_base = q_total;
-    std::vector<double> qs(Q);
-    const ode::IntegrationResult res = ode::MakeIntegrator(opt)->Integrate(
-        system, t, t_stop, y, [&](double to, const double* yo, const double* qo) {
-          for (int k = 0; k < Q; ++k) qs[k] = q_base[k] + qo[k];
-          record(to, yo, qs.data(), observer.Controls(to, yo));
-        });
-    for (int i = 0; i < N_; ++i) peak_u[i] = std::max(peak_u[i], system.peak_u()[i]);
-    auto& st = total.stats;
-    st.steps += res.stats.steps;
-    st.rhs_evals += res.stats.rhs_evals;
-    st.jac_evals += res.stats.jac_evals;
-    st.linear_setups += res.stats.linear_setups;
-    st.error_test_failures += res.stats.error_test_failures;
-    st.nonlinear_conv_failures += res.stats.nonlinear_conv_failures;
-    st.restarts += res.stats.restarts + (r_.events.pieces.empty() ? 0 : 1);
-    st.wall_time_s += res.stats.wall_time_s;
-    PieceRecord piece;
-    piece.t0 = t;
-    piece.t1 = res.t_reached;
-    piece.steps = res.stats.steps;
-    total.t_reached = res.t_reached;
-    if (!res.ok()) {
-      total.status = res.status;
-      total.message = res.message;
-      piece.end = "failed";
-      piece.spanning_tree = Unreachable(p_).empty();
-      r_.events.pieces.push_back(piece);
-      return;
-    }
-    y = res.y_end;
-    for (int k = 0; k < Q; ++k) q_total[k] += res.q_end[k];
-    t = res.t_reached;
-    if (res.stopped_at_event()) {
-      const auto& found = res.event->roots;
-      if (!armed_) {
-        // Band entries and exits: who is inside now (crossings by their direction).
-        bool all = true;
-        for (int k = 0; k < system.RootCount(); ++k) {
-          const bool in = found[k] != 0 ? found[k] > 0 : system.MonitorSignal(k, t, y.data()) <= s_.metrics.band;
-          all = all && in;
-        }
-        if (!all) all_in_since_.reset();
-        else if (!all_in_since_) all_in_since_ = t;
-        piece.end = "band";
-      } else {
-        std::vector<std::pair<int, double>> out;
-        for (int k = 0; k < system.RootCount(); ++k)
-          if (found[k] > 0) out.push_back({system.monitors()[k].robot, system.MonitorSignal(k, t, y.data())});
-        for (const auto& [i, v] : out) Withdraw(i, t, v, y);
-        WithdrawAbove(t, y);
-        piece.end = "isolation";
-      }
-    } else {
-      piece.end = end;
-      if (end == "horizon") t = horizon;
-    }
-    time_events();
-    piece.withdrawn = withdrawn_now_;
-    withdrawn_now_.clear();
-    piece.spanning_tree = Unreachable(p_).empty();
-    r_.events.pieces.push_back(piece);
-  }
-  total.status = ode::IntegratorStatus::kOk;
-  total.t_reached = horizon;
-}
-
 // The first time every follower has been inside the band for dwell seconds, on the samples.
 std::optional<double> SampledConvergence(const Trajectory& tr, const Platoon& p, double band, double dwell) {
   const int N = static_cast<int>(p.followers.size());
@@ -380,6 +425,159 @@ std::optional<double> SampledConvergence(const Trajectory& tr, const Platoon& p,
   return std::nullopt;
 }
 
+// Integrates the closed loop over the horizon into r (trajectory, integration result, piece
+// records); the run's quadratures (piecewise runs) and the peaks of ||u_i|| come back too.
+void RunClosedLoop(const Scenario& s, Platoon& platoon, ControlLaw& law, SimulationResult& r,
+                   std::vector<double>& q_total, std::vector<double>& peak_u) {
+  const int N = static_cast<int>(platoon.followers.size());
+  std::vector<double> y0;
+  Trajectory& tr = r.trajectory;
+  {
+    PlatoonSystem probe(platoon, law);
+    y0 = probe.InitialState();
+    tr.state_size = probe.StateSize();
+  }
+  tr.inputs = N * r.m;
+  tr.quadratures = kMetricCount * N;
+  const std::size_t expected = static_cast<std::size_t>(s.horizon / s.integrator.output_dt) + 2;
+  tr.t.reserve(expected);
+  tr.y.reserve(expected * tr.state_size);
+  tr.u.reserve(expected * tr.inputs);
+  tr.q.reserve(expected * tr.quadratures);
+  TrajectorySink sink(tr);
+  if (r.events.piecewise) {
+    PiecewiseRun run(s, platoon, law, r);
+    run.Run(y0, sink, q_total, peak_u);
+    return;
+  }
+  PlatoonSystem system(platoon, law);
+  PlatoonSystem observer(platoon, law);
+  sink.Observe(observer);
+  ode::Driver driver(s.integrator);
+  r.integration = driver.Run(system, 0.0, s.horizon, y0, sink);
+  peak_u = system.peak_u();
+}
+
+// Phases: t = 0 and every window close; each ends at the next window event or the horizon (and
+// at the last sample).
+struct Phases {
+  std::vector<double> starts, ends;
+};
+
+Phases FaultPhases(const Platoon& platoon, double horizon, double t_end) {
+  std::vector<double> events = platoon.faults.WindowOpenTimes(0.0, horizon);
+  const auto closes = platoon.faults.WindowCloseTimes(0.0, horizon);
+  events.insert(events.end(), closes.begin(), closes.end());
+  events.push_back(horizon);
+  std::sort(events.begin(), events.end());
+  Phases ph;
+  ph.starts = {0.0};
+  for (double c : closes)
+    if (c < horizon) ph.starts.push_back(c);
+  ph.starts.erase(std::unique(ph.starts.begin(), ph.starts.end()), ph.starts.end());
+  for (double st : ph.starts) {
+    auto it = std::upper_bound(events.begin(), events.end(), st + 1e-12);
+    ph.ends.push_back(std::min(it == events.end() ? horizon : *it, t_end));
+  }
+  return ph;
+}
+
+double NormU(const Trajectory& tr, std::size_t k, int i, int m) {
+  double uu = 0.0;
+  for (int j = 0; j < m; ++j) uu += tr.U(k, (i - 1) * m + j) * tr.U(k, (i - 1) * m + j);
+  return std::sqrt(uu);
+}
+
+// Section II.C: the fault windows as written, and the steady-state criterion on the run. e holds
+// robot i's error v_xi - v_x0 on the samples; t_last ends its participation.
+FaultClass ClassifyFault(int i, const Scenario& s, const Platoon& platoon, const SimulationResult& r,
+                         const std::vector<double>& e, double t_last, bool isolated,
+                         const std::optional<double>& steady_from) {
+  const Trajectory& tr = r.trajectory;
+  const int n = r.n, vx = platoon.followers[i - 1].vx_index;
+  FaultClass fc;
+  for (const auto& sig : platoon.faults.signals()) {
+    if (sig.robot != i || sig.severity == 0.0) continue;
+    if (std::isinf(sig.t_off)) fc.windows = "permanent";
+    else if (fc.windows == "none") fc.windows = "intermittent";
+  }
+  fc.from = steady_from;
+  if (!steady_from) return fc;
+  const double thr = s.isolation.threshold.at(i);
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    if (tr.t[k] < *steady_from || tr.t[k] > t_last) continue;
+    const double sig = s.isolation.signal == "u" ? NormU(tr, k, i, r.m) : std::abs(tr.Y(k, n * i + vx));
+    fc.peak_signal = std::max(fc.peak_signal, sig);
+    fc.peak_error = std::max(fc.peak_error, std::abs(e[k]));
+  }
+  for (const auto& rec : r.events.isolations)
+    if (rec.robot == i) fc.peak_signal = std::max(fc.peak_signal, rec.signal);
+  if (isolated || fc.peak_signal >= thr) {
+    fc.steady_state = "permanent";
+  } else if (fc.peak_error > s.metrics.band) {
+    fc.steady_state = "intermittent";
+  } else {
+    fc.steady_state = "none";
+  }
+  return fc;
+}
+
+// Robot i's metrics: the integrals (up to its withdrawal, if it withdrew), the peak of ||u_i||,
+// the convergence per phase and the class of its fault.
+RobotMetrics MetricsOf(int i, const Scenario& s, const Platoon& platoon, const SimulationResult& r,
+                       const std::vector<double>& q_total, double peak_u, const Phases& ph,
+                       const std::optional<double>& steady_from) {
+  const Trajectory& tr = r.trajectory;
+  const std::size_t K = tr.size();
+  const int n = r.n, vx = platoon.followers[i - 1].vx_index;
+  RobotMetrics rm;
+  rm.id = i;
+  const double* q = nullptr;
+  if (r.events.piecewise && r.ok()) {
+    q = q_total.data() + kMetricCount * (i - 1);
+  } else if (K > 0) {
+    q = tr.q.data() + (K - 1) * tr.quadratures + kMetricCount * (i - 1);
+  }
+  if (q) {
+    rm.ise_horizon = q[kIseV];
+    rm.iae_horizon = q[kIaeV];
+  }
+  for (const auto& rec : r.events.isolations) {
+    if (rec.robot != i) continue;
+    rm.isolated_at = rec.t;
+    q = rec.metrics.data();  // a withdrawn robot's metrics stop at its withdrawal
+  }
+  if (q) {
+    rm.ise = q[kIseV];
+    rm.iae = q[kIaeV];
+    rm.ise_p = q[kIseP];
+    rm.iae_p = q[kIaeP];
+    rm.energy = q[kEnergy];
+  }
+  const double t_last = rm.isolated_at.value_or(s.horizon);
+  rm.peak_u = peak_u;
+  std::vector<double> e(K), ti, ei;  // ti, ei: the samples while the robot takes part
+  for (std::size_t k = 0; k < K; ++k) {
+    rm.peak_u = std::max(rm.peak_u, NormU(tr, k, i, r.m));  // the output grid counts as steps too
+    e[k] = tr.Y(k, n * i + vx) - tr.Y(k, vx);
+    if (tr.t[k] <= t_last) {
+      ti.push_back(tr.t[k]);
+      ei.push_back(e[k]);
+    }
+  }
+  // A withdrawn robot has no phase that starts after its withdrawal.
+  std::vector<double> starts_i, ends_i;
+  for (std::size_t p = 0; p < ph.starts.size(); ++p)
+    if (ph.starts[p] < t_last || !rm.isolated_at) {
+      starts_i.push_back(ph.starts[p]);
+      ends_i.push_back(std::min(ph.ends[p], t_last));
+    }
+  rm.convergence = ConvergenceTimes(rm.isolated_at ? ti : tr.t, rm.isolated_at ? ei : e, s.metrics.band,
+                                    starts_i, ends_i);
+  rm.fault = ClassifyFault(i, s, platoon, r, e, t_last, rm.isolated_at.has_value(), steady_from);
+  return rm;
+}
+
 }  // namespace
 
 SimulationResult Simulate(const Scenario& s) {
@@ -396,148 +594,17 @@ SimulationResult Simulate(const Scenario& s) {
   r.readings = law->Readings();
   r.events.options = s.isolation;
   r.events.piecewise = s.isolation.enabled || !s.topology_edits.empty();
-  std::vector<double> y0, peak_u(N, 0.0), q_total;
-  int state_size = 0;
-  {
-    PlatoonSystem probe(platoon, *law);
-    y0 = probe.InitialState();
-    state_size = probe.StateSize();
-  }
-  Trajectory& tr = r.trajectory;
-  tr.state_size = state_size;
-  tr.inputs = N * m;
-  tr.quadratures = kMetricCount * N;
-  const std::size_t expected = static_cast<std::size_t>(s.horizon / s.integrator.output_dt) + 2;
-  tr.t.reserve(expected);
-  tr.y.reserve(expected * tr.state_size);
-  tr.u.reserve(expected * tr.inputs);
-  tr.q.reserve(expected * tr.quadratures);
-
-  // The observer evaluates the controls on its own copy so it never disturbs the integrator's
-  // (controls do not depend on the faults, so it needs no segment). Rebuilt when the platoon changes.
-  auto record = [&](double t, const double* y, const double* q, const double* u) {
-    tr.t.push_back(t);
-    tr.y.insert(tr.y.end(), y, y + tr.state_size);
-    tr.q.insert(tr.q.end(), q, q + tr.quadratures);
-    tr.u.insert(tr.u.end(), u, u + tr.inputs);
-  };
-
-  if (!r.events.piecewise) {
-    PlatoonSystem system(platoon, *law);
-    PlatoonSystem observer(platoon, *law);
-    auto integrator = ode::MakeIntegrator(s.integrator);
-    r.integration = integrator->Integrate(system, 0.0, s.horizon, y0,
-                                          [&](double t, const double* y, const double* q) {
-                                            record(t, y, q, observer.Controls(t, y));
-                                          });
-    peak_u = system.peak_u();
-  } else {
-    PiecewiseRun run(s, platoon, *law, r);
-    run.Run(y0, q_total, peak_u, record);
-  }
+  std::vector<double> peak_u(N, 0.0), q_total;
+  RunClosedLoop(s, platoon, *law, r, q_total, peak_u);
   r.events.graph_end = platoon.graph;
 
-  // Phases: t = 0 and every window close; each ends at the next window event or the horizon.
-  const double t_end = tr.t.empty() ? 0.0 : tr.t.back();
-  std::vector<double> events = platoon.faults.WindowOpenTimes(0.0, s.horizon);
-  const auto closes = platoon.faults.WindowCloseTimes(0.0, s.horizon);
-  events.insert(events.end(), closes.begin(), closes.end());
-  events.push_back(s.horizon);
-  std::sort(events.begin(), events.end());
-  std::vector<double> starts{0.0}, ends;
-  for (double c : closes)
-    if (c < s.horizon) starts.push_back(c);
-  starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
-  for (double st : starts) {
-    auto it = std::upper_bound(events.begin(), events.end(), st + 1e-12);
-    ends.push_back(std::min(it == events.end() ? s.horizon : *it, t_end));
-  }
-
+  const Trajectory& tr = r.trajectory;
+  const Phases ph = FaultPhases(platoon, s.horizon, tr.t.empty() ? 0.0 : tr.t.back());
   const std::optional<double> steady_from =
       s.isolation.enabled ? r.events.converged_at
                           : SampledConvergence(tr, platoon, s.metrics.band, s.isolation.dwell);
-
-  const std::size_t K = tr.size();
-  std::vector<double> e(K);
-  for (int i = 1; i <= N; ++i) {
-    const Agent& a = platoon.followers[i - 1];
-    RobotMetrics rm;
-    rm.id = i;
-    const double* q = nullptr;
-    if (r.events.piecewise && r.ok()) {
-      q = q_total.data() + kMetricCount * (i - 1);
-    } else if (K > 0) {
-      q = tr.q.data() + (K - 1) * tr.quadratures + kMetricCount * (i - 1);
-    }
-    if (q) {
-      rm.ise_horizon = q[kIseV];
-      rm.iae_horizon = q[kIaeV];
-    }
-    for (const auto& rec : r.events.isolations) {
-      if (rec.robot != i) continue;
-      rm.isolated_at = rec.t;
-      q = rec.metrics.data();  // a withdrawn robot's metrics stop at its withdrawal
-    }
-    if (q) {
-      rm.ise = q[kIseV];
-      rm.iae = q[kIaeV];
-      rm.ise_p = q[kIseP];
-      rm.iae_p = q[kIaeP];
-      rm.energy = q[kEnergy];
-    }
-    const double t_last = rm.isolated_at.value_or(s.horizon);
-    rm.peak_u = peak_u[i - 1];
-    std::vector<double> ti, ei;  // samples while the robot takes part
-    for (std::size_t k = 0; k < K; ++k) {
-      double uu = 0.0;
-      for (int j = 0; j < m; ++j) uu += tr.U(k, (i - 1) * m + j) * tr.U(k, (i - 1) * m + j);
-      rm.peak_u = std::max(rm.peak_u, std::sqrt(uu));  // the output grid counts as steps too
-      e[k] = tr.Y(k, n * i + a.vx_index) - tr.Y(k, a.vx_index);
-      if (tr.t[k] <= t_last) {
-        ti.push_back(tr.t[k]);
-        ei.push_back(e[k]);
-      }
-    }
-    // A withdrawn robot has no phase that starts after its withdrawal.
-    std::vector<double> starts_i, ends_i;
-    for (std::size_t p = 0; p < starts.size(); ++p)
-      if (starts[p] < t_last || !rm.isolated_at) {
-        starts_i.push_back(starts[p]);
-        ends_i.push_back(std::min(ends[p], t_last));
-      }
-    rm.convergence = ConvergenceTimes(rm.isolated_at ? ti : tr.t, rm.isolated_at ? ei : e, s.metrics.band,
-                                      starts_i, ends_i);
-
-    // Section II.C: windows as written, and the steady-state criterion on the run.
-    FaultClass& fc = rm.fault;
-    for (const auto& sig : platoon.faults.signals()) {
-      if (sig.robot != i || sig.severity == 0.0) continue;
-      if (std::isinf(sig.t_off)) fc.windows = "permanent";
-      else if (fc.windows == "none") fc.windows = "intermittent";
-    }
-    fc.from = steady_from;
-    if (steady_from) {
-      const double thr = s.isolation.threshold.at(i);
-      for (std::size_t k = 0; k < K; ++k) {
-        if (tr.t[k] < *steady_from || tr.t[k] > t_last) continue;
-        double uu = 0.0;
-        for (int j = 0; j < m; ++j) uu += tr.U(k, (i - 1) * m + j) * tr.U(k, (i - 1) * m + j);
-        const double sig = s.isolation.signal == "u" ? std::sqrt(uu) : std::abs(tr.Y(k, n * i + a.vx_index));
-        fc.peak_signal = std::max(fc.peak_signal, sig);
-        fc.peak_error = std::max(fc.peak_error, std::abs(e[k]));
-      }
-      for (const auto& rec : r.events.isolations)
-        if (rec.robot == i) fc.peak_signal = std::max(fc.peak_signal, rec.signal);
-      if (rm.isolated_at || fc.peak_signal >= thr) {
-        fc.steady_state = "permanent";
-      } else if (fc.peak_error > s.metrics.band) {
-        fc.steady_state = "intermittent";
-      } else {
-        fc.steady_state = "none";
-      }
-    }
-    r.robots.push_back(rm);
-  }
+  for (int i = 1; i <= N; ++i)
+    r.robots.push_back(MetricsOf(i, s, platoon, r, q_total, peak_u[i - 1], ph, steady_from));
   return r;
 }
 
