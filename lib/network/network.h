@@ -9,6 +9,7 @@
 #include "lib/model/gains.h"
 #include "lib/model/graph.h"
 #include "lib/laws/law.h"
+#include "lib/network/state_layout.h"
 #include "solvers/ode/integrator.h"
 
 namespace concord {
@@ -82,8 +83,9 @@ class PlatoonSystem final : public ode::OdeSystem {
   int n() const { return n_; }
   int m() const { return m_; }
   int adaptive_per_robot() const { return na_; }
-  int RobotOffset(int i) const { return n_ * i; }  // i = 0: leader
-  int AdaptiveOffset(int i) const { return n_ * (N_ + 1) + na_ * (i - 1); }
+  StateLayout layout() const { return {n_, N_, na_}; }
+  int RobotOffset(int i) const { return layout().RobotOffset(i); }  // i = 0: leader
+  int AdaptiveOffset(int i) const { return layout().AdaptiveOffset(i); }
 
   // u_1..u_N (m each) at (t, y); valid until the next call.
   const double* Controls(double t, const double* y);

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/network/state_layout.h"
 #include "studies/common/common.h"
 #include "studies/common/output_dir.h"
 #include "studies/report/plots.h"
@@ -25,6 +26,7 @@ std::string InputName(int k, int m) {
 std::string TrajectoryCsv(const SimulationResult& r) {
   const Trajectory& tr = r.trajectory;
   const int n = r.n, m = r.m, N = r.followers, na = static_cast<int>(r.adaptive_names.size());
+  const StateLayout layout = StateLayoutOf(r);
   std::string out = "t";
   for (int k = 0; k < n; ++k) out += ",leader_" + StateName(k, n);
   for (int i = 1; i <= N; ++i) {
@@ -38,10 +40,10 @@ std::string TrajectoryCsv(const SimulationResult& r) {
     fmt::format_to(std::back_inserter(buf), "{}", tr.t[s]);
     for (int k = 0; k < n; ++k) fmt::format_to(std::back_inserter(buf), ",{}", tr.Y(s, k));
     for (int i = 1; i <= N; ++i) {
-      for (int k = 0; k < n; ++k) fmt::format_to(std::back_inserter(buf), ",{}", tr.Y(s, n * i + k));
+      for (int k = 0; k < n; ++k) fmt::format_to(std::back_inserter(buf), ",{}", tr.Y(s, layout.Robot(i, k)));
       for (int k = 0; k < m; ++k) fmt::format_to(std::back_inserter(buf), ",{}", tr.U(s, (i - 1) * m + k));
       for (int a = 0; a < na; ++a)
-        fmt::format_to(std::back_inserter(buf), ",{}", tr.Y(s, n * (N + 1) + na * (i - 1) + a));
+        fmt::format_to(std::back_inserter(buf), ",{}", tr.Y(s, layout.Adaptive(i, a)));
     }
     buf.push_back('\n');
   }
@@ -50,7 +52,8 @@ std::string TrajectoryCsv(const SimulationResult& r) {
 
 void WritePlots(const std::filesystem::path& dir, const Scenario& s, const SimulationResult& r) {
   const Trajectory& tr = r.trajectory;
-  const int n = r.n, m = r.m, N = r.followers, na = static_cast<int>(r.adaptive_names.size());
+  const int m = r.m, N = r.followers, na = static_cast<int>(r.adaptive_names.size());
+  const StateLayout layout = StateLayoutOf(r);
   const std::vector<PlotSpec::Shade> windows = FaultWindowShades(s);
   const std::string tag = fmt::format("law {}, {}", s.law.name, r.integration.options.name);
   auto series = [&](auto value, bool with_leader, const std::string& name, const std::string& title,
@@ -71,14 +74,14 @@ void WritePlots(const std::filesystem::path& dir, const Scenario& s, const Simul
   };
   const int px = s.leader.px_index;
   const int vx = s.leader.vx_index;
-  series([&](std::size_t k, int i) { return tr.Y(k, n * i + px); }, true, "px",
+  series([&](std::size_t k, int i) { return tr.Y(k, layout.Robot(i, px)); }, true, "px",
          "Position p_x", "p_x [m]");
-  series([&](std::size_t k, int i) { return tr.Y(k, n * i + vx); }, true, "vx", "Velocity v_x",
+  series([&](std::size_t k, int i) { return tr.Y(k, layout.Robot(i, vx)); }, true, "vx", "Velocity v_x",
          "v_x [m/s]");
   series([&](std::size_t k, int i) { return tr.U(k, (i - 1) * m); }, false, "ux", "Control input u_x",
          "u_x");
   for (int a = 0; a < na; ++a)
-    series([&](std::size_t k, int i) { return tr.Y(k, n * (N + 1) + na * (i - 1) + a); }, false,
+    series([&](std::size_t k, int i) { return tr.Y(k, layout.Adaptive(i, a)); }, false,
            "gain_" + r.adaptive_names[a], "Adaptive gain " + r.adaptive_names[a], r.adaptive_names[a]);
 }
 

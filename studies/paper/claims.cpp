@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/network/state_layout.h"
 #include "studies/paper/study.h"
 
 namespace concord {
@@ -68,10 +69,10 @@ double At(const StudyRun& run, int column, double t) {
 // if it does not.
 double FirstEntry(const StudyRun& run, int robot, double t0, double t1) {
   const Trajectory& tr = run.result.trajectory;
-  const int n = run.result.n, vx = run.scenario.leader.vx_index;
+  const int vx = run.scenario.leader.vx_index;
   bool left = false;
   for (std::size_t k = 0; k < tr.size() && tr.t[k] <= t1; ++k) {
-    const bool inside = std::abs(tr.Y(k, n * robot + vx) - tr.Y(k, vx)) <= run.scenario.metrics.band;
+    const bool inside = std::abs(tr.Y(k, StateLayoutOf(run.result).Robot(robot, vx)) - tr.Y(k, vx)) <= run.scenario.metrics.band;
     if (!inside) left = true;
     else if (left && tr.t[k] >= t0) return tr.t[k];
   }
@@ -280,13 +281,13 @@ std::vector<Claim> CheckClaims(const Study& study) {
          "1e-3 x max(1, |final value|)"},
         {"proposed-low"}, [](Claim& c, const auto& r) {
           const StudyRun& run = *r[0];
-          const int n = run.result.n, N = run.result.followers;
+          const int N = run.result.followers;
           const int na = static_cast<int>(run.result.adaptive_names.size());
           const double T1 = run.result.trajectory.t.back(), T0 = 0.9 * T1;
           bool all = true;
           for (int i = 1; i <= N; ++i)
             for (int a = 0; a < na; ++a) {
-              const int col = n * (N + 1) + na * (i - 1) + a;
+              const int col = StateLayoutOf(run.result).Adaptive(i, a);
               const double end = At(run, col, T1), before = At(run, col, T0);
               const double change = std::abs(end - before);
               const bool settled = change < 1e-3 * std::max(1.0, std::abs(end));

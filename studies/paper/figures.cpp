@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/network/state_layout.h"
 #include "studies/paper/study.h"
 #include "studies/common/output_dir.h"
 #include "studies/report/plots.h"
@@ -44,12 +45,12 @@ class FigureWriter {
   }
 
   void Positions(const StudyRun& run, const std::string& fig, const std::string& stem) {
-    const int n = run.result.n, px = run.scenario.leader.px_index, vx = run.scenario.leader.vx_index;
+    const int px = run.scenario.leader.px_index, vx = run.scenario.leader.vx_index;
     const Trajectory& tr = run.result.trajectory;
     Plot(run, stem + "a_px", fig + "(a)", "p_x", "p_x [m]", true,
-         [&](std::size_t k, int i) { return tr.Y(k, n * i + px); });
+         [&](std::size_t k, int i) { return tr.Y(k, StateLayoutOf(run.result).Robot(i, px)); });
     Plot(run, stem + "b_vx", fig + "(b)", "v_x", "v_x [m/s]", true,
-         [&](std::size_t k, int i) { return tr.Y(k, n * i + vx); });
+         [&](std::size_t k, int i) { return tr.Y(k, StateLayoutOf(run.result).Robot(i, vx)); });
   }
 
   // Adaptive gain a (by name) of every follower; nothing when the law has no such state.
@@ -57,11 +58,10 @@ class FigureWriter {
     const auto& names = run.result.adaptive_names;
     const auto it = std::find(names.begin(), names.end(), gain);
     if (it == names.end()) return;
-    const int a = static_cast<int>(it - names.begin()), na = static_cast<int>(names.size());
-    const int n = run.result.n, N = run.result.followers;
+    const int a = static_cast<int>(it - names.begin());
     const Trajectory& tr = run.result.trajectory;
     Plot(run, name, paper, "adaptive gain " + gain, gain, false,
-         [&](std::size_t k, int i) { return tr.Y(k, n * (N + 1) + na * (i - 1) + a); });
+         [&](std::size_t k, int i) { return tr.Y(k, StateLayoutOf(run.result).Adaptive(i, a)); });
   }
 
   void InputX(const StudyRun& run, const std::string& name, const std::string& paper) {

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/network/state_layout.h"
 #include "studies/common/common.h"
 #include "studies/report/html.h"
 #include "studies/common/output_dir.h"
@@ -59,7 +60,7 @@ void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationRes
     for (std::size_t k = 0; k < L.t.size(); ++k) {  // the samples V was evaluated on
       double sq = 0.0;
       for (int j = 0; j < r.n; ++j) {
-        const double e = tr.Y(k, r.n * i + j) - tr.Y(k, j) - a.offset(j);
+        const double e = tr.Y(k, StateLayoutOf(r).Robot(i, j)) - tr.Y(k, StateLayoutOf(r).Leader(j)) - a.offset(j);
         sq += e * e;
       }
       xin[i - 1][k] = std::sqrt(sq);
@@ -70,7 +71,7 @@ void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationRes
   for (int a = 0; a < na; ++a) {
     std::vector<std::vector<double>> g(r.followers, std::vector<double>(tr.size()));
     for (int i = 1; i <= r.followers; ++i)
-      for (std::size_t k = 0; k < tr.size(); ++k) g[i - 1][k] = tr.Y(k, r.n * (r.followers + 1) + na * (i - 1) + a);
+      for (std::size_t k = 0; k < tr.size(); ++k) g[i - 1][k] = tr.Y(k, StateLayoutOf(r).Adaptive(i, a));
     plot("gain_" + r.adaptive_names[a], "Adaptive gain " + r.adaptive_names[a], r.adaptive_names[a], robots, g, false);
   }
 
