@@ -7,7 +7,8 @@
 #include <fmt/format.h>
 
 #include "solvers/common/errors.h"
-#include "lib/theorem1/lyapunov.h"
+#include "lib/theorem1/eq09_lyapunov.h"
+#include "lib/theorem1/eq20_bound.h"
 #include "lib/scenario/scenario.h"
 #include "lib/network/simulation.h"
 #include "synthesis/network_r.h"

@@ -5,7 +5,6 @@
 #include <fmt/format.h>
 
 #include "lib/laws/law.h"
-#include "lib/theorem1/lyapunov.h"
 #include "lib/network/simulation.h"
 #include "solvers/linalg/certificates.h"
 #include "synthesis/network_r.h"
@@ -135,31 +134,6 @@ double ProofQbarMin(const Scenario& s) {
   double qbar = INFINITY;
   for (const auto& [i, a] : s.robots) qbar = std::min(qbar, synthesis::AdmittedQmin("proof", a.A, a.B, s.gains.robots.at(i).P));
   return qbar;
-}
-
-SeriesSummary Summarise(const LyapunovSeries& L, const BoundSeries& B) {
-  SeriesSummary m;
-  m.vdot_samples = L.t.size();
-  for (std::size_t k = 0; k < L.t.size(); ++k) {
-    if (L.Vdot[k] > m.vdot_max) {
-      m.vdot_max = L.Vdot[k];
-      m.vdot_max_t = L.t[k];
-    }
-    m.vdot_positive += L.Vdot[k] > 0;
-    m.vdot_nonpositive += L.Vdot[k] <= 0;
-  }
-  m.bound_samples = B.t.size();
-  for (std::size_t k = 0; k < B.t.size(); ++k) {
-    if (B.margin[k] < m.margin_min) {
-      m.margin_min = B.margin[k];
-      m.margin_min_t = B.t[k];
-    }
-    m.margin_positive += B.margin[k] > 0;
-    m.step14_inside += B.step14[k] > 0 && B.step14[k] < 1;
-    m.step14_min = std::min(m.step14_min, B.step14[k]);
-    m.step14_max = std::max(m.step14_max, B.step14[k]);
-  }
-  return m;
 }
 
 std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L,

@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "lib/theorem1/lyapunov.h"
+#include "lib/theorem1/eq09_lyapunov.h"
+#include "lib/theorem1/eq20_bound.h"
+#include "lib/theorem1/series_summary.h"
 #include "lib/scenario/scenario.h"
 #include "lib/network/simulation.h"
 
@@ -33,16 +35,6 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s);
 // admits under the proof's form (the form its V-dot uses).
 double ProofQbarMin(const Scenario& s);
 
-// The figures of V-dot and of (20) along a run, for verify's checks and sweep's columns. Times
-// are NaN for an empty series.
-struct SeriesSummary {
-  std::size_t vdot_samples = 0, vdot_positive = 0, vdot_nonpositive = 0;
-  double vdot_max = -INFINITY, vdot_max_t = NAN;
-  std::size_t bound_samples = 0, margin_positive = 0, step14_inside = 0;  // step14 inside (0, 1)
-  double margin_min = INFINITY, margin_min_t = NAN;
-  double step14_min = INFINITY, step14_max = 0.0;
-};
-SeriesSummary Summarise(const LyapunovSeries& L, const BoundSeries& B);
 std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L,
                                               const BoundSeries& B);
 

@@ -6,7 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "lib/theorem1/lyapunov.h"
+#include "lib/theorem1/eq09_lyapunov.h"
+#include "lib/theorem1/eq20_bound.h"
 #include "lib/scenario/scenario.h"
 #include "lib/network/simulation.h"
 #include "studies/verify/conditions.h"

@@ -3,7 +3,9 @@
 
 #include <cmath>
 
-#include "lib/theorem1/lyapunov.h"
+#include "lib/theorem1/eq09_lyapunov.h"
+#include "lib/theorem1/eq14_step_norm.h"
+#include "lib/theorem1/eq20_bound.h"
 
 using namespace concord;
 
@@ -81,4 +83,19 @@ BOOST_AUTO_TEST_CASE(v_and_the_bound_stop_where_the_network_changes) {
   const SimulationResult rp = Simulate(plain);
   BOOST_TEST(std::isinf(FixedNetworkUntil(rp)));
   BOOST_TEST(LyapunovAlong(plain, rp).t.size() == rp.trajectory.size());
+}
+
+BOOST_AUTO_TEST_CASE(step14_norm_by_hand) {
+  // A chain of two: H = L + G = [[1, 0], [-1, 1]], H^2 = [[1, 0], [-2, 1]]. With c + w = (2, 3) and
+  // c - gamma1 = (0.5, -1): M = diag(2, 3) H + diag(0.5, -1) H^2 = [[2.5, 0], [-1, 2]], and
+  // M^T M = [[7.25, -2], [-2, 4]] has trace 11.25 and determinant 25.
+  Eigen::MatrixXd H(2, 2);
+  H << 1, 0, -1, 1;
+  const double norm = Step14Norm(Eigen::Vector2d(2, 3), Eigen::Vector2d(0.5, -1), H);
+  BOOST_TEST(std::abs(norm - std::sqrt((11.25 + std::sqrt(11.25 * 11.25 - 100.0)) / 2)) < 1e-14);
+  // (14) asks for the open interval (0, 1)
+  BOOST_TEST(!Step14Inside(0.0));
+  BOOST_TEST(Step14Inside(0.5));
+  BOOST_TEST(!Step14Inside(1.0));
+  BOOST_TEST(!Step14Inside(norm));
 }

@@ -5,7 +5,8 @@
 #include <fstream>
 
 #include "lib/scenario/scenario.h"
-#include "lib/theorem1/lyapunov.h"
+#include "lib/theorem1/eq09_lyapunov.h"
+#include "lib/theorem1/eq20_bound.h"
 #include "studies/verify/conditions.h"
 #include "synthesis/synthesis.h"
 

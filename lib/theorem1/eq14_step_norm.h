@@ -1,0 +1,16 @@
+// The step before (14): gamma_1 is to be chosen with
+//   0 < |(cbar + wbar)(L + G) + (cbar - gamma1)(L + G)^2| < 1,
+// cbar = diag(c_i), wbar = diag(w_i), w_i = xi_i^T P_i xi_i (spectral norm of the N x N matrix).
+#pragma once
+
+#include <Eigen/Dense>
+
+namespace concord {
+
+// c_plus_w(i) = c_i + w_i, c_minus_gamma1(i) = c_i - gamma_i1; H = L + G.
+double Step14Norm(const Eigen::VectorXd& c_plus_w, const Eigen::VectorXd& c_minus_gamma1, const Eigen::MatrixXd& H);
+
+// Where (14) asks the norm to be: inside (0, 1).
+inline bool Step14Inside(double norm) { return norm > 0 && norm < 1; }
+
+}  // namespace concord

@@ -1,0 +1,27 @@
+// The right-hand side of (20), term by term, along a simulated trajectory (DESIGN.md, "Lyapunov
+// conditions"), with the Kronecker readings: xi, x in R^{nN} stacked over followers,
+//   margin = -[-lambda_min(Qbar) |xi|^2 + 2 |xi|^2 - 2 lambda_min(phi) |cbar - gamma1|_F |cbar - I|_F^2
+//              - R + F + Pi0],  positive where (20) certifies V-dot <= 0;
+//   R   = 2 |xi| sigma_max(M_R) |x|,  M_R = (beta ⊗ I) Pbar Bbar Bbar^T (r (L + G) ⊗ I (I - gamma2 beta^-1 ⊗ I) - I);
+//   F   = 2 |xi| |Pbar fbar|;
+//   Pi0 = |Pbar (Abar - I ⊗ A_0)|^2 |1 ⊗ x_0|^2 + |Pbar (I ⊗ B_0)|^2 |1 ⊗ u_0|^2 (spectral norms; the
+//         reading of (16): (19) prints |Pbar Abar - I ⊗ A_0|).
+// Along with it the norm of step (14) (eq14_step_norm.h), on the same samples.
+#pragma once
+
+#include <vector>
+
+#include "lib/network/simulation.h"
+#include "lib/scenario/scenario.h"
+#include "lib/theorem1/samples.h"
+
+namespace concord {
+
+// qbar_min is lambda_min(Qbar) (a reading: the caller says where Q comes from). On the samples
+// before the network first changes (FixedNetworkUntil).
+struct BoundSeries {
+  std::vector<double> t, xi_norm2, q_term, phi_term, R, F, Pi0, margin, step14;
+};
+BoundSeries BoundAlong(const Scenario& s, const SimulationResult& r, double qbar_min);
+
+}  // namespace concord
