@@ -35,12 +35,12 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
   if (table)
     *table << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", "check", "scope", "holds", "margin", "reading");
   for (const auto& c : checks) {
-    conditions.push_back({{"id", c.id}, {"scope", c.scope}, {"holds", c.holds}, {"margin", c.margin},
+    conditions.push_back({{"id", ToString(c.id)}, {"scope", c.scope()}, {"holds", c.holds}, {"margin", c.margin},
                           {"detail", c.detail}, {"reading", c.reading}});
     if (!c.holds)
-      summary.failing.push_back(c.id + " (" + c.scope + (c.reading.empty() ? "" : ", " + c.reading) + ")");
+      summary.failing.push_back(c.Label());
     if (table)
-      *table << fmt::format("  {:<24} {:<9} {:<6} {:>13.6g}  {}\n", c.id, c.scope, c.holds ? "yes" : "NO", c.margin,
+      *table << fmt::format("  {:<24} {:<9} {:<6} {:>13.6g}  {}\n", ToString(c.id), c.scope(), c.holds ? "yes" : "NO", c.margin,
                             c.reading);
   }
   summary.holding = checks.size() - summary.failing.size();

@@ -11,7 +11,7 @@
 #include "lib/theorem1/eq20_bound.h"
 #include "lib/scenario/scenario.h"
 #include "lib/network/simulation.h"
-#include "synthesis/network_r.h"
+#include "studies/verify/checks/r_lg.h"
 #include "synthesis/synthesis.h"
 
 namespace concord {
@@ -148,7 +148,7 @@ SimulationResult Decimate(const SimulationResult& r, double dt, double output_dt
   return out;
 }
 
-const ConditionCheck* Find(const std::vector<ConditionCheck>& v, const std::string& id, const std::string& reading = "") {
+const ConditionCheck* Find(const std::vector<ConditionCheck>& v, CheckId id, const std::string& reading = "") {
   for (const auto& c : v)
     if (c.id == id && (reading.empty() || c.reading == reading)) return &c;
   return nullptr;
@@ -174,14 +174,8 @@ std::vector<ConditionCheck> StaticConditionCache::Get(const Scenario& s) {
   }
   std::call_once(e->once, [&] { e->checks = StaticConditions(s); });
   std::vector<ConditionCheck> checks = e->checks;
-  for (auto& c : checks) {
-    if (c.id != "r_LG_ge_I") continue;
-    const auto rr = synthesis::MinimalR(s.graph, c.reading);
-    const double r = s.law.r.all;
-    c.margin = r * rr.lambda - 1.0;
-    c.holds = c.margin >= 0;
-    c.detail = fmt::format("r = {} gives r * {:.6g} - 1 = {:.6g}; {}", r, rr.lambda, c.margin, rr.detail);
-  }
+  for (auto& c : checks)
+    if (c.id == CheckId::kRLgGeI) c = RLgCheck(s.graph, s.law.r.all, c.reading);
   return checks;
 }
 
@@ -309,16 +303,16 @@ SweepPointResult RunSweepPoint(SweepContext& ctx, const SweepPoint& p) {
     for (const auto& c : statics) {
       if (!c.holds) {
         ++failing;
-        failing_ids.push_back(c.id + " (" + c.scope + (c.reading.empty() ? "" : ", " + c.reading) + ")");
+        failing_ids.push_back(c.Label());
       }
-      if (c.id == "lmi_proof_form") lmi_proof = std::min(lmi_proof, c.margin);
-      if (c.id == "lmi_form8") lmi_form8 = std::min(lmi_form8, c.margin);
+      if (c.id == CheckId::kLmiProofForm) lmi_proof = std::min(lmi_proof, c.margin);
+      if (c.id == CheckId::kLmiForm8) lmi_form8 = std::min(lmi_form8, c.margin);
     }
     cell["static_holds"] = Flag(failing == 0);
     cell["static_failing"] = std::to_string(failing);
-    const auto* eig = Find(statics, "r_LG_ge_I", "eigenvalues");
-    const auto* sym = Find(statics, "r_LG_ge_I", "symmetric_part");
-    const auto* tree = Find(statics, "spanning_tree");
+    const auto* eig = Find(statics, CheckId::kRLgGeI, "eigenvalues");
+    const auto* sym = Find(statics, CheckId::kRLgGeI, "symmetric_part");
+    const auto* tree = Find(statics, CheckId::kSpanningTree);
     if (eig) cell["r_LG_eig_margin"] = Num(eig->margin);
     if (sym) cell["r_LG_sym_margin"] = Num(sym->margin);
     if (tree) cell["spanning_tree"] = Flag(tree->holds);
@@ -343,9 +337,9 @@ SweepPointResult RunSweepPoint(SweepContext& ctx, const SweepPoint& p) {
       bool bounded = true;
       double ub = kNaN;
       for (const auto& c : dyn) {
-        if (c.id == "c_gt_gamma1") cmin = std::min(cmin, c.margin);
-        if (c.id == "gains_bounded") bounded = bounded && c.holds;
-        if (c.id == "ultimate_bound_xi") ub = c.margin;
+        if (c.id == CheckId::kCGtGamma1) cmin = std::min(cmin, c.margin);
+        if (c.id == CheckId::kGainsBounded) bounded = bounded && c.holds;
+        if (c.id == CheckId::kUltimateBoundXi) ub = c.margin;
       }
       cell["margin_min"] = Num(mmin);
       cell["margin_min_t"] = Num(tmin);

@@ -93,7 +93,7 @@ void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationRes
   h += "<tr><th>check</th><th>scope</th><th>holds</th><th>margin</th><th>detail</th><th>reading</th></tr>\n";
   for (const auto& c : checks)
     h += fmt::format("<tr class=\"check {}\" data-id=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}</td><td>{}</td></tr>\n",
-                     c.holds ? "pass" : "fail", HtmlEscape(c.id), HtmlEscape(c.id), HtmlEscape(c.scope), c.holds ? "yes" : "NO",
+                     c.holds ? "pass" : "fail", HtmlEscape(ToString(c.id)), HtmlEscape(ToString(c.id)), HtmlEscape(c.scope()), c.holds ? "yes" : "NO",
                      c.margin, HtmlEscape(c.detail), HtmlEscape(c.reading));
   h += "</table>\n<h2>Along the trajectory</h2>\n<p>Shaded: fault windows (labelled with the faulty robots).";
   if (!std::isinf(FixedNetworkUntil(r)))

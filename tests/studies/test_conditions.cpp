@@ -7,6 +7,8 @@
 #include "lib/scenario/scenario.h"
 #include "lib/theorem1/eq09_lyapunov.h"
 #include "lib/theorem1/eq20_bound.h"
+#include "solvers/common/errors.h"
+#include "studies/verify/checks/r_lg.h"
 #include "studies/verify/conditions.h"
 #include "synthesis/synthesis.h"
 
@@ -43,11 +45,11 @@ Scenario Make(const Eigen::MatrixXd& P1, const std::string& topology, const Eige
   return LoadScenario((dir / "s.yaml").string());
 }
 
-const ConditionCheck& Find(const std::vector<ConditionCheck>& c, const std::string& id, const std::string& scope,
+const ConditionCheck& Find(const std::vector<ConditionCheck>& c, CheckId id, const std::string& scope,
                            const std::string& reading = "") {
   for (const auto& x : c)
-    if (x.id == id && x.scope == scope && (reading.empty() || x.reading == reading)) return x;
-  BOOST_FAIL("no check " + id + " " + scope);
+    if (x.id == id && x.scope() == scope && (reading.empty() || x.reading == reading)) return x;
+  BOOST_FAIL(std::string("no check ") + ToString(id) + " " + scope);
   return c.front();
 }
 
@@ -67,32 +69,32 @@ const std::string kChain = "chain";
 BOOST_AUTO_TEST_CASE(a_riccati_P_passes_the_proof_form_and_its_margins_are_right) {
   const Eigen::MatrixXd P = Riccati(3.0);
   const auto c = StaticConditions(Make(P, kChain));
-  BOOST_TEST(Find(c, "P_symmetric", "robot 1").holds);
-  BOOST_TEST(Find(c, "P_positive_definite", "robot 1").holds);
-  const auto& proof = Find(c, "lmi_proof_form", "robot 1");
+  BOOST_TEST(Find(c, CheckId::kPSymmetric, "robot 1").holds);
+  BOOST_TEST(Find(c, CheckId::kPPositiveDefinite, "robot 1").holds);
+  const auto& proof = Find(c, CheckId::kLmiProofForm, "robot 1");
   BOOST_TEST(proof.holds);
   // P solves the equation with Q = (3 + eps) I: the largest admitted lambda_min(Q) is 3 + eps
   BOOST_TEST(std::abs(proof.margin - (3.0 + 1e-6)) < 1e-8);
-  BOOST_TEST(Find(c, "qmin_gt_2", "robot 1", "proof").holds);
-  BOOST_TEST(!Find(c, "qmin_gt_2", "robot 1", "form8").holds);  // form (8): at most 2/(1+m^2) = 1
-  BOOST_TEST(Find(c, "qmin_gt_2", "robot 1", "form8").detail.find("null space") != std::string::npos);
-  BOOST_TEST(Find(c, "K_consistent", "robot 1").holds);
-  BOOST_TEST(Find(c, "controllable", "robot 1").holds);
-  BOOST_TEST(Find(c, "convergence_rate", "robot 1").margin > 0);
+  BOOST_TEST(Find(c, CheckId::kQminGt2, "robot 1", "proof").holds);
+  BOOST_TEST(!Find(c, CheckId::kQminGt2, "robot 1", "form8").holds);  // form (8): at most 2/(1+m^2) = 1
+  BOOST_TEST(Find(c, CheckId::kQminGt2, "robot 1", "form8").detail.find("null space") != std::string::npos);
+  BOOST_TEST(Find(c, CheckId::kKConsistent, "robot 1").holds);
+  BOOST_TEST(Find(c, CheckId::kControllable, "robot 1").holds);
+  BOOST_TEST(Find(c, CheckId::kConvergenceRate, "robot 1").margin > 0);
 }
 
 BOOST_AUTO_TEST_CASE(asymmetric_and_indefinite_P_fail) {
   Eigen::MatrixXd P = Riccati(1.0);
   P(0, 2) += 0.1;
   auto c = StaticConditions(Make(P, kChain));
-  BOOST_TEST(!Find(c, "P_symmetric", "robot 1").holds);
-  BOOST_TEST(Find(c, "P_symmetric", "robot 1").margin < 0);
-  BOOST_TEST(Find(c, "P_symmetric", "robot 2").holds);
+  BOOST_TEST(!Find(c, CheckId::kPSymmetric, "robot 1").holds);
+  BOOST_TEST(Find(c, CheckId::kPSymmetric, "robot 1").margin < 0);
+  BOOST_TEST(Find(c, CheckId::kPSymmetric, "robot 2").holds);
   Eigen::MatrixXd Q = Riccati(1.0);
   Q(1, 1) = -Q(1, 1);
   c = StaticConditions(Make(Q, kChain));
-  BOOST_TEST(!Find(c, "P_positive_definite", "robot 1").holds);
-  BOOST_TEST(Find(c, "P_positive_definite", "robot 1").margin < 0);
+  BOOST_TEST(!Find(c, CheckId::kPPositiveDefinite, "robot 1").holds);
+  BOOST_TEST(Find(c, CheckId::kPPositiveDefinite, "robot 1").margin < 0);
 }
 
 BOOST_AUTO_TEST_CASE(a_P_violating_each_form) {
@@ -100,8 +102,8 @@ BOOST_AUTO_TEST_CASE(a_P_violating_each_form) {
   // form8: A + A^T - 2 B B^T has +1 entries off the diagonal (eigenvalues of both signs);
   // proof: A^T + A - 2 B B^T likewise.
   const auto c = StaticConditions(Make(Eigen::MatrixXd::Identity(4, 4), kChain));
-  BOOST_TEST(!Find(c, "lmi_form8", "robot 1").holds);
-  BOOST_TEST(!Find(c, "lmi_proof_form", "robot 1").holds);
+  BOOST_TEST(!Find(c, CheckId::kLmiForm8, "robot 1").holds);
+  BOOST_TEST(!Find(c, CheckId::kLmiProofForm, "robot 1").holds);
   // and a form-8 answer passes form 8
   const Agent a = DoubleIntegratorAgent(1, 1.0);
   synthesis::SynthOptions o;
@@ -110,41 +112,41 @@ BOOST_AUTO_TEST_CASE(a_P_violating_each_form) {
   const auto r = synthesis::SynthesizeAgent(1, a.A, a.B, o);
   BOOST_REQUIRE(r.certificate.passed);
   const auto d = StaticConditions(Make(r.P, kChain));
-  BOOST_TEST(Find(d, "lmi_form8", "robot 1").holds);
-  BOOST_TEST(Find(d, "lmi_form8", "robot 1").margin > 0.5);
+  BOOST_TEST(Find(d, CheckId::kLmiForm8, "robot 1").holds);
+  BOOST_TEST(Find(d, CheckId::kLmiForm8, "robot 1").margin > 0.5);
 }
 
 BOOST_AUTO_TEST_CASE(each_remaining_check_can_fail) {
   // convergence_rate: the identity admits no Q > 0 under either form, so eta < 0
   auto c = StaticConditions(Make(Eigen::MatrixXd::Identity(4, 4), kChain));
-  BOOST_TEST(!Find(c, "convergence_rate", "robot 1").holds);
+  BOOST_TEST(!Find(c, CheckId::kConvergenceRate, "robot 1").holds);
   // r_LG_ge_I: the 2-robot chain's symmetric part has lambda_min = 1 - cos(pi/3) = 1/2, so r >= 2: r = 5 holds;
   // with r = 1.5 it fails
   const fs::path dir = fs::temp_directory_path() / "concord_test_conditions";
   const Scenario low_r = LoadScenario((dir / "s.yaml").string(), {"law.r=1.5"});
   c = StaticConditions(low_r);
-  BOOST_TEST(!Find(c, "r_LG_ge_I", "network", "symmetric_part").holds);
-  BOOST_TEST(Find(c, "r_LG_ge_I", "network", "eigenvalues").holds);
+  BOOST_TEST(!Find(c, CheckId::kRLgGeI, "network", "symmetric_part").holds);
+  BOOST_TEST(Find(c, CheckId::kRLgGeI, "network", "eigenvalues").holds);
   // controllable: a robot with no y input (its B has a zero column)
   const Scenario unc = LoadScenario((dir / "s.yaml").string(),
                                     {"robots.1.mass=null", "robots.1.A=[[0,0,1,0],[0,0,0,1],[0,0,-1,0],[0,0,0,-1]]",
                                      "robots.1.B=[[0,0],[0,0],[1,0],[0,0]]"});
-  BOOST_TEST(!Find(StaticConditions(unc), "controllable", "robot 1").holds);
+  BOOST_TEST(!Find(StaticConditions(unc), CheckId::kControllable, "robot 1").holds);
   // Gamma_consistent: a Gamma in the file that is not P B B^T P
   const Eigen::MatrixXd P = Riccati(1.0);
   std::ofstream(dir / "gamma.yaml") << "robots:\n  1: {P: " << MatrixText(P) << ", Gamma: "
                                     << MatrixText(2.0 * Eigen::MatrixXd::Identity(4, 4)) << "}\n  2: {P: " << MatrixText(P) << "}\n";
   const Scenario g = LoadScenario((dir / "s.yaml").string(), {}, (dir / "gamma.yaml").string());
-  BOOST_TEST(!Find(StaticConditions(g), "Gamma_consistent", "robot 1").holds);
+  BOOST_TEST(!Find(StaticConditions(g), CheckId::kGammaConsistent, "robot 1").holds);
 }
 
 BOOST_AUTO_TEST_CASE(inconsistent_K_fails) {
   const Eigen::MatrixXd P = Riccati(1.0);
   const Agent a = DoubleIntegratorAgent(1, 1.0);
   Eigen::MatrixXd K = -a.B.transpose() * P;
-  BOOST_TEST(Find(StaticConditions(Make(P, kChain, K)), "K_consistent", "robot 1").holds);
+  BOOST_TEST(Find(StaticConditions(Make(P, kChain, K)), CheckId::kKConsistent, "robot 1").holds);
   K(0, 0) *= 1.01;
-  const auto& k = Find(StaticConditions(Make(P, kChain, K)), "K_consistent", "robot 1");
+  const auto& k = Find(StaticConditions(Make(P, kChain, K)), CheckId::kKConsistent, "robot 1");
   BOOST_TEST(!k.holds);
   BOOST_TEST(k.margin < 0);
 }
@@ -153,17 +155,17 @@ BOOST_AUTO_TEST_CASE(graph_checks) {
   const Eigen::MatrixXd P = Riccati(1.0);
   // the chain: spanning tree, L + G not symmetric
   auto c = StaticConditions(Make(P, kChain));
-  BOOST_TEST(Find(c, "spanning_tree", "network").holds);
-  BOOST_TEST(!Find(c, "lemma1_LG_symmetric_pd", "network").holds);
-  BOOST_TEST(Find(c, "r_LG_ge_I", "network", "eigenvalues").holds);  // r = 5, eigenvalues 1
+  BOOST_TEST(Find(c, CheckId::kSpanningTree, "network").holds);
+  BOOST_TEST(!Find(c, CheckId::kLemma1LgSymmetricPd, "network").holds);
+  BOOST_TEST(Find(c, CheckId::kRLgGeI, "network", "eigenvalues").holds);  // r = 5, eigenvalues 1
   // a symmetric L + G: both pinned, hearing each other
   c = StaticConditions(Make(P, "{pinning: {1: 1, 2: 1}, edges: [[1, 2], [2, 1]]}"));
-  BOOST_TEST(Find(c, "lemma1_LG_symmetric_pd", "network").holds);
-  BOOST_TEST(Find(c, "lemma1_LG_symmetric_pd", "network").margin > 0);
+  BOOST_TEST(Find(c, CheckId::kLemma1LgSymmetricPd, "network").holds);
+  BOOST_TEST(Find(c, CheckId::kLemma1LgSymmetricPd, "network").margin > 0);
   // no spanning tree (allowed, so the check reports it)
   c = StaticConditions(Make(P, "{pinning: {1: 1}, edges: [], allow_no_spanning_tree: true}"));
-  BOOST_TEST(!Find(c, "spanning_tree", "network").holds);
-  BOOST_TEST(Find(c, "spanning_tree", "network").detail.find("2") != std::string::npos);
+  BOOST_TEST(!Find(c, CheckId::kSpanningTree, "network").holds);
+  BOOST_TEST(Find(c, CheckId::kSpanningTree, "network").detail.find("2") != std::string::npos);
 }
 
 BOOST_AUTO_TEST_CASE(vdot_check_reports_where_v_grows) {
@@ -171,7 +173,7 @@ BOOST_AUTO_TEST_CASE(vdot_check_reports_where_v_grows) {
   const SimulationResult sr = Simulate(s);
   const auto c = DynamicConditions(s, sr, LyapunovAlong(s, sr), BoundAlong(s, sr, ProofQbarMin(s)));
   BOOST_REQUIRE(c.size() >= 1u);
-  BOOST_TEST(c[0].id == "Vdot_nonpositive");
+  BOOST_TEST((c[0].id == CheckId::kVdotNonpositive));
   // the faults push V up while they act: V-dot > 0 somewhere, and the margin says by how much
   BOOST_TEST(!c[0].holds);
   BOOST_TEST(c[0].margin < 0);
@@ -214,11 +216,101 @@ BOOST_AUTO_TEST_CASE(the_paper_gains) {
   const auto c = StaticConditions(s);
   for (int i = 1; i <= 5; ++i) {
     const std::string r = "robot " + std::to_string(i);
-    BOOST_TEST(!Find(c, "P_symmetric", r).holds, r);  // the printed P are not symmetric
-    BOOST_TEST(Find(c, "P_positive_definite", r).holds, r);
-    BOOST_TEST(!Find(c, "lmi_form8", r).holds, r);
-    BOOST_TEST(!Find(c, "qmin_gt_2", r, "proof").holds, r);
-    BOOST_TEST(Find(c, "K_consistent", r).holds, r);
+    BOOST_TEST(!Find(c, CheckId::kPSymmetric, r).holds, r);  // the printed P are not symmetric
+    BOOST_TEST(Find(c, CheckId::kPPositiveDefinite, r).holds, r);
+    BOOST_TEST(!Find(c, CheckId::kLmiForm8, r).holds, r);
+    BOOST_TEST(!Find(c, CheckId::kQminGt2, r, "proof").holds, r);
+    BOOST_TEST(Find(c, CheckId::kKConsistent, r).holds, r);
   }
-  BOOST_TEST(!Find(c, "lemma1_LG_symmetric_pd", "network").holds);
+  BOOST_TEST(!Find(c, CheckId::kLemma1LgSymmetricPd, "network").holds);
+}
+
+namespace {
+
+// (id, scope, reading) of every row, in order.
+std::vector<std::string> Rows(const std::vector<ConditionCheck>& c) {
+  std::vector<std::string> out;
+  for (const auto& x : c) out.push_back(std::string(ToString(x.id)) + "|" + x.scope() + "|" + x.reading);
+  return out;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_registry_lists_every_check_once_in_report_order) {
+  const std::vector<std::string> expected = {
+      "P_symmetric", "P_positive_definite", "lmi_form8", "lmi_proof_form", "qmin_gt_2", "K_consistent",
+      "Gamma_consistent", "controllable", "convergence_rate", "spanning_tree", "lemma1_LG_symmetric_pd", "r_LG_ge_I",
+      "Vdot_nonpositive", "dynamic_margin", "step14_norm", "c_gt_gamma1", "gains_bounded", "ultimate_bound_xi"};
+  const auto entries = VerifyChecks().Entries();
+  BOOST_TEST(VerifyChecks().Names() == expected, boost::test_tools::per_element());
+  BOOST_REQUIRE(entries.size() == static_cast<std::size_t>(kCheckIdCount));
+  for (int k = 0; k < kCheckIdCount; ++k) {
+    const CheckEntry& e = entries[k];
+    BOOST_TEST((e.id == static_cast<CheckId>(k)), e.name);  // every id once, in enum order
+    BOOST_TEST(e.name == ToString(e.id));
+    BOOST_TEST(!e.summary.empty(), e.name);
+    BOOST_TEST(static_cast<bool>(e.run), e.name);
+    BOOST_TEST(&VerifyChecks().Get(e.name) != nullptr);
+    // static first (robots, then the network), then dynamic
+    BOOST_TEST((e.phase == CheckPhase::kStatic) == (k < 12), e.name);
+    const bool network = e.id == CheckId::kSpanningTree || e.id == CheckId::kLemma1LgSymmetricPd ||
+                         e.id == CheckId::kRLgGeI || e.id == CheckId::kVdotNonpositive ||
+                         e.id == CheckId::kDynamicMargin || e.id == CheckId::kStep14Norm ||
+                         e.id == CheckId::kUltimateBoundXi;
+    BOOST_TEST((e.scope == CheckScope::kNetwork) == network, e.name);
+  }
+  BOOST_CHECK_THROW(VerifyChecks().Get("lmi_form9", "verify", "check"), InputError);
+}
+
+BOOST_AUTO_TEST_CASE(static_rows_keep_the_report_order) {
+  // robot by robot, the checks of (8) form by form, then the network
+  const auto c = StaticConditions(Make(Riccati(1.0), kChain));
+  std::vector<std::string> expected;
+  for (const std::string r : {"robot 1", "robot 2"})
+    for (const std::string& row :
+         {"P_symmetric|" + r + "|", "P_positive_definite|" + r + "|symmetric part (P is used as given)",
+          "lmi_form8|" + r + "|symmetric part of the condition matrix, Q = 0", "qmin_gt_2|" + r + "|form8",
+          "lmi_proof_form|" + r + "|symmetric part of the condition matrix, Q = 0", "qmin_gt_2|" + r + "|proof",
+          "K_consistent|" + r + "|", "Gamma_consistent|" + r + "|", "controllable|" + r + "|Assumption 2",
+          "convergence_rate|" + r + "|Remark 2, per robot"})
+      expected.push_back(row);
+  for (const std::string row : {"spanning_tree|network|Assumption 1", "lemma1_LG_symmetric_pd|network|Lemma 1 as printed",
+                                "r_LG_ge_I|network|eigenvalues", "r_LG_ge_I|network|symmetric_part"})
+    expected.push_back(row);
+  BOOST_TEST(Rows(c) == expected, boost::test_tools::per_element());
+}
+
+BOOST_AUTO_TEST_CASE(dynamic_rows_keep_the_report_order) {
+  // the per-state checks adaptive state by adaptive state, robot by robot; c_gt_gamma1 for c only
+  for (const std::string law : {"proposed", "lv", "none"}) {
+    const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
+                                    {"horizon=2", "law.name=" + law});
+    const SimulationResult r = Simulate(s);
+    const auto c = DynamicConditions(s, r, LyapunovAlong(s, r), BoundAlong(s, r, ProofQbarMin(s)));
+    std::vector<std::string> expected = {"Vdot_nonpositive|network|V of (9), V-dot exact from the right-hand side"};
+    expected.push_back(std::string("dynamic_margin|network|") + "(20) with Kronecker blocks, spectral norms; Q_i: the "
+                       "largest the P_i admit (proof form); R and Pi0 use absolute states (they depend on the origin)");
+    expected.push_back("step14_norm|network|spectral norm of the N x N matrix");
+    for (const auto& state : r.adaptive_names)
+      for (int i = 1; i <= 5; ++i) {
+        if (state == "c") expected.push_back("c_gt_gamma1|robot " + std::to_string(i) + "|Remark 2");
+        expected.push_back("gains_bounded|robot " + std::to_string(i) + "|" + state);
+      }
+    expected.push_back("ultimate_bound_xi|network|margin: the bound itself, max |xi| after the last fault (a size, not "
+                       "a pass/fail)");
+    BOOST_TEST(Rows(c) == expected, law << boost::test_tools::per_element());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(r_lg_row_by_hand) {
+  // the 2-robot chain: eigenvalues of L + G are 1 and 1, its symmetric part has lambda_min 1/2
+  const Scenario s = Make(Riccati(1.0), kChain);
+  const ConditionCheck eig = RLgCheck(s.graph, 1.5, "eigenvalues"), sym = RLgCheck(s.graph, 1.5, "symmetric_part");
+  BOOST_TEST((eig.id == CheckId::kRLgGeI));
+  BOOST_TEST(eig.scope() == "network");
+  BOOST_TEST(std::abs(eig.margin - 0.5) < 1e-12);
+  BOOST_TEST(eig.holds);
+  BOOST_TEST(std::abs(sym.margin - (1.5 * 0.5 - 1.0)) < 1e-12);
+  BOOST_TEST(!sym.holds);
+  BOOST_TEST(sym.Label() == "r_LG_ge_I (network, symmetric_part)");
 }

@@ -1,0 +1,80 @@
+#include "studies/verify/checks/eq08_lmi.h"
+
+#include <fmt/format.h>
+
+#include "synthesis/synthesis.h"
+
+namespace concord {
+
+const char* ToString(LmiForm form) { return form == LmiForm::kForm8 ? "form8" : "proof"; }
+
+double AdmittedQmin(LmiForm form, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& P) {
+  return synthesis::AdmittedQmin(ToString(form), A, B, P);
+}
+
+namespace {
+
+LmiForm FormOf(const CheckContext& c) { return static_cast<LmiForm>(c.variant); }
+
+double Admitted(const CheckContext& c) {
+  const Agent& a = c.scenario.robots.at(c.robot);
+  return AdmittedQmin(FormOf(c), a.A, a.B, c.scenario.gains.robots.at(c.robot).P);
+}
+
+// The row of lmi_form8 or lmi_proof_form: does P satisfy the form with some Q > 0?
+void Lmi(const CheckContext& c, LmiForm only, std::vector<ConditionCheck>& out) {
+  if (FormOf(c) != only) return;
+  const double q = Admitted(c);
+  const bool form8 = only == LmiForm::kForm8;
+  out.push_back(RobotCheck(form8 ? CheckId::kLmiForm8 : CheckId::kLmiProofForm, c.robot, q > 0, q,
+                           fmt::format("-lambda_max of the symmetric part of {} = {:.6g}: the largest lambda_min(Q) "
+                                       "these P admit{}",
+                                       form8 ? "A P + P A^T - 2 B B^T" : "A^T P + P A - 2 P B B^T P", q,
+                                       q > 0 ? "" : " (none)"),
+                           "symmetric part of the condition matrix, Q = 0"));
+}
+
+// Over every P: for form8 concord synth's max-qmin (an Ipopt solve) and the bound from the null
+// space of A^T; the proof form's Riccati equation reaches any Q.
+std::string Supremum(const CheckContext& c) {
+  if (FormOf(c) == LmiForm::kProof) return "supremum over every P: unbounded (the Riccati equation reaches any Q)";
+  const Agent& a = c.scenario.robots.at(c.robot);
+  const auto bound = synthesis::Form8NullSpaceBound(a.A, a.B);
+  synthesis::SynthOptions o;
+  o.form = "form8";
+  o.objective = "max-qmin";
+  const auto best = synthesis::SynthesizeAgent(c.robot, a.A, a.B, o);
+  return fmt::format("supremum over every P: {}{}",
+                     best.supremum ? fmt::format("{:.9g} (concord synth max-qmin, {})", *best.supremum, best.status)
+                                   : std::string("not found"),
+                     bound ? fmt::format("; bound for every P from the null space of A^T: {:.9g}", *bound) : "");
+}
+
+void QminGt2(const CheckContext& c, std::vector<ConditionCheck>& out) {
+  const double q = Admitted(c);
+  out.push_back(RobotCheck(CheckId::kQminGt2, c.robot, q > 2, q - 2,
+                           fmt::format("these P admit lambda_min(Q) up to {:.6g}; {}", q, Supremum(c)),
+                           ToString(FormOf(c))));
+}
+
+}  // namespace
+
+CheckEntry LmiForm8Check() {
+  return MakeCheck(CheckId::kLmiForm8, CheckScope::kRobot, CheckPhase::kStatic, CheckLoop::kEachLmiForm,
+                   "(8) as printed, A P + P A^T - 2 B B^T < -Q: the largest lambda_min(Q) the given P_i admits",
+                   [](const CheckContext& c, std::vector<ConditionCheck>& out) { Lmi(c, LmiForm::kForm8, out); });
+}
+
+CheckEntry LmiProofFormCheck() {
+  return MakeCheck(CheckId::kLmiProofForm, CheckScope::kRobot, CheckPhase::kStatic, CheckLoop::kEachLmiForm,
+                   "(8) as the proof uses it, A^T P + P A - 2 P B B^T P < -Q: the largest lambda_min(Q) P_i admits",
+                   [](const CheckContext& c, std::vector<ConditionCheck>& out) { Lmi(c, LmiForm::kProof, out); });
+}
+
+CheckEntry QminGt2Check() {
+  return MakeCheck(CheckId::kQminGt2, CheckScope::kRobot, CheckPhase::kStatic, CheckLoop::kEachLmiForm,
+                   "lambda_min(Q) > 2 under each form: reached by the given P_i, and the supremum over every P",
+                   QminGt2);
+}
+
+}  // namespace concord
