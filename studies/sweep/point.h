@@ -1,5 +1,6 @@
 // One sweep point: the base scenario with the point's overrides, simulated, its metrics and its
-// Lyapunov margins, as a results.csv row and a results.jsonl object. No printing, no files.
+// Lyapunov margins, as a results.csv row and a results.jsonl object (columns.h defines both). No
+// printing, no files.
 #pragma once
 
 #include <map>
@@ -11,8 +12,9 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "studies/verify/conditions.h"
+#include "studies/sweep/columns.h"
 #include "studies/sweep/spec.h"
+#include "studies/verify/conditions.h"
 
 namespace concord {
 
@@ -48,12 +50,6 @@ struct SweepContext {
   int followers = 0;     // of the base scenario
   StaticConditionCache statics;
 };
-
-// The results.csv header: index, law, the axes, status, diverged_time, reason, the summary and
-// Lyapunov columns, then per robot i the metrics (ise_i, iae_i, ...).
-std::vector<std::string> SweepColumns(const SweepSpec& spec, int followers);
-// What each column means (sweep.json, the summary page).
-nlohmann::json SweepColumnDefinitions();
 
 // Never throws for a point's own trouble: a bad value, a failed synthesis or integration is the
 // point's status. Thread-safe (the context's cache is shared).

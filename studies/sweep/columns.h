@@ -1,0 +1,59 @@
+// The fields a sweep point records, defined once: each is a results.csv column, an entry of the
+// results.jsonl object, or both, with what it means and how it is read off the point's outcome.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "lib/network/simulation.h"
+#include "lib/theorem1/series_summary.h"
+#include "studies/sweep/spec.h"
+
+namespace concord {
+
+// What one point produced, part by part. A part is complete or absent: a point that failed
+// part-way keeps the parts it finished, and its record shows them (their cells filled, their
+// JSON objects present).
+struct PointOutcome {
+  const SweepPoint* point = nullptr;
+  std::string status;          // ok | diverged | failed
+  double diverged_time = 0.0;  // diverged: the time of the blow-up or the integrator's failure
+  std::string reason;          // diverged, failed: why
+  struct Simulation {
+    ode::IntegrationResult integration;
+    std::vector<RobotMetrics> robots;
+  };
+  std::optional<Simulation> simulation;
+  struct Statics {  // verify's static checks
+    int failing = 0;
+    std::vector<std::string> failing_labels;  // "id (scope, reading)"
+    double lmi_proof_min = INFINITY, lmi_form8_min = INFINITY;
+    std::optional<double> r_lg_eig_margin, r_lg_sym_margin;
+    std::optional<bool> spanning_tree;
+  };
+  std::optional<Statics> statics;
+  struct Lyapunov {  // verify's dynamic checks on the analysis grid (ok points only)
+    SeriesSummary summary;
+    double vdot_samples = 1.0, bound_samples = 1.0;  // at least 1 (the fractions' denominators)
+    double c_gt_gamma1_min = INFINITY;               // +inf: the law has no c
+    bool gains_bounded = true;
+    double xi_ultimate_bound = NAN;
+  };
+  std::optional<Lyapunov> lyapunov;
+};
+
+// The results.csv header: index, law, the axes, status, diverged_time, reason, the summary and
+// Lyapunov columns, then per robot i the metrics (ise_i, iae_i, ...).
+std::vector<std::string> SweepColumns(const SweepSpec& spec, int followers);
+// What each column means (sweep.json, the summary page).
+nlohmann::json SweepColumnDefinitions();
+
+// The point's results.csv row (one cell per SweepColumns entry) and results.jsonl object.
+std::vector<std::string> SweepCells(const SweepSpec& spec, int followers, const PointOutcome& o);
+nlohmann::json SweepRecord(const SweepSpec& spec, const PointOutcome& o);
+
+}  // namespace concord
