@@ -8,6 +8,8 @@ where a rule below lists its cause:
            placeholder in both files before the comparison;
   NUMERIC  files where a listed cause (for example a reordered summation) may move numbers: the
            text around the numbers must be identical and each number within 1e-12 relative;
+  CHANGED  texts changed on purpose (a help text that gained an option): may differ, the
+           difference is printed;
   REWORDED error messages reworded on purpose: the exit code must be equal and every
            file:line:column the old message named must still be named.
 Exit 0 when every difference is covered, 1 otherwise.
@@ -27,6 +29,11 @@ MASKS = [
 
 # (glob, cause): numbers may move within 1e-12 relative. Empty until a change needs one.
 NUMERIC = []
+
+# (path, cause): the file may differ; the difference is printed.
+CHANGED = [
+    ("help/stdout", "concord --list added (issue 9): one more line in the top-level help"),
+]
 
 # (case name, cause): the stderr of this error case may be reworded.
 REWORDED = []
@@ -115,6 +122,10 @@ def main(work):
                     if codes[0] == codes[1] and not lost:
                         covered.append(f"{rel}: reworded ({cause})")
                         continue
+            cause = next((c for g, c in CHANGED if rel == g), None)
+            if cause:
+                covered.append(f"{rel}: changed ({cause}): {first_difference(a, b)}")
+                continue
             cause = next((c for g, c in NUMERIC if fnmatch.fnmatch(rel, g)), None)
             if cause:
                 ok, why = numeric_close(a.decode("utf-8", "replace"), b.decode("utf-8", "replace"))

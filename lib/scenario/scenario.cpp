@@ -3,6 +3,7 @@
 // robot, cross-field limits, the gains file — is the few `reading()` branches below.
 #include "lib/scenario/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -11,6 +12,7 @@
 
 #include "lib/model/topologies.h"
 #include "lib/scenario/yaml_reader.h"
+#include "solvers/ode/backend.h"
 #include "solvers/common/errors.h"
 
 namespace concord {
@@ -322,21 +324,34 @@ void SerializeFaults(Archive& a, Scenario& s) {
   }
 }
 
+// The linear solvers any registered integrator takes, and the integrators that take one.
+std::pair<std::vector<std::string>, std::vector<std::string>> LinearSolvers() {
+  std::vector<std::string> solvers, takers;
+  for (const auto& e : ode::Integrators().Entries()) {
+    if (!e.capabilities.linear_solvers.empty()) takers.push_back(e.name);
+    for (const auto& l : e.capabilities.linear_solvers)
+      if (std::find(solvers.begin(), solvers.end(), l) == solvers.end()) solvers.push_back(l);
+  }
+  return {solvers, takers};
+}
+
 void SerializeIntegrator(Archive& a, Scenario& s) {
   ode::IntegratorOptions& o = s.integrator;
+  const auto [solvers, takers] = LinearSolvers();
   a.Choice("name", o.name, ode::IntegratorNames());
   a.Number("rtol", o.rtol, Positive());
   a.Number("atol", o.atol, Positive());
   a.Number("step", o.step, Positive());
   a.Integer("max_steps", o.max_steps, IntegerAtLeast(1, "expected an integer >= 1"));
-  a.Choice("linear_solver", o.linear_solver, {"dense", "klu", "spgmr"});
+  a.Choice("linear_solver", o.linear_solver, solvers);
   a.Bool("quadrature_error_control", o.quadrature_error_control);
   a.Number("max_step", o.max_step, AtLeast(0, "expected a number >= 0 (0: no limit)"));
   if (!a.reading()) return;
   if (o.step > s.horizon) a.Fail("step", "the step is longer than the horizon");
-  if (o.linear_solver != "dense" && o.name != "cvode-bdf")
-    s.warnings.push_back("integrator.linear_solver=" + o.linear_solver + " applies to cvode-bdf only; " + o.name +
-                         " ignores it");
+  const auto& takes = ode::Integrators().Get(o.name).capabilities.linear_solvers;
+  if (o.linear_solver != ode::IntegratorOptions().linear_solver && takes.empty())
+    s.warnings.push_back("integrator.linear_solver=" + o.linear_solver + " applies to " + JoinNames(takers) +
+                         " only; " + o.name + " ignores it");
 }
 
 void SerializeOutput(Archive& a, Scenario& s) {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -141,7 +142,7 @@ class YamlReadArchive final : public Archive {
   const YamlReader& top() const { return stack_.back(); }
   YamlReader& top() { return stack_.back(); }
   void Apply(const Check& check, const std::string& key, double v) const;
-  std::vector<YamlReader> stack_;
+  std::deque<YamlReader> stack_;  // a deque: reader() stays valid while sections come and go
 };
 
 // Writes the resolved YAML: the same keys, in the order Serialize visits them.

@@ -1,34 +1,144 @@
-// concord: parse options, call one Run function per subcommand, map errors to exit codes.
+// concord: parse options, call one Run function per subcommand, map errors to exit codes. The
+// names the help offers (laws, integrators, forms, objectives, backends) come from the registries.
+#include <functional>
 #include <iostream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 
+#include "lib/laws/registry.h"
 #include "solvers/common/errors.h"
+#include "solvers/common/names.h"
+#include "solvers/ode/integrator.h"
 #include "studies/commands/commands.h"
+#include "synthesis/enums.h"
+#include "synthesis/request.h"
 
 namespace {
 
-// The named flags are kept as text and become --set assignments, so the scenario's validation
-// (numbers, NaN, ranges) applies to them exactly as to the file.
-void AddSimulationFlags(CLI::App* app, std::vector<std::string>& sets, std::string& law,
-                        std::string& integrator, std::string& rtol, std::string& atol, std::string& step) {
-  app->add_option("--set", sets, "Override a scenario key: KEY=VALUE (repeatable), e.g. law.r=5");
-  app->add_option("--law", law, "Control law: proposed | lv | hu | none (= --set law.name=...)");
-  app->add_option("--integrator", integrator,
-                  "cvode-bdf | cvode-adams | dopri5 | euler | rk4 (= --set integrator.name=...)");
-  app->add_option("--rtol", rtol, "Relative tolerance (= --set integrator.rtol=...)");
-  app->add_option("--atol", atol, "Absolute tolerance (= --set integrator.atol=...)");
-  app->add_option("--step", step, "Step of the fixed-step methods, s (= --set integrator.step=...)");
+std::string Alternatives(const std::vector<std::string>& names) { return concord::JoinNames(names, " | "); }
+
+constexpr const char* kOutHelp = "Output folder (must not exist, unless --force)";
+
+// A subcommand and what runs it once the command line is parsed.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+// The named flags are kept as text and become --set assignments, applied after the explicit ones,
+// so the scenario's validation (numbers, NaN, ranges) applies to them exactly as to the file.
+struct SimulationFlags {
+  std::string law, integrator, rtol, atol, step;
+  void Add(CLI::App* app, std::vector<std::string>& sets) {
+    app->add_option("--set", sets, "Override a scenario key: KEY=VALUE (repeatable), e.g. law.r=5");
+    app->add_option("--law", law, "Control law: " + Alternatives(concord::LawNames()) + " (= --set law.name=...)");
+    app->add_option("--integrator", integrator,
+                    Alternatives(concord::ode::IntegratorNames()) + " (= --set integrator.name=...)");
+    app->add_option("--rtol", rtol, "Relative tolerance (= --set integrator.rtol=...)");
+    app->add_option("--atol", atol, "Absolute tolerance (= --set integrator.atol=...)");
+    app->add_option("--step", step, "Step of the fixed-step methods, s (= --set integrator.step=...)");
+  }
+  void AppendTo(std::vector<std::string>& sets) const {
+    const std::pair<const char*, const std::string*> named[] = {
+        {"law.name", &law}, {"integrator.name", &integrator}, {"integrator.rtol", &rtol},
+        {"integrator.atol", &atol}, {"integrator.step", &step}};
+    for (const auto& [key, value] : named)
+      if (!value->empty()) sets.push_back(std::string(key) + "=" + *value);
+  }
+};
+
+Command AddSimulate(CLI::App& app) {
+  auto o = std::make_shared<concord::SimulateOptions>();
+  auto flags = std::make_shared<SimulationFlags>();
+  auto no_plots = std::make_shared<bool>(false);
+  auto* c = app.add_subcommand("simulate", "Simulate a scenario's closed loop");
+  c->add_option("scenario", o->scenario, "Scenario YAML file")->required();
+  c->add_option("--out", o->out, kOutHelp)->required();
+  c->add_option("--gains", o->gains, "Gains file replacing the scenario's");
+  c->add_flag("--force", o->force, "Replace an existing output folder");
+  c->add_flag("--no-plots", *no_plots, "Skip the SVG plots");
+  flags->Add(c, o->sets);
+  return {c, [=] {
+            flags->AppendTo(o->sets);
+            o->plots = !*no_plots;
+            return concord::RunSimulate(*o);
+          }};
 }
 
-// Named flags are --set assignments, applied after the explicit --set ones.
-void AppendFlagSets(std::vector<std::string>& sets, const std::string& law, const std::string& integrator,
-                    const std::string& rtol, const std::string& atol, const std::string& step) {
-  if (!law.empty()) sets.push_back("law.name=" + law);
-  if (!integrator.empty()) sets.push_back("integrator.name=" + integrator);
-  if (!rtol.empty()) sets.push_back("integrator.rtol=" + rtol);
-  if (!atol.empty()) sets.push_back("integrator.atol=" + atol);
-  if (!step.empty()) sets.push_back("integrator.step=" + step);
+Command AddReproduce(CLI::App& app) {
+  auto o = std::make_shared<concord::ReproduceOptions>();
+  auto no_plots = std::make_shared<bool>(false);
+  auto* c = app.add_subcommand("reproduce", "Reproduce the paper's tables, figures and claims beside the paper");
+  c->add_option("what", o->what, "table2 | table3 | figures | all (default: all)")
+      ->check(CLI::IsMember({"table2", "table3", "figures", "all"}));
+  c->add_option("--out", o->out, kOutHelp)->required();
+  c->add_option("--scenario", o->scenario, "Base scenario (default: data/paper/scenario.yaml)");
+  c->add_option("--set", o->sets, "Override a scenario key in every run: KEY=VALUE");
+  c->add_flag("--force", o->force, "Replace an existing output folder");
+  c->add_flag("--no-plots", *no_plots, "Skip the SVG plots");
+  return {c, [=] {
+            o->plots = !*no_plots;
+            return concord::RunReproduce(*o);
+          }};
+}
+
+Command AddSynth(CLI::App& app) {
+  namespace syn = concord::synthesis;
+  auto o = std::make_shared<concord::SynthCommandOptions>();
+  auto* c = app.add_subcommand("synth", "Synthesise P_i, K_i, Gamma_i per robot by optimisation, certified");
+  c->add_option("scenario", o->scenario, "Scenario YAML file")->required();
+  c->add_option("--out", o->out, kOutHelp)->required();
+  c->add_option("--form", o->form, "form8 (A P + P A^T - 2 B B^T < -Q) | proof (A^T P + P A - 2 P B B^T P < -Q)");
+  c->add_option("--objective", o->objective, Alternatives(syn::ObjectiveNames()));
+  c->add_option("--qmin", o->qmin, "Required lambda_min(Q) (Q = qmin I); the floor for max-rate");
+  c->add_option("--epsilon", o->epsilon, "Margin of the strict inequalities");
+  c->add_flag("--normalise", o->normalise, "max-qmin with lambda_max(P) <= 1");
+  auto backends = syn::BackendFamilies();
+  backends.push_back("all");
+  c->add_option("--backend", o->backend, Alternatives(backends));
+  c->add_option("--algorithm", o->algorithm, "nlopt algorithm: " + Alternatives(syn::NloptAlgorithms()));
+  c->add_option("--gain-convention", o->gain_convention, "paper (K = -B^T P) | inverse (K = -B^T P^-1)");
+  c->add_option("--robots", o->robots, "Robots to synthesise (default: all), e.g. --robots 1,2")->delimiter(',');
+  c->add_option("--set", o->sets, "Override a scenario key: KEY=VALUE");
+  c->add_flag("--force", o->force, "Replace an existing output folder");
+  return {c, [=] { return concord::RunSynth(*o); }};
+}
+
+Command AddVerify(CLI::App& app) {
+  auto o = std::make_shared<concord::VerifyOptions>();
+  auto law = std::make_shared<std::string>();
+  auto* c = app.add_subcommand(
+      "verify", "Check the conditions of Theorem 1 for given gains (static, and V-dot along a simulation)");
+  c->add_option("scenario", o->scenario, "Scenario YAML file")->required();
+  c->add_option("--out", o->out, kOutHelp)->required();
+  c->add_option("--gains", o->gains, "Gains file replacing the scenario's");
+  c->add_option("--law", *law, "Control law (= --set law.name=...)");
+  c->add_option("--set", o->sets, "Override a scenario key: KEY=VALUE");
+  c->add_flag("--strict", o->strict, "Exit 1 when a condition fails");
+  c->add_flag("--force", o->force, "Replace an existing output folder");
+  return {c, [=] {
+            if (!law->empty()) o->sets.push_back("law.name=" + *law);
+            return concord::RunVerify(*o);
+          }};
+}
+
+Command AddSweep(CLI::App& app) {
+  auto o = std::make_shared<concord::SweepOptions>();
+  auto no_plots = std::make_shared<bool>(false);
+  auto* c = app.add_subcommand(
+      "sweep", "Run every point of a sweep spec (threads, MPI ranks under mpirun), resumable; results.csv, heat maps");
+  c->add_option("spec", o->spec, "Sweep spec YAML file")->required();
+  c->add_option("--out", o->out, kOutHelp)->required();
+  c->add_option("--jobs,-j", o->jobs, "Points in parallel threads (per MPI rank)");
+  c->add_flag("--resume", o->resume, "Continue the interrupted sweep of --out (its journal beside it)");
+  c->add_flag("--force", o->force, "Replace an existing output folder; without --resume, discard an interrupted sweep");
+  c->add_flag("--no-plots", *no_plots, "Skip the SVG heat maps");
+  c->add_flag("--quiet", o->quiet, "No progress and no summary line");
+  return {c, [=] {
+            o->plots = !*no_plots;
+            return concord::RunSweep(*o);
+          }};
 }
 
 }  // namespace
@@ -37,71 +147,11 @@ int main(int argc, char** argv) {
   CLI::App app{"concord: distributed adaptive consensus with fault compensation for heterogeneous "
                "robot platoons"};
   app.require_subcommand(0, 1);
-  bool version = false;
+  bool version = false, list = false;
   app.add_flag("--version", version, "Print concord's version and its solvers' versions");
-
-  concord::SimulateOptions sim;
-  std::string sim_law, sim_integrator;
-  std::string sim_rtol, sim_atol, sim_step;
-  bool sim_no_plots = false;
-  auto* simulate = app.add_subcommand("simulate", "Simulate a scenario's closed loop");
-  simulate->add_option("scenario", sim.scenario, "Scenario YAML file")->required();
-  simulate->add_option("--out", sim.out, "Output folder (must not exist, unless --force)")->required();
-  simulate->add_option("--gains", sim.gains, "Gains file replacing the scenario's");
-  simulate->add_flag("--force", sim.force, "Replace an existing output folder");
-  simulate->add_flag("--no-plots", sim_no_plots, "Skip the SVG plots");
-  AddSimulationFlags(simulate, sim.sets, sim_law, sim_integrator, sim_rtol, sim_atol, sim_step);
-
-  concord::ReproduceOptions rep;
-  bool rep_no_plots = false;
-  auto* reproduce = app.add_subcommand("reproduce", "Reproduce the paper's tables, figures and claims beside the paper");
-  reproduce->add_option("what", rep.what, "table2 | table3 | figures | all (default: all)")
-      ->check(CLI::IsMember({"table2", "table3", "figures", "all"}));
-  reproduce->add_option("--out", rep.out, "Output folder (must not exist, unless --force)")->required();
-  reproduce->add_option("--scenario", rep.scenario, "Base scenario (default: data/paper/scenario.yaml)");
-  reproduce->add_option("--set", rep.sets, "Override a scenario key in every run: KEY=VALUE");
-  reproduce->add_flag("--force", rep.force, "Replace an existing output folder");
-  reproduce->add_flag("--no-plots", rep_no_plots, "Skip the SVG plots");
-
-  concord::SynthCommandOptions syn;
-  auto* synth = app.add_subcommand("synth", "Synthesise P_i, K_i, Gamma_i per robot by optimisation, certified");
-  synth->add_option("scenario", syn.scenario, "Scenario YAML file")->required();
-  synth->add_option("--out", syn.out, "Output folder (must not exist, unless --force)")->required();
-  synth->add_option("--form", syn.form, "form8 (A P + P A^T - 2 B B^T < -Q) | proof (A^T P + P A - 2 P B B^T P < -Q)");
-  synth->add_option("--objective", syn.objective, "feasible | max-qmin | max-rate | min-trace | min-cond");
-  synth->add_option("--qmin", syn.qmin, "Required lambda_min(Q) (Q = qmin I); the floor for max-rate");
-  synth->add_option("--epsilon", syn.epsilon, "Margin of the strict inequalities");
-  synth->add_flag("--normalise", syn.normalise, "max-qmin with lambda_max(P) <= 1");
-  synth->add_option("--backend", syn.backend, "ipopt | nlopt | care | all");
-  synth->add_option("--algorithm", syn.algorithm, "nlopt algorithm: slsqp | mma | cobyla");
-  synth->add_option("--gain-convention", syn.gain_convention, "paper (K = -B^T P) | inverse (K = -B^T P^-1)");
-  synth->add_option("--robots", syn.robots, "Robots to synthesise (default: all), e.g. --robots 1,2")->delimiter(',');
-  synth->add_option("--set", syn.sets, "Override a scenario key: KEY=VALUE");
-  synth->add_flag("--force", syn.force, "Replace an existing output folder");
-
-  concord::VerifyOptions ver;
-  std::string ver_law;
-  auto* verify = app.add_subcommand("verify", "Check the conditions of Theorem 1 for given gains (static, and V-dot along a simulation)");
-  verify->add_option("scenario", ver.scenario, "Scenario YAML file")->required();
-  verify->add_option("--out", ver.out, "Output folder (must not exist, unless --force)")->required();
-  verify->add_option("--gains", ver.gains, "Gains file replacing the scenario's");
-  verify->add_option("--law", ver_law, "Control law (= --set law.name=...)");
-  verify->add_option("--set", ver.sets, "Override a scenario key: KEY=VALUE");
-  verify->add_flag("--strict", ver.strict, "Exit 1 when a condition fails");
-  verify->add_flag("--force", ver.force, "Replace an existing output folder");
-
-  concord::SweepOptions swp;
-  bool swp_no_plots = false;
-  auto* sweep = app.add_subcommand(
-      "sweep", "Run every point of a sweep spec (threads, MPI ranks under mpirun), resumable; results.csv, heat maps");
-  sweep->add_option("spec", swp.spec, "Sweep spec YAML file")->required();
-  sweep->add_option("--out", swp.out, "Output folder (must not exist, unless --force)")->required();
-  sweep->add_option("--jobs,-j", swp.jobs, "Points in parallel threads (per MPI rank)");
-  sweep->add_flag("--resume", swp.resume, "Continue the interrupted sweep of --out (its journal beside it)");
-  sweep->add_flag("--force", swp.force, "Replace an existing output folder; without --resume, discard an interrupted sweep");
-  sweep->add_flag("--no-plots", swp_no_plots, "Skip the SVG heat maps");
-  sweep->add_flag("--quiet", swp.quiet, "No progress and no summary line");
-
+  app.add_flag("--list", list, "Print every registered law, integrator, synthesis backend, topology and check");
+  const std::vector<Command> commands = {AddSimulate(app), AddReproduce(app), AddSynth(app), AddVerify(app),
+                                         AddSweep(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -113,24 +163,9 @@ int main(int argc, char** argv) {
       std::cout << concord::VersionText();
       return 0;
     }
-    if (*simulate) {
-      AppendFlagSets(sim.sets, sim_law, sim_integrator, sim_rtol, sim_atol, sim_step);
-      sim.plots = !sim_no_plots;
-      return concord::RunSimulate(sim);
-    }
-    if (*synth) return concord::RunSynth(syn);
-    if (*verify) {
-      if (!ver_law.empty()) ver.sets.push_back("law.name=" + ver_law);
-      return concord::RunVerify(ver);
-    }
-    if (*reproduce) {
-      rep.plots = !rep_no_plots;
-      return concord::RunReproduce(rep);
-    }
-    if (*sweep) {
-      swp.plots = !swp_no_plots;
-      return concord::RunSweep(swp);
-    }
+    if (list) return concord::RunList(std::cout);
+    for (const auto& c : commands)
+      if (*c.app) return c.run();
     std::cout << app.help();
     return 2;
   } catch (const std::exception& e) {

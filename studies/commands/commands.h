@@ -2,6 +2,7 @@
 // (DESIGN.md: 0 done, 1 ran but could not give what was asked); InputError means exit 2.
 #pragma once
 
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -67,5 +68,9 @@ struct SweepOptions {
 int RunSweep(const SweepOptions& o);
 
 std::string VersionText();
+
+// Every registered law (with its options), integrator, synthesis backend, topology and verify
+// check, one line each (concord --list).
+int RunList(std::ostream& out);
 
 }  // namespace concord

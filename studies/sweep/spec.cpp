@@ -10,9 +10,11 @@
 #include <fmt/format.h>
 
 #include "solvers/common/errors.h"
-#include "lib/laws/law.h"
+#include "lib/laws/registry.h"
 #include "lib/scenario/scenario.h"
+#include "lib/scenario/schema.h"
 #include "lib/scenario/yaml_reader.h"
+#include "synthesis/request.h"
 #include "synthesis/synthesis.h"
 
 namespace concord {
@@ -114,44 +116,71 @@ double CounterUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t in
   return static_cast<double>(h >> 11) * 0x1.0p-53;
 }
 
-SweepSpec LoadSweepSpec(const std::string& path) {
-  SweepSpec spec;
-  spec.file = path;
-  spec.yaml = LoadYamlFile(path);
-  if (!spec.yaml.IsMap()) throw InputError(path, "", "expected a sweep spec: a map with base, laws, axes, ...");
-  auto src = std::make_shared<YamlSource>();
-  src->file = path;
-  YamlReader top(spec.yaml, src, "");
-  spec.name = top.String("name", fs::path(path).stem().string());
+void SweepSamples::Serialize(Archive& a) {
+  a.Choice("method", method, {"lhs", "random"});
+  a.Integer("n", n, [](double v) {
+    return v >= 0 && v <= 1000000 ? std::string() : fmt::format("expected a number of samples 0..1000000, found {}", v);
+  });
+}
+
+void SweepSynthesis::Serialize(Archive& a) {
+  a.Choice("form", form, {"proof", "form8"});
+  a.Choice("objective", objective, synthesis::ObjectiveNames());
+  a.Number("qmin", qmin, Positive());
+  a.Number("epsilon", epsilon, Positive());
+  a.Bool("normalise", normalise);
+  a.Choice("backend", backend, synthesis::BackendFamilies());
+  a.Choice("gain_convention", gain_convention, {"paper", "inverse"});
+  if (a.reading() && !synthesis::Supports(synthesis::BackendName(backend, "slsqp"), synthesis::ParseForm(form),
+                                          synthesis::ParseObjective(objective)))
+    a.Fail("backend", fmt::format("the {} backend cannot solve objective {} of form {}", backend, objective, form));
+}
+
+void SweepHeatmap::Serialize(Archive& a) {
+  a.Text("x", x);
+  a.Text("y", y);
+  a.Text("value", value);
+  a.Text("boundary", boundary);
+  a.Number("level", level);
+  a.Text("law", law);
+}
+
+namespace {
+
+// name, description and the base scenario (absolute; relative to the spec in the file).
+void ReadHeader(YamlReader& top, SweepSpec& spec) {
+  spec.name = top.String("name", fs::path(spec.file).stem().string());
   spec.description = top.String("description", "");
   const std::string base = top.String("base", "");
   if (base.empty()) top.Fail("base", "required: the base scenario (a path relative to the spec)");
   fs::path bp(base);
-  if (bp.is_relative()) bp = fs::absolute(fs::path(path)).parent_path() / bp;
+  if (bp.is_relative()) bp = fs::absolute(fs::path(spec.file)).parent_path() / bp;
   spec.base = bp.lexically_normal().string();
   if (!fs::exists(spec.base)) top.Fail("base", fmt::format("no such scenario file: {} (relative to the spec)", spec.base));
+}
 
-  // Laws.
-  if (top.Has("laws")) {
-    const YAML::Node l = top.Node("laws");
-    std::vector<std::string> names;
-    if (l.IsScalar()) names.push_back(l.Scalar());
-    else if (l.IsSequence()) for (const auto& e : l) names.push_back(e.IsScalar() ? e.Scalar() : FlowText(e));
-    else top.Fail("laws", "expected a law or a list of laws");
-    for (const auto& n : names) {
-      if (!Laws().Find(n)) {
-        const std::string near = NearestName(n, LawNames());
-        top.Fail("laws", fmt::format("unknown law '{}'; expected one of {}{}", n, JoinNames(LawNames()),
-                                     near.empty() ? "" : "; did you mean '" + near + "'?"));
-      }
-      spec.laws.push_back(n);
+void ReadLaws(YamlReader& top, SweepSpec& spec) {
+  if (!top.Has("laws")) return;
+  const YAML::Node l = top.Node("laws");
+  std::vector<std::string> names;
+  if (l.IsScalar()) names.push_back(l.Scalar());
+  else if (l.IsSequence()) for (const auto& e : l) names.push_back(e.IsScalar() ? e.Scalar() : FlowText(e));
+  else top.Fail("laws", "expected a law or a list of laws");
+  for (const auto& n : names) {
+    if (!Laws().Find(n)) {
+      const std::string near = NearestName(n, LawNames());
+      top.Fail("laws", fmt::format("unknown law '{}'; expected one of {}{}", n, JoinNames(LawNames()),
+                                   near.empty() ? "" : "; did you mean '" + near + "'?"));
     }
-    if (spec.laws.empty()) top.Fail("laws", "expected at least one law");
+    spec.laws.push_back(n);
   }
+  if (spec.laws.empty()) top.Fail("laws", "expected at least one law");
+}
 
-  // Overrides for every point: {dotted.key: value}.
-  // Nested maps are merged key by key ({faults: {noise_sigma: 0}} is faults.noise_sigma=0), never
-  // replacing the base's whole map; lists and scalars are set as written.
+// Overrides for every point: {dotted.key: value}. Nested maps are merged key by key ({faults:
+// {noise_sigma: 0}} is faults.noise_sigma=0), never replacing the base's whole map; lists and
+// scalars are set as written.
+void ReadSets(YamlReader& top, SweepSpec& spec) {
   YamlReader set = top.Map("set");
   std::function<void(const std::string&, const YAML::Node&)> flatten = [&](const std::string& key, const YAML::Node& v) {
     if (v.IsMap() && v.size() > 0) {
@@ -161,105 +190,124 @@ SweepSpec LoadSweepSpec(const std::string& path) {
     }
   };
   for (const auto& k : set.Keys()) flatten(k, set.Node(k));
+}
 
-  spec.seed = top.Unsigned("seed", 1);
-  spec.gains = top.Choice("gains", "fixed", {"fixed", "resynthesise"});
-  YamlReader syn = top.Map("synthesis");
-  spec.synthesis.form = syn.Choice("form", "proof", {"proof", "form8"});
-  spec.synthesis.objective = syn.Choice("objective", "min-trace", synthesis::ObjectiveNames());
-  spec.synthesis.qmin = syn.Positive("qmin", 1.0);
-  spec.synthesis.epsilon = syn.Positive("epsilon", 1e-6);
-  spec.synthesis.normalise = syn.Bool("normalise", false);
-  spec.synthesis.backend = syn.Choice("backend", "ipopt", {"ipopt", "nlopt", "care"});
-  spec.synthesis.gain_convention = syn.Choice("gain_convention", "paper", {"paper", "inverse"});
-  if (!synthesis::Supports(synthesis::BackendName(spec.synthesis.backend, "slsqp"), synthesis::ParseForm(spec.synthesis.form),
-                           synthesis::ParseObjective(spec.synthesis.objective)))
-    syn.Fail("backend", fmt::format("the {} backend cannot solve objective {} of form {}", spec.synthesis.backend,
-                                    spec.synthesis.objective, spec.synthesis.form));
-  syn.Finish();
-  spec.divergence_threshold = top.Positive("divergence_threshold", 1e8);
-  spec.analysis_dt = top.Number("analysis_dt", 0.1);
-  if (!(spec.analysis_dt >= 0) || !std::isfinite(spec.analysis_dt))
-    top.Fail("analysis_dt", fmt::format("expected a time >= 0 (0: the output grid), found {}", spec.analysis_dt));
+// A list whose entries must be maps: the entry's own message for one that is not.
+void RequireMaps(const YAML::Node& list, const std::string& file, const std::string& key, const std::string& expected) {
+  for (std::size_t k = 0; k < list.size(); ++k)
+    if (!list[k].IsMap())
+      throw InputError(MarkString(file, list[k].Mark()), fmt::format("{}[{}]", key, k + 1), "expected " + expected);
+}
 
-  // Axes.
+bool ReadAxes(YamlReader& top, SweepSpec& spec, std::shared_ptr<const YamlSource> src) {
   bool any_sampled = false;
   const YAML::Node axes = top.Node("axes");
-  if (axes.IsDefined() && !axes.IsNull()) {
-    if (!axes.IsSequence()) top.Fail("axes", "expected a list of axes, each {key, values | range | bounds}");
-    for (std::size_t k = 0; k < axes.size(); ++k) {
-      const std::string field = fmt::format("axes[{}]", k + 1);
-      if (!axes[k].IsMap()) throw InputError(MarkString(path, axes[k].Mark()), field, "expected {key, values | range | bounds}");
-      spec.axes.push_back(ReadAxis(YamlReader(axes[k], src, field), any_sampled));
-      for (std::size_t j = 0; j + 1 < spec.axes.size(); ++j)
-        if (spec.axes[j].key == spec.axes.back().key)
-          throw InputError(MarkString(path, axes[k].Mark()), field + ".key", fmt::format("'{}' is swept twice", spec.axes.back().key));
-    }
+  if (!axes.IsDefined() || axes.IsNull()) return false;
+  if (!axes.IsSequence()) top.Fail("axes", "expected a list of axes, each {key, values | range | bounds}");
+  RequireMaps(axes, spec.file, "axes", "{key, values | range | bounds}");
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    const std::string field = fmt::format("axes[{}]", k + 1);
+    spec.axes.push_back(ReadAxis(YamlReader(axes[k], src, field), any_sampled));
+    for (std::size_t j = 0; j + 1 < spec.axes.size(); ++j)
+      if (spec.axes[j].key == spec.axes.back().key)
+        throw InputError(MarkString(spec.file, axes[k].Mark()), field + ".key",
+                         fmt::format("'{}' is swept twice", spec.axes.back().key));
   }
-  YamlReader samples = top.Map("samples");
-  spec.samples.method = samples.Choice("method", "lhs", {"lhs", "random"});
-  const long n = samples.Integer("n", 0);
-  if (n < 0 || n > 1000000) samples.Fail("n", fmt::format("expected a number of samples 0..1000000, found {}", n));
-  spec.samples.n = static_cast<int>(n);
-  if (any_sampled && spec.samples.n == 0) top.Fail("samples", "an axis has bounds (sampled): give samples: {method: lhs|random, n: N}");
-  if (!any_sampled && spec.samples.n > 0) samples.Fail("n", "samples are drawn for axes with bounds: no axis has bounds");
-  samples.Finish();
+  return any_sampled;
+}
 
-  // Heat maps.
-  const YAML::Node hm = top.Node("heatmaps");
-  if (hm.IsDefined() && !hm.IsNull()) {
-    if (!hm.IsSequence()) top.Fail("heatmaps", "expected a list of {x, y, value, boundary, level}");
-    for (std::size_t k = 0; k < hm.size(); ++k) {
-      const std::string field = fmt::format("heatmaps[{}]", k + 1);
-      if (!hm[k].IsMap()) throw InputError(MarkString(path, hm[k].Mark()), field, "expected {x, y, value, boundary, level}");
-      YamlReader h(hm[k], src, field);
-      SweepHeatmap m;
-      m.x = h.String("x", "");
-      m.y = h.String("y", "");
-      m.value = h.String("value", "margin_min");
-      m.boundary = h.String("boundary", "");
-      m.level = h.Number("level", 0.0);
-      m.law = h.String("law", "");
-      for (const std::string which : {"x", "y"}) {
-        const std::string& key = which == "x" ? m.x : m.y;
-        auto it = std::find_if(spec.axes.begin(), spec.axes.end(), [&](const SweepAxis& a) { return a.key == key; });
-        if (it == spec.axes.end()) h.Fail(which, fmt::format("'{}' is not one of the spec's axes", key));
-        if (!it->numeric) h.Fail(which, fmt::format("axis '{}' has values that are not numbers; a heat map needs numbers", key));
-      }
-      if (m.x == m.y) h.Fail("y", "x and y must be two different axes");
-      if (!m.law.empty() && std::find(spec.laws.begin(), spec.laws.end(), m.law) == spec.laws.end() &&
-          !(spec.laws.empty()))
-        h.Fail("law", fmt::format("'{}' is not one of the spec's laws", m.law));
-      h.Finish();
-      spec.heatmaps.push_back(m);
-    }
+void ReadSamples(YamlReadArchive& a, SweepSpec& spec, bool any_sampled) {
+  bool missing = false;
+  a.Section("samples", [&](Archive& s) {
+    spec.samples.Serialize(s);
+    missing = any_sampled && spec.samples.n == 0;
+    if (!missing && !any_sampled && spec.samples.n > 0)
+      s.Fail("n", "samples are drawn for axes with bounds: no axis has bounds");
+  });
+  if (missing) a.Fail("samples", "an axis has bounds (sampled): give samples: {method: lhs|random, n: N}");
+}
+
+// A heat map is over two different numeric axes of the spec, for one of its laws.
+void CheckHeatmap(Archive& h, const SweepSpec& spec, const SweepHeatmap& m) {
+  for (const std::string which : {"x", "y"}) {
+    const std::string& key = which == "x" ? m.x : m.y;
+    auto it = std::find_if(spec.axes.begin(), spec.axes.end(), [&](const SweepAxis& a) { return a.key == key; });
+    if (it == spec.axes.end()) h.Fail(which, fmt::format("'{}' is not one of the spec's axes", key));
+    if (!it->numeric) h.Fail(which, fmt::format("axis '{}' has values that are not numbers; a heat map needs numbers", key));
   }
-  top.Finish();
+  if (m.x == m.y) h.Fail("y", "x and y must be two different axes");
+  if (!m.law.empty() && !spec.laws.empty() && std::find(spec.laws.begin(), spec.laws.end(), m.law) == spec.laws.end())
+    h.Fail("law", fmt::format("'{}' is not one of the spec's laws", m.law));
+}
 
-  // The base with the spec's overrides must load; each axis key must be a scenario key (its first
-  // value applied). A bad value at some point is that point's failure, not the spec's.
+void ReadHeatmaps(YamlReadArchive& a, SweepSpec& spec) {
+  if (!a.Has("heatmaps")) return;
+  const YAML::Node hm = a.reader()->Node("heatmaps");
+  if (!hm.IsSequence()) a.Fail("heatmaps", "expected a list of {x, y, value, boundary, level}");
+  RequireMaps(hm, spec.file, "heatmaps", "{x, y, value, boundary, level}");
+  std::size_t count = 0;
+  a.List(
+      "heatmaps", count,
+      [&](Archive& h, std::size_t k) {
+        spec.heatmaps.resize(count);
+        spec.heatmaps[k].Serialize(h);
+        CheckHeatmap(h, spec, spec.heatmaps[k]);
+      },
+      Style::kFlow, "{x, y, value, boundary, level}");
+}
+
+// The base with the spec's overrides must load; each axis key must be a scenario key (its first
+// value applied). A bad value at some point is that point's failure, not the spec's.
+void CheckAgainstBase(SweepSpec& spec) {
   const YAML::Node root = LoadYamlFile(spec.base);
   try {
     ParseScenario(root, spec.base, spec.sets);
   } catch (const InputError& e) {
-    throw InputError(MarkString(path, spec.yaml["set"].IsDefined() ? spec.yaml["set"].Mark() : spec.yaml["base"].Mark()),
+    throw InputError(MarkString(spec.file, spec.yaml["set"].IsDefined() ? spec.yaml["set"].Mark() : spec.yaml["base"].Mark()),
                      "set", fmt::format("the base scenario with the spec's overrides does not load: {}", e.what()));
   }
   for (std::size_t k = 0; k < spec.axes.size(); ++k) {
     const SweepAxis& ax = spec.axes[k];
     std::vector<std::string> sets = spec.sets;
-    const std::string v = ax.kind == "sampled" ? ExactNumber(ax.from) : ax.values.front();
-    sets.push_back(ax.key + "=" + v);
+    sets.push_back(ax.key + "=" + (ax.kind == "sampled" ? ExactNumber(ax.from) : ax.values.front()));
     try {
       ParseScenario(root, spec.base, sets);
     } catch (const InputError& e) {
       const std::string what = e.what();
       if (what.find("unknown key") != std::string::npos || what.find("expected a map") != std::string::npos)
-        throw InputError(MarkString(path, axes[k]["key"].Mark()), fmt::format("axes[{}].key", k + 1),
+        throw InputError(MarkString(spec.file, spec.yaml["axes"][k]["key"].Mark()), fmt::format("axes[{}].key", k + 1),
                          fmt::format("'{}' is not a scenario key: {}", ax.key, what));
     }
   }
   if (spec.laws.empty()) spec.laws.push_back(ParseScenario(root, spec.base, spec.sets).law.name);
+}
+
+}  // namespace
+
+SweepSpec LoadSweepSpec(const std::string& path) {
+  SweepSpec spec;
+  spec.file = path;
+  spec.yaml = LoadYamlFile(path);
+  if (!spec.yaml.IsMap()) throw InputError(path, "", "expected a sweep spec: a map with base, laws, axes, ...");
+  auto src = std::make_shared<YamlSource>();
+  src->file = path;
+  YamlReadArchive a(YamlReader(spec.yaml, src, ""));
+  YamlReader& top = *a.reader();
+  ReadHeader(top, spec);
+  ReadLaws(top, spec);
+  ReadSets(top, spec);
+  a.Unsigned("seed", spec.seed);
+  a.Choice("gains", spec.gains, {"fixed", "resynthesise"});
+  a.Section("synthesis", spec.synthesis);
+  a.Number("divergence_threshold", spec.divergence_threshold, Positive());
+  a.Number("analysis_dt", spec.analysis_dt, [](double v) {
+    return v >= 0 ? std::string() : fmt::format("expected a time >= 0 (0: the output grid), found {}", v);
+  });
+  const bool any_sampled = ReadAxes(top, spec, src);
+  ReadSamples(a, spec, any_sampled);
+  ReadHeatmaps(a, spec);
+  a.Finish();
+  CheckAgainstBase(spec);
   return spec;
 }
 

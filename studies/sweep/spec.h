@@ -11,6 +11,8 @@
 
 namespace concord {
 
+class Archive;
+
 // One axis: a list of values, a range (linear or log, n points, ends included), or bounds that
 // the spec's samples (random or Latin hypercube) draw from.
 struct SweepAxis {
@@ -26,6 +28,7 @@ struct SweepAxis {
 struct SweepSamples {
   std::string method = "lhs";  // lhs | random
   int n = 0;                   // number of samples (0: no sampled axes)
+  void Serialize(Archive& a);
 };
 
 struct SweepSynthesis {
@@ -36,14 +39,16 @@ struct SweepSynthesis {
   bool normalise = false;
   std::string backend = "ipopt";  // ipopt | nlopt | care
   std::string gain_convention = "paper";
+  void Serialize(Archive& a);
 };
 
 struct SweepHeatmap {
   std::string x, y;                 // axis keys
-  std::string value;                // a results.csv column
+  std::string value = "margin_min";  // a results.csv column
   std::string boundary;             // a column whose level set is drawn ("" : none)
   double level = 0.0;               // the level of that column where the condition stops holding
   std::string law;                  // which law's points ("": the first law)
+  void Serialize(Archive& a);
 };
 
 struct SweepSpec {
