@@ -14,9 +14,9 @@ struct ProposedOptions {
   PerRobot phi = 1.0;                 // leakage of c (not given by the paper)
   PerRobot c0 = 2.0;                  // c_i(0) (Section IV)
   PerRobot beta0 = 1.0;               // beta_i(0) (Section IV)
-  std::string sum_form = "eta";       // eta (the analysis' eta_i) | printed (the sums of (4))
-  std::string w_source = "xi";        // xi (w = xi^T P xi, as printed) | eta (local only)
-  std::string leakage = "quadratic";  // quadratic -phi (c-1)^2 (printed) | linear -phi (c-1)
+  enum class SumForm { kEta, kPrinted } sum_form = SumForm::kEta;  // eta_i (the analysis) | the sums of (4)
+  enum class WSource { kXi, kEta } w_source = WSource::kXi;         // w = xi^T P xi (printed) | from eta
+  enum class Leakage { kQuadratic, kLinear } leakage = Leakage::kQuadratic;  // -phi (c-1)^2 | -phi (c-1)
   void Serialize(Archive& a) {
     a.Robots("r", r, Positive());
     a.Robots("phi", phi, [](double v) {
@@ -24,9 +24,21 @@ struct ProposedOptions {
     });
     a.Robots("c0", c0);
     a.Robots("beta0", beta0);
-    a.Choice("sum_form", sum_form, {"eta", "printed"});
-    a.Choice("w_source", w_source, {"xi", "eta"});
-    a.Choice("leakage", leakage, {"quadratic", "linear"});
+    a.Enum("sum_form", sum_form, kSumForms);
+    a.Enum("w_source", w_source, kWSources);
+    a.Enum("leakage", leakage, kLeakages);
+  }
+  static constexpr std::initializer_list<std::pair<SumForm, const char*>> kSumForms = {{SumForm::kEta, "eta"},
+                                                                                      {SumForm::kPrinted, "printed"}};
+  static constexpr std::initializer_list<std::pair<WSource, const char*>> kWSources = {{WSource::kXi, "xi"},
+                                                                                      {WSource::kEta, "eta"}};
+  static constexpr std::initializer_list<std::pair<Leakage, const char*>> kLeakages = {
+      {Leakage::kQuadratic, "quadratic"}, {Leakage::kLinear, "linear"}};
+  template <class E>
+  static std::string Name(E v, std::initializer_list<std::pair<E, const char*>> names) {
+    for (const auto& [e, n] : names)
+      if (e == v) return n;
+    return "";
   }
 };
 
@@ -57,7 +69,7 @@ class ProposedLaw final : public ControlLaw {
     const double c = z[0], beta = z[1];
 
     // w_i = xi_i^T P_i xi_i as printed (needs the leader's state), or from eta_i (local only).
-    if (o_.w_source == "eta") {
+    if (o_.w_source == ProposedOptions::WSource::kEta) {
       tn_.noalias() = P * eta;
       w_ = eta.dot(tn_);
     } else {
@@ -69,9 +81,9 @@ class ProposedLaw final : public ControlLaw {
     u = beta * bx_ + (c + w_) * ke_;
 
     const double phi = o_.phi.at(i);
-    const double leak = o_.leakage == "linear" ? -phi * (c - 1.0) : -phi * (c - 1.0) * (c - 1.0);
+    const double leak = o_.leakage == ProposedOptions::Leakage::kLinear ? -phi * (c - 1.0) : -phi * (c - 1.0) * (c - 1.0);
     double quad = 0.0, bdot = 0.0;
-    if (o_.sum_form == "printed") {
+    if (o_.sum_form == ProposedOptions::SumForm::kPrinted) {
       // (4) as printed: sums over j = 1..N, j != i, with g_i xi_i inside every term.
       const double g = ctx.graph->g(i);
       for (const auto& nb : ctx.graph->InNeighbours(i)) {
@@ -109,7 +121,7 @@ class ProposedLaw final : public ControlLaw {
     const Eigen::RowVectorXd q_cols = Structure(G + G.transpose()).colwise().sum();  // d(e'Ge)/de
     mask.du_dx = SBt;
     mask.du_deta = SK;
-    if (o_.w_source == "eta") {
+    if (o_.w_source == ProposedOptions::WSource::kEta) {
       mask.du_deta += k_rows * w_cols;
     } else {
       mask.du_dxi = k_rows * w_cols;
@@ -117,7 +129,7 @@ class ProposedLaw final : public ControlLaw {
     mask.du_dz.col(kC) = k_rows;
     mask.du_dz.col(kBeta) = SBt.rowwise().sum();
     mask.dzdot_dz(kC, kC) = o_.phi.at(i) != 0.0;
-    const bool printed = o_.sum_form == "printed";
+    const bool printed = o_.sum_form == ProposedOptions::SumForm::kPrinted;
     if (printed) {
       // e_ij = rel_ij + g_i xi_i
       const auto& nbs = ctx.graph->InNeighbours(i);
@@ -146,7 +158,7 @@ class ProposedLaw final : public ControlLaw {
     const double c = z[kC], beta = z[kBeta];
 
     // u = beta B^T x + (c + w) K eta
-    const bool w_eta = o_.w_source == "eta";
+    const bool w_eta = o_.w_source == ProposedOptions::WSource::kEta;
     const auto& v = w_eta ? eta : xi;
     tn_.noalias() = P * v;
     const double w = v.dot(tn_);
@@ -165,10 +177,10 @@ class ProposedLaw final : public ControlLaw {
 
     // cdot = L(c) + S_c; betadot = r x^T B K s_beta
     const double phi = o_.phi.at(i), r = o_.r.at(i);
-    J.dzdot_dz(kC, kC) = o_.leakage == "linear" ? -phi : -2.0 * phi * (c - 1.0);
+    J.dzdot_dz(kC, kC) = o_.leakage == ProposedOptions::Leakage::kLinear ? -phi : -2.0 * phi * (c - 1.0);
     gn_.noalias() = K.transpose() * bx_;  // (d(bx^T K s)/ds)^T
     J.dzdot_deta.row(kBeta) = r * gn_.transpose();
-    if (o_.sum_form == "printed") {
+    if (o_.sum_form == ProposedOptions::SumForm::kPrinted) {
       const double g = ctx.graph->g(i);
       int k = 0;
       for (const auto& nb : ctx.graph->InNeighbours(i)) {
@@ -197,9 +209,9 @@ class ProposedLaw final : public ControlLaw {
             {"law.phi", ToString(o_.phi)},
             {"law.c0", ToString(o_.c0)},
             {"law.beta0", ToString(o_.beta0)},
-            {"law.sum_form", o_.sum_form},
-            {"law.w_source", o_.w_source},
-            {"law.leakage", o_.leakage},
+            {"law.sum_form", ProposedOptions::Name(o_.sum_form, ProposedOptions::kSumForms)},
+            {"law.w_source", ProposedOptions::Name(o_.w_source, ProposedOptions::kWSources)},
+            {"law.leakage", ProposedOptions::Name(o_.leakage, ProposedOptions::kLeakages)},
             {"law.gains_from", gains_from_}};
   }
 

@@ -289,7 +289,7 @@ std::vector<RootMonitor> PiecewiseRun::Monitors() const {
     if (!armed_) {
       m.push_back({RootMonitor::Kind::kBand, i, s_.metrics.band});
     } else {
-      m.push_back({s_.isolation.signal == "u" ? RootMonitor::Kind::kUAbove : RootMonitor::Kind::kVxAbove, i,
+      m.push_back({s_.isolation.signal == IsolationSignal::kU ? RootMonitor::Kind::kUAbove : RootMonitor::Kind::kVxAbove, i,
                    s_.isolation.threshold.at(i)});
     }
   }
@@ -307,7 +307,7 @@ void PiecewiseRun::CheckTree(double t, bool& tree, std::vector<int>& unreachable
 }
 
 void PiecewiseRun::Withdraw(int i, double t, double signal, std::vector<double>& y) {
-  const bool instant = s_.isolation.braking == "instant";
+  const bool instant = s_.isolation.braking == IsolationBraking::kInstant;
   p_.participation[i - 1] = instant ? Participation::kStopped : Participation::kCoasting;
   if (instant) {
     // Braked to rest: the actuated (velocity) components of x_i are zeroed.
@@ -316,7 +316,7 @@ void PiecewiseRun::Withdraw(int i, double t, double signal, std::vector<double>&
     for (int k = 0; k < a.n(); ++k)
       if (a.B.row(k).cwiseAbs().maxCoeff() > 0.0) y[off + k] = 0.0;
   }
-  if (s_.isolation.reading == "cut") {
+  if (s_.isolation.reading == IsolationReading::kCut) {
     p_.graph.RemoveRobot(i);  // nobody hears it any more
   } else {
     // stopped_broadcast: it stops listening, its neighbours keep hearing its (stopped) state.
@@ -506,7 +506,7 @@ FaultClass ClassifyFault(int i, const Scenario& s, const Platoon& platoon, const
   const double thr = s.isolation.threshold.at(i);
   for (std::size_t k = 0; k < tr.size(); ++k) {
     if (tr.t[k] < *steady_from || tr.t[k] > t_last) continue;
-    const double sig = s.isolation.signal == "u" ? NormU(tr, k, i, r.m) : std::abs(tr.Y(k, n * i + vx));
+    const double sig = s.isolation.signal == IsolationSignal::kU ? NormU(tr, k, i, r.m) : std::abs(tr.Y(k, n * i + vx));
     fc.peak_signal = std::max(fc.peak_signal, sig);
     fc.peak_error = std::max(fc.peak_error, std::abs(e[k]));
   }

@@ -441,11 +441,11 @@ void MetricsOptions::Serialize(Archive& a) { a.Number("band", band, Positive());
 
 void IsolationOptions::Serialize(Archive& a) {
   a.Bool("enabled", enabled);
-  a.Choice("signal", signal, {"vx", "u"});
+  a.Enum("signal", signal, {{IsolationSignal::kVx, "vx"}, {IsolationSignal::kU, "u"}});
   if (a.reading() && !a.Has("threshold")) threshold = DefaultIsolationThreshold(signal);
   a.Robots("threshold", threshold, Positive());
-  a.Choice("reading", reading, {"cut", "stopped_broadcast"});
-  a.Choice("braking", braking, {"instant", "coast"});
+  a.Enum("reading", reading, {{IsolationReading::kCut, "cut"}, {IsolationReading::kStoppedBroadcast, "stopped_broadcast"}});
+  a.Enum("braking", braking, {{IsolationBraking::kInstant, "instant"}, {IsolationBraking::kCoast, "coast"}});
   a.Number("dwell", dwell, [](double v) {
     return v >= 0.0 && std::isfinite(v) ? std::string() : fmt::format("expected a finite time >= 0, s, found {}", v);
   });
@@ -483,12 +483,16 @@ static void SerializeScenario(Archive& a, Scenario& s, const std::string& gains_
 
 void Scenario::Serialize(Archive& a) { SerializeScenario(a, *this, ""); }
 
-double DefaultIsolationThreshold(const std::string& signal) {
+const char* ToString(IsolationSignal s) { return s == IsolationSignal::kU ? "u" : "vx"; }
+const char* ToString(IsolationReading r) { return r == IsolationReading::kCut ? "cut" : "stopped_broadcast"; }
+const char* ToString(IsolationBraking b) { return b == IsolationBraking::kInstant ? "instant" : "coast"; }
+
+double DefaultIsolationThreshold(IsolationSignal signal) {
   // No paper value (docs/isolation.md): 1.5 m/s is 1.5 times the leader's cruise speed, above
   // every |v_xi| of the paper's low-severity run after convergence (at most 1.38) and below the
   // high-severity peaks (1.86 to 1.90); 50 for ||u_i|| lies above robots 3-5 (at most 30 at high
   // severity) and robot 2 at low severity (27.5), below robot 2 at high severity (282).
-  return signal == "u" ? 50.0 : 1.5;
+  return signal == IsolationSignal::kU ? 50.0 : 1.5;
 }
 
 Scenario ParseScenario(const YAML::Node& root, const std::string& file, const std::vector<std::string>& overrides,

@@ -60,16 +60,23 @@ struct MetricsOptions {
 
 // isolation.* (DESIGN.md, "Fault isolation"; docs/isolation.md). Armed after the first consensus
 // convergence: every follower's |v_xi - v_x0| inside metrics.band for dwell seconds.
+enum class IsolationSignal { kVx, kU };                       // vx: |v_xi| | u: ||u_i||
+enum class IsolationReading { kCut, kStoppedBroadcast };      // cut | stopped_broadcast
+enum class IsolationBraking { kInstant, kCoast };             // instant | coast
+const char* ToString(IsolationSignal s);
+const char* ToString(IsolationReading r);
+const char* ToString(IsolationBraking b);
+
 struct IsolationOptions {
   bool enabled = false;
-  std::string signal = "vx";        // vx: |v_xi| | u: ||u_i||
-  PerRobot threshold = 1.5;         // > 0; default 1.5 m/s for vx, 50 for u (the paper gives none)
-  std::string reading = "cut";      // cut: every edge leaving the robot removed | stopped_broadcast
-  std::string braking = "instant";  // instant: v = 0 and the state frozen | coast: u = 0
-  double dwell = 1.0;               // s, >= 0
+  IsolationSignal signal = IsolationSignal::kVx;
+  PerRobot threshold = 1.5;  // > 0; default 1.5 m/s for vx, 50 for u (the paper gives none)
+  IsolationReading reading = IsolationReading::kCut;  // cut: every edge leaving the robot removed
+  IsolationBraking braking = IsolationBraking::kInstant;  // instant: v = 0, the state frozen | coast: u = 0
+  double dwell = 1.0;        // s, >= 0
   void Serialize(Archive& a);
 };
-double DefaultIsolationThreshold(const std::string& signal);
+double DefaultIsolationThreshold(IsolationSignal signal);
 
 // A planned reconfiguration at time t (0 < t < horizon): removals first, then additions.
 // [i, j] means robot i receives robot j; j = 0 is the leader (the pinning g_i).

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <string>
@@ -76,6 +77,20 @@ class Archive {
   virtual void Matrix(const std::string& key, Eigen::MatrixXd& v, int rows, int cols) = 0;
   // A list of edges over robot ids 1..followers(), each in flow style.
   virtual void Edges(const std::string& key, std::vector<EdgeSpec>& edges, const EdgeRules& rules) = 0;
+
+  // A named enum value: the names are what the file holds; the first name of v's value is written.
+  template <class E>
+  void Enum(const std::string& key, E& v, std::initializer_list<std::pair<E, const char*>> names) {
+    std::vector<std::string> allowed;
+    std::string text;
+    for (const auto& [e, n] : names) {
+      allowed.push_back(n);
+      if (e == v && text.empty()) text = n;
+    }
+    Choice(key, text, allowed);
+    for (const auto& [e, n] : names)
+      if (text == n) v = e;
+  }
 
   // A nested map described by fn(archive). Reading a key the input lacks gives fn an empty
   // map, so the defaults stand; unknown keys inside are refused when it ends.

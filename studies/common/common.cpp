@@ -97,10 +97,10 @@ nlohmann::json EventsJson(const Scenario& s, const SimulationResult& r) {
     pieces.push_back({{"t0", x.t0}, {"t1", x.t1}, {"end", x.end}, {"steps", x.steps},
                       {"withdrawn", x.withdrawn}, {"spanning_tree", x.spanning_tree}});
   return {{"enabled", ev.options.enabled},
-          {"signal", ev.options.signal},
+          {"signal", ToString(ev.options.signal)},
           {"threshold", thresholds},
-          {"reading", ev.options.reading},
-          {"braking", ev.options.braking},
+          {"reading", ToString(ev.options.reading)},
+          {"braking", ToString(ev.options.braking)},
           {"dwell", ev.options.dwell},
           {"band", s.metrics.band},
           {"piecewise", ev.piecewise},

@@ -65,8 +65,8 @@ struct SweepSpec {
   SweepSynthesis synthesis;
   double divergence_threshold = 1e8;  // |state| above it: diverged
   // Grid of the Lyapunov analysis (V-dot, the margin of (20)): every k-th output sample, k the
-  // nearest integer to analysis_dt / output.dt. The bound costs a few spectral norms of 4N x 4N
-  // matrices per sample (0.37 s a point on the full 0.01 s grid of 100 s); 0: the full output grid.
+  // nearest integer to analysis_dt / output.dt (the bound's spectral norms per sample are the
+  // cost: README, "What each point records"); 0: the full output grid.
   double analysis_dt = 0.1;
   std::vector<SweepHeatmap> heatmaps;
   YAML::Node yaml;  // as read (written back into sweep.json)

@@ -35,10 +35,10 @@ void ExpectError(const std::vector<std::string>& sets, const std::string& field,
 BOOST_AUTO_TEST_CASE(defaults) {
   const Scenario s = LoadScenario(kPaper);
   BOOST_TEST(!s.isolation.enabled);
-  BOOST_TEST(s.isolation.signal == "vx");
+  BOOST_TEST(std::string(ToString(s.isolation.signal)) == "vx");
   BOOST_TEST(s.isolation.threshold.at(2) == 1.5);
-  BOOST_TEST(s.isolation.reading == "cut");
-  BOOST_TEST(s.isolation.braking == "instant");
+  BOOST_TEST(std::string(ToString(s.isolation.reading)) == "cut");
+  BOOST_TEST(std::string(ToString(s.isolation.braking)) == "instant");
   BOOST_TEST(s.isolation.dwell == 1.0);
   BOOST_TEST(s.topology_edits.empty());
   // The threshold's default follows the signal.
@@ -60,8 +60,8 @@ BOOST_AUTO_TEST_CASE(resolved_scenario_writes_every_key_and_reloads) {
   BOOST_TEST(back.isolation.enabled);
   BOOST_TEST(back.isolation.threshold.at(2) == 3.0);
   BOOST_TEST(back.isolation.threshold.at(1) == 1.5);
-  BOOST_TEST(back.isolation.reading == "stopped_broadcast");
-  BOOST_TEST(back.isolation.braking == "coast");
+  BOOST_TEST(std::string(ToString(back.isolation.reading)) == "stopped_broadcast");
+  BOOST_TEST(std::string(ToString(back.isolation.braking)) == "coast");
   BOOST_TEST(back.isolation.dwell == 0.5);
   BOOST_TEST_REQUIRE(back.topology_edits.size() == 2u);
   BOOST_TEST(back.topology_edits[1].t == 40.0);
