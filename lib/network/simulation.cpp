@@ -1,3 +1,4 @@
+#include "lib/network/state_layout.h"
 #include "lib/network/simulation.h"
 
 #include <algorithm>
@@ -494,7 +495,7 @@ FaultClass ClassifyFault(int i, const Scenario& s, const Platoon& platoon, const
                          const std::vector<double>& e, double t_last, bool isolated,
                          const std::optional<double>& steady_from) {
   const Trajectory& tr = r.trajectory;
-  const int n = r.n, vx = platoon.followers[i - 1].vx_index;
+  const int vx = platoon.followers[i - 1].vx_index;
   FaultClass fc;
   for (const auto& sig : platoon.faults.signals()) {
     if (sig.robot != i || sig.severity == 0.0) continue;
@@ -506,7 +507,7 @@ FaultClass ClassifyFault(int i, const Scenario& s, const Platoon& platoon, const
   const double thr = s.isolation.threshold.at(i);
   for (std::size_t k = 0; k < tr.size(); ++k) {
     if (tr.t[k] < *steady_from || tr.t[k] > t_last) continue;
-    const double sig = s.isolation.signal == IsolationSignal::kU ? NormU(tr, k, i, r.m) : std::abs(tr.Y(k, n * i + vx));
+    const double sig = s.isolation.signal == IsolationSignal::kU ? NormU(tr, k, i, r.m) : std::abs(tr.Y(k, StateLayoutOf(r).Robot(i, vx)));
     fc.peak_signal = std::max(fc.peak_signal, sig);
     fc.peak_error = std::max(fc.peak_error, std::abs(e[k]));
   }
@@ -529,7 +530,7 @@ RobotMetrics MetricsOf(int i, const Scenario& s, const Platoon& platoon, const S
                        const std::optional<double>& steady_from) {
   const Trajectory& tr = r.trajectory;
   const std::size_t K = tr.size();
-  const int n = r.n, vx = platoon.followers[i - 1].vx_index;
+  const int vx = platoon.followers[i - 1].vx_index;
   RobotMetrics rm;
   rm.id = i;
   const double* q = nullptr;
@@ -559,7 +560,7 @@ RobotMetrics MetricsOf(int i, const Scenario& s, const Platoon& platoon, const S
   std::vector<double> e(K), ti, ei;  // ti, ei: the samples while the robot takes part
   for (std::size_t k = 0; k < K; ++k) {
     rm.peak_u = std::max(rm.peak_u, NormU(tr, k, i, r.m));  // the output grid counts as steps too
-    e[k] = tr.Y(k, n * i + vx) - tr.Y(k, vx);
+    e[k] = tr.Y(k, StateLayoutOf(r).Robot(i, vx)) - tr.Y(k, vx);
     if (tr.t[k] <= t_last) {
       ti.push_back(tr.t[k]);
       ei.push_back(e[k]);

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/network/state_layout.h"
 #include "studies/paper/claims.h"
 #include "studies/paper/run_measures.h"
 
@@ -142,13 +143,13 @@ ClaimOutcome Robot1UnaffectedByF2(const ClaimRuns& r) {
 ClaimOutcome AdaptiveGainsSettle(const ClaimRuns& r) {
   ClaimOutcome o;
   const StudyRun& run = *r[0];
-  const int n = run.result.n, N = run.result.followers;
+  const int N = run.result.followers;
   const int na = static_cast<int>(run.result.adaptive_names.size());
   const double T1 = run.result.trajectory.t.back(), T0 = 0.9 * T1;
   bool all = true;
   for (int i = 1; i <= N; ++i)
     for (int a = 0; a < na; ++a) {
-      const int col = n * (N + 1) + na * (i - 1) + a;
+      const int col = StateLayoutOf(run.result).Adaptive(i, a);
       const double end = StateAt(run, col, T1), before = StateAt(run, col, T0);
       const double change = std::abs(end - before);
       const bool settled = change < 1e-3 * std::max(1.0, std::abs(end));
@@ -206,7 +207,7 @@ ClaimOutcome IsolatedRobotStops(const ClaimRuns& r) {
   for (const StudyRun* run : r) {
     const RobotMetrics* m = MetricsOf(*run, 2);
     const bool withdrew = m && m->isolated_at;
-    const double v = StateAt(*run, run->result.n * 2 + run->scenario.leader.vx_index, run->result.trajectory.t.back());
+    const double v = StateAt(*run, StateLayoutOf(run->result).Robot(2, run->scenario.leader.vx_index), run->result.trajectory.t.back());
     o.values[run->id.str()] = {{"isolated_at", withdrew ? nlohmann::json(*m->isolated_at) : nlohmann::json(nullptr)},
                                {"final_vx", v}};
     o.evidence += withdrew ? fmt::format("{}: withdrew at {:.4f} s, final v_x2 = {:.3g}; ", run->id.str(),

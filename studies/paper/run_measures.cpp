@@ -1,3 +1,4 @@
+#include "lib/network/state_layout.h"
 #include "studies/paper/run_measures.h"
 
 #include <algorithm>
@@ -15,10 +16,10 @@ double ConvergedAt(const StudyRun& run, int robot, double start) {
 
 double FirstEntry(const StudyRun& run, int robot, double t0, double t1) {
   const Trajectory& tr = run.result.trajectory;
-  const int n = run.result.n, vx = run.scenario.leader.vx_index;
+  const int vx = run.scenario.leader.vx_index;
   bool left = false;
   for (std::size_t k = 0; k < tr.size() && tr.t[k] <= t1; ++k) {
-    const bool inside = std::abs(tr.Y(k, n * robot + vx) - tr.Y(k, vx)) <= run.scenario.metrics.band;
+    const bool inside = std::abs(tr.Y(k, StateLayoutOf(run.result).Robot(robot, vx)) - tr.Y(k, vx)) <= run.scenario.metrics.band;
     if (!inside) left = true;
     else if (left && tr.t[k] >= t0) return tr.t[k];
   }
@@ -72,9 +73,9 @@ double StateAt(const StudyRun& run, int column, double t) {
 }
 
 double FinalSpeedError(const StudyRun& run, int robot) {
-  const int n = run.result.n, vx = run.scenario.leader.vx_index;
+  const int vx = run.scenario.leader.vx_index;
   const double t = run.result.trajectory.t.back();
-  return std::abs(StateAt(run, n * robot + vx, t) - StateAt(run, vx, t));
+  return std::abs(StateAt(run, StateLayoutOf(run.result).Robot(robot, vx), t) - StateAt(run, vx, t));
 }
 
 double FaultWindowClose(const StudyRun& run, int robot) {
