@@ -71,7 +71,7 @@ Figure Measure(bool noise, int jobs, int n) {
   f.points_per_s = n / wall;
   f.cpu_per_point = (CpuSeconds() - c0) / n;
   for (const auto& r : results) {
-    f.ok += r.status == "ok";
+    f.ok += r.status == PointStatus::kOk;
     const auto j = nlohmann::json::parse(r.json);
     if (j.contains("integrator")) {
       f.restarts += j["integrator"]["restarts"].get<double>() / n;

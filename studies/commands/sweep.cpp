@@ -113,7 +113,7 @@ std::unique_ptr<Progress> StartProgress(const Cluster& cluster, const SweepOptio
   if (cluster.rank() != 0 || o.quiet) return nullptr;
   std::cerr << fmt::format("sweep {}: {} points ({} to run{}{}), {} thread{}{}\n", plan.spec.name, plan.points.size(),
                            share.todo, done == 0 ? "" : fmt::format(", {} done before", done),
-                           plan.spec.gains == "resynthesise" ? ", gains re-synthesised per point" : "", o.jobs,
+                           plan.spec.gains == GainsPolicy::kResynthesise ? ", gains re-synthesised per point" : "", o.jobs,
                            o.jobs > 1 ? "s" : "",
                            cluster.distributed() ? fmt::format(" on each of {} MPI ranks", cluster.size()) : "");
   return std::make_unique<Progress>("sweep", plan.points.size(), done);
@@ -160,7 +160,7 @@ int RunSweepOn(const Cluster& cluster, const SweepOptions& o) {
            [&](const JournalEntry& e, const std::string& line) {
              journal.file.Append(line);
              journal.done[e.result.index] = e;
-             if (progress) progress->Tick(PointStatusOf(e.result.status));
+             if (progress) progress->Tick(e.result.status);
            });
   if (cluster.rank() != 0) return 0;
   if (progress) progress->Finish();

@@ -13,6 +13,8 @@
 #include "lib/theorem1/series_summary.h"
 #include "studies/sweep/spec.h"
 
+#include "studies/sweep/status.h"
+
 namespace concord {
 
 // What one point produced, part by part. A part is complete or absent: a point that failed
@@ -20,7 +22,7 @@ namespace concord {
 // JSON objects present).
 struct PointOutcome {
   const SweepPoint* point = nullptr;
-  std::string status;          // ok | diverged | failed
+  PointStatus status = PointStatus::kOk;
   double diverged_time = 0.0;  // diverged: the time of the blow-up or the integrator's failure
   std::string reason;          // diverged, failed: why
   struct Simulation {

@@ -28,7 +28,7 @@ double CellNumber(const std::string& cell) {
 std::vector<double> CellEdges(const SweepAxis& a) {
   std::vector<double> v;
   for (const auto& s : a.values) v.push_back(CellNumber(s));
-  const bool lg = a.scale == "log";
+  const bool lg = a.scale == AxisScale::kLog;
   auto mid = [&](double p, double q) { return lg ? std::sqrt(p * q) : 0.5 * (p + q); };
   std::vector<double> e(v.size() + 1);
   for (std::size_t k = 1; k < v.size(); ++k) e[k] = mid(v[k - 1], v[k]);
@@ -77,12 +77,12 @@ Selection Select(const SweepSpec& spec, const std::vector<std::string>& columns,
   for (const auto& a : spec.axes) {
     if (a.key == h.x) s.ax = &a;
     else if (a.key == h.y) s.ay = &a;
-    else if (a.kind != "sampled") {
+    else if (a.kind != AxisKind::kSampled) {
       others[col(a.key)] = a.values.front();
       s.fixed += fmt::format(", {} = {}", a.key, a.values.front());
     }
   }
-  s.scatter = s.ax->kind == "sampled" || s.ay->kind == "sampled";
+  s.scatter = s.ax->kind == AxisKind::kSampled || s.ay->kind == AxisKind::kSampled;
   s.cx = col(h.x);
   s.cy = col(h.y);
   s.cv = col(h.value);
@@ -94,7 +94,7 @@ Selection Select(const SweepSpec& spec, const std::vector<std::string>& columns,
     bool keep = true;
     for (const auto& [c, v] : others) keep = keep && r.cells[c] == v;
     if (!keep) continue;
-    (PointStatusOf(r.status) == PointStatus::kOk ? s.ok : s.not_ok).push_back(&r);
+    (r.status == PointStatus::kOk ? s.ok : s.not_ok).push_back(&r);
   }
   return s;
 }
@@ -158,7 +158,7 @@ GridData Grid(const Selection& s, const SweepHeatmap& h, std::size_t ncols) {
 
 std::string NotOkData(const Selection& s, const SweepHeatmap& h) {
   std::string text = fmt::format("# {}\t{}\tstatus\n", h.x, h.y);
-  for (const auto* r : s.not_ok) text += fmt::format("{}\t{}\t{}\n", r->cells[s.cx], r->cells[s.cy], r->status);
+  for (const auto* r : s.not_ok) text += fmt::format("{}\t{}\t{}\n", r->cells[s.cx], r->cells[s.cy], ToString(r->status));
   return text;
 }
 
@@ -186,7 +186,7 @@ std::string BoundaryNote(const Selection& s, const SweepHeatmap& h) {
 // ---- Gnuplot script -------------------------------------------------------------------------
 
 Range AxisBounds(const SweepAxis& a) {
-  if (a.kind == "sampled") return {a.from, a.to};
+  if (a.kind == AxisKind::kSampled) return {a.from, a.to};
   Range r{INFINITY, -INFINITY};
   for (const auto& v : a.values) r = {std::min(r.first, CellNumber(v)), std::max(r.second, CellNumber(v))};
   return r;
@@ -200,8 +200,8 @@ std::string ScriptHeader(const std::string& name, const Selection& s, const Swee
   gp += "set xlabel " + GpQuote(h.x) + " noenhanced\nset ylabel " + GpQuote(h.y) + " noenhanced\n";
   gp += "set datafile missing 'NaN'\nset key outside top center horizontal noenhanced\n";
   gp += "set palette defined (0 '#2c7bb6', 0.5 '#ffffbf', 1 '#d7191c')\n";
-  if (s.ax->scale == "log") gp += "set logscale x\n";
-  if (s.ay->scale == "log") gp += "set logscale y\n";
+  if (s.ax->scale == AxisScale::kLog) gp += "set logscale x\n";
+  if (s.ay->scale == AxisScale::kLog) gp += "set logscale y\n";
   return gp;
 }
 

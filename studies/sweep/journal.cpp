@@ -94,7 +94,7 @@ void CutTornLine(const fs::path& file) {
 
 std::string SweepFingerprint(const SweepSpec& spec, const std::vector<SweepPoint>& points,
                              const std::vector<std::string>& columns, const std::string& gains_file) {
-  std::string text = spec.gains + "|" + ExactNumber(spec.divergence_threshold) + "|" + ExactNumber(spec.analysis_dt) +
+  std::string text = std::string(ToString(spec.gains)) + "|" + ExactNumber(spec.divergence_threshold) + "|" + ExactNumber(spec.analysis_dt) +
                      "|" + spec.synthesis.form + "|" + spec.synthesis.objective + "|" +
                      ExactNumber(spec.synthesis.qmin) + "|" + ExactNumber(spec.synthesis.epsilon) + "|" +
                      spec.synthesis.backend + "|" + spec.synthesis.gain_convention +
@@ -116,7 +116,7 @@ std::string SweepFingerprint(const SweepSpec& spec, const std::vector<SweepPoint
 }
 
 std::string JournalLine(const SweepPointResult& r, int rank) {
-  const nlohmann::json j = {{"index", r.index}, {"status", r.status}, {"cells", r.cells},
+  const nlohmann::json j = {{"index", r.index}, {"status", ToString(r.status)}, {"cells", r.cells},
                             {"json", r.json},   {"wall_s", r.wall_s}, {"rank", rank}};
   return j.dump() + "\n";
 }
@@ -127,13 +127,14 @@ std::optional<JournalEntry> ParseJournalLine(const std::string& line, std::size_
     JournalEntry e;
     SweepPointResult& r = e.result;
     r.index = j.at("index").get<int>();
-    r.status = j.at("status").get<std::string>();
+    const auto status = ParsePointStatus(j.at("status").get<std::string>());
+    if (!status) return std::nullopt;
+    r.status = *status;
     r.cells = j.at("cells").get<std::vector<std::string>>();
     r.json = j.at("json").get<std::string>();
     r.wall_s = j.at("wall_s").get<double>();
     e.rank = j.value("rank", 0);
     if (r.index < 0 || static_cast<std::size_t>(r.index) >= npoints || r.cells.size() != ncols) return std::nullopt;
-    if (!ParsePointStatus(r.status)) return std::nullopt;
     return e;
   } catch (const std::exception&) {
     return std::nullopt;

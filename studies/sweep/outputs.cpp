@@ -17,8 +17,8 @@ SweepTotals WriteSweepResults(const fs::path& dir, const std::vector<std::string
   for (const auto& [r, rank] : entries) {
     csv += CsvLine(r.cells) + "\n";
     jsonl += r.json + "\n";
-    timings += fmt::format("{},{},{:.6f},{}\n", r.index, r.status, r.wall_s, rank);
-    totals.counts.Add(PointStatusOf(r.status));
+    timings += fmt::format("{},{},{:.6f},{}\n", r.index, ToString(r.status), r.wall_s, rank);
+    totals.counts.Add(r.status);
     totals.wall_s += r.wall_s;
   }
   WriteText(dir / "results.csv", csv);
@@ -32,8 +32,8 @@ namespace {
 nlohmann::json AxesJson(const SweepSpec& spec) {
   nlohmann::json axes = nlohmann::json::array();
   for (const auto& a : spec.axes)
-    axes.push_back({{"key", a.key}, {"kind", a.kind}, {"values", a.values}, {"from", a.from}, {"to", a.to},
-                    {"n", a.n}, {"scale", a.scale}});
+    axes.push_back({{"key", a.key}, {"kind", ToString(a.kind)}, {"values", a.values}, {"from", a.from}, {"to", a.to},
+                    {"n", a.n}, {"scale", ToString(a.scale)}});
   return axes;
 }
 
@@ -66,9 +66,9 @@ nlohmann::json SweepJson(const SweepSpec& spec, const SweepRunRecord& run, const
           {"laws", spec.laws},
           {"axes", AxesJson(spec)},
           {"sets", spec.sets},
-          {"samples", {{"method", spec.samples.method}, {"n", spec.samples.n}}},
+          {"samples", {{"method", ToString(spec.samples.method)}, {"n", spec.samples.n}}},
           {"seed", spec.seed},
-          {"gains", spec.gains},
+          {"gains", ToString(spec.gains)},
           {"synthesis", SynthesisJson(spec.synthesis)},
           {"divergence_threshold", spec.divergence_threshold},
           {"analysis_dt", spec.analysis_dt},

@@ -94,9 +94,9 @@ const ConditionCheck* Find(const std::vector<ConditionCheck>& v, CheckId id, con
 
 // Diverged: the integrator's failure, or a state that leaves the threshold (or is not finite).
 void FindDivergence(const SweepSpec& spec, const SimulationResult& sim, PointOutcome& o) {
-  o.status = "ok";
+  o.status = PointStatus::kOk;
   if (!sim.ok()) {
-    o.status = "diverged";
+    o.status = PointStatus::kDiverged;
     o.diverged_time = sim.integration.t_reached;
     o.reason = fmt::format("integrator {}: {}", ode::ToString(sim.integration.status), sim.integration.message);
     return;
@@ -106,7 +106,7 @@ void FindDivergence(const SweepSpec& spec, const SimulationResult& sim, PointOut
     for (int j = 0; j < tr.state_size; ++j) {
       const double v = tr.Y(k, j);
       if (!std::isfinite(v) || std::abs(v) > spec.divergence_threshold) {
-        o.status = "diverged";
+        o.status = PointStatus::kDiverged;
         o.diverged_time = tr.t[k];
         o.reason = fmt::format("|state {}| = {:.6g} exceeds divergence_threshold {:g}", j, std::abs(v),
                                spec.divergence_threshold);
@@ -155,15 +155,15 @@ PointOutcome EvaluatePoint(SweepContext& ctx, const SweepPoint& p) {
   o.point = &p;
   try {
     Scenario s = ParseScenario(ctx.base_root, spec.base, p.sets);
-    if (spec.gains == "resynthesise") Resynthesise(spec, s);
+    if (spec.gains == GainsPolicy::kResynthesise) Resynthesise(spec, s);
     const SimulationResult sim = Simulate(s);
     FindDivergence(spec, sim, o);
     o.simulation = PointOutcome::Simulation{sim.integration, sim.robots};
     // Static conditions (cached), and the dynamic ones along the run when it did not blow up.
     o.statics = StaticsOf(ctx.statics.Get(s));
-    if (o.status == "ok") o.lyapunov = LyapunovOf(spec, s, sim);
+    if (o.status == PointStatus::kOk) o.lyapunov = LyapunovOf(spec, s, sim);
   } catch (const std::exception& e) {  // a bad value, a failed synthesis: the point's failure
-    o.status = "failed";
+    o.status = PointStatus::kFailed;
     o.reason = e.what();
   }
   return o;

@@ -20,7 +20,7 @@ namespace concord {
 
 struct SweepPointResult {
   int index = 0;
-  std::string status;               // ok | diverged | failed
+  PointStatus status = PointStatus::kOk;
   double diverged_time = 0.0;       // diverged: the time of the blow-up or the integrator's failure
   std::string reason;               // diverged, failed: why
   std::vector<std::string> cells;   // the results.csv row, one cell per SweepColumns entry

@@ -39,14 +39,14 @@ std::string Head(const SweepSpec& spec, std::size_t points) {
   h += fmt::format("<p>{} points on base scenario <code>{}</code>; gains {}; seed {}. Files: "
                    "<code>results.csv</code>, <code>results.jsonl</code>, <code>timings.csv</code>, "
                    "<code>sweep.json</code>, <code>heatmaps/</code>.</p>\n",
-                   points, HtmlEscape(spec.base), HtmlEscape(spec.gains), spec.seed);
+                   points, HtmlEscape(spec.base), HtmlEscape(ToString(spec.gains)), spec.seed);
   return h;
 }
 
 // An axis's values, short (results.csv has every digit).
 std::string AxisValues(const SweepSpec& spec, const SweepAxis& a) {
-  if (a.kind == "sampled")
-    return fmt::format("{} samples ({}, {} scale) in [{}, {}]", spec.samples.n, spec.samples.method, a.scale, a.from,
+  if (a.kind == AxisKind::kSampled)
+    return fmt::format("{} samples ({}, {} scale) in [{}, {}]", spec.samples.n, ToString(spec.samples.method), ToString(a.scale), a.from,
                        a.to);
   std::string vals;
   for (std::size_t k = 0; k < a.values.size() && k < kShownValues; ++k) {
@@ -61,7 +61,7 @@ std::string AxesTable(const SweepSpec& spec) {
   std::string h = "<h2>Axes</h2>\n<table><tr><th class=l>key</th><th class=l>kind</th><th class=l>values</th></tr>\n";
   for (const auto& a : spec.axes)
     h += "<tr><td class=l><code>" + HtmlEscape(a.key) + "</code></td><td class=l>" +
-         HtmlEscape(a.kind + (a.kind == "range" ? " (" + a.scale + ")" : "")) + "</td><td class=l>" +
+         HtmlEscape(ToString(a.kind) + (a.kind == AxisKind::kRange ? " (" + std::string(ToString(a.scale)) + ")" : "")) + "</td><td class=l>" +
          HtmlEscape(AxisValues(spec, a)) + "</td></tr>\n";
   return h + "</table>\n";
 }
@@ -75,7 +75,7 @@ std::string OutcomeTable(const std::vector<SweepPointResult>& results, const Col
   std::map<std::string, Outcome> by_law;
   for (const auto& r : results) {
     Outcome& o = by_law[r.cells[col("law")]];
-    o.counts.Add(PointStatusOf(r.status));
+    o.counts.Add(r.status);
     o.certified += CellNumber(r.cells[col("margin_min")]) > 0;
     o.vdot_ok += CellNumber(r.cells[col("vdot_nonpositive_fraction")]) == 1.0;
   }
@@ -114,7 +114,7 @@ std::string PointsTable(const SweepSpec& spec, const std::vector<SweepPointResul
   h += "</tr>\n";
   for (std::size_t k = 0; k < results.size() && k < kShownPoints; ++k) {
     const auto& r = results[k];
-    h += "<tr class=" + HtmlEscape(r.status) + ">";
+    h += "<tr class=" + HtmlEscape(ToString(r.status)) + ">";
     for (const auto& c : show) {
       std::string v = r.cells[col(c)];
       const double d = CellNumber(v);

@@ -53,15 +53,19 @@ bool IsNumber(const std::string& s, double* out = nullptr) {
 }
 
 // Ends exactly as written; log ranges geometric.
-std::vector<double> RangeValues(double from, double to, int n, const std::string& scale) {
+std::vector<double> RangeValues(double from, double to, int n, AxisScale scale) {
   std::vector<double> v(n);
   for (int k = 0; k < n; ++k) {
     const double f = n == 1 ? 0.0 : static_cast<double>(k) / (n - 1);
-    v[k] = scale == "log" ? std::exp(std::log(from) + f * (std::log(to) - std::log(from))) : from + f * (to - from);
+    v[k] = scale == AxisScale::kLog ? std::exp(std::log(from) + f * (std::log(to) - std::log(from))) : from + f * (to - from);
   }
   v.front() = from;
   if (n > 1) v.back() = to;
   return v;
+}
+
+AxisScale ScaleOf(YamlReader& r) {
+  return r.Choice("scale", "linear", {"linear", "log"}) == "log" ? AxisScale::kLog : AxisScale::kLinear;
 }
 
 SweepAxis ReadAxis(YamlReader a, bool& any_sampled) {
@@ -81,33 +85,40 @@ SweepAxis ReadAxis(YamlReader a, bool& any_sampled) {
       ax.numeric = ax.numeric && e.IsScalar() && IsNumber(e.Scalar());
     }
   } else if (a.Has("range")) {
-    ax.kind = "range";
+    ax.kind = AxisKind::kRange;
     YamlReader r = a.Map("range");
     ax.from = r.Number("from");
     ax.to = r.Number("to");
     const long n = r.Integer("n", 0);
     if (n < 1 || n > 100000) r.Fail("n", fmt::format("expected a number of points 1..100000, found {}", n));
     ax.n = static_cast<int>(n);
-    ax.scale = r.Choice("scale", "linear", {"linear", "log"});
-    if (ax.scale == "log" && !(ax.from > 0 && ax.to > 0))
+    ax.scale = ScaleOf(r);
+    if (ax.scale == AxisScale::kLog && !(ax.from > 0 && ax.to > 0))
       r.Fail("from", fmt::format("a log range needs from > 0 and to > 0, found {} and {}", ax.from, ax.to));
     r.Finish();
     for (double v : RangeValues(ax.from, ax.to, ax.n, ax.scale)) ax.values.push_back(ExactNumber(v));
   } else {
-    ax.kind = "sampled";
+    ax.kind = AxisKind::kSampled;
     any_sampled = true;
     const Eigen::VectorXd b = a.Vector("bounds", 2);
     ax.from = b(0);
     ax.to = b(1);
     if (!(ax.from < ax.to)) a.Fail("bounds", fmt::format("expected [lo, hi] with lo < hi, found [{}, {}]", ax.from, ax.to));
-    ax.scale = a.Choice("scale", "linear", {"linear", "log"});
-    if (ax.scale == "log" && !(ax.from > 0)) a.Fail("bounds", "log sampling needs lo > 0");
+    ax.scale = ScaleOf(a);
+    if (ax.scale == AxisScale::kLog && !(ax.from > 0)) a.Fail("bounds", "log sampling needs lo > 0");
   }
   a.Finish();
   return ax;
 }
 
 }  // namespace
+
+const char* ToString(AxisKind k) {
+  return k == AxisKind::kValues ? "values" : k == AxisKind::kRange ? "range" : "sampled";
+}
+const char* ToString(AxisScale s) { return s == AxisScale::kLog ? "log" : "linear"; }
+const char* ToString(SampleMethod m) { return m == SampleMethod::kLhs ? "lhs" : "random"; }
+const char* ToString(GainsPolicy g) { return g == GainsPolicy::kFixed ? "fixed" : "resynthesise"; }
 
 std::string ExactNumber(double v) { return fmt::format("{:.17g}", v); }
 
@@ -117,7 +128,7 @@ double CounterUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t in
 }
 
 void SweepSamples::Serialize(Archive& a) {
-  a.Choice("method", method, {"lhs", "random"});
+  a.Enum("method", method, {{SampleMethod::kLhs, "lhs"}, {SampleMethod::kRandom, "random"}});
   a.Integer("n", n, [](double v) {
     return v >= 0 && v <= 1000000 ? std::string() : fmt::format("expected a number of samples 0..1000000, found {}", v);
   });
@@ -269,7 +280,7 @@ void CheckAgainstBase(SweepSpec& spec) {
   for (std::size_t k = 0; k < spec.axes.size(); ++k) {
     const SweepAxis& ax = spec.axes[k];
     std::vector<std::string> sets = spec.sets;
-    sets.push_back(ax.key + "=" + (ax.kind == "sampled" ? ExactNumber(ax.from) : ax.values.front()));
+    sets.push_back(ax.key + "=" + (ax.kind == AxisKind::kSampled ? ExactNumber(ax.from) : ax.values.front()));
     try {
       ParseScenario(root, spec.base, sets);
     } catch (const InputError& e) {
@@ -297,7 +308,7 @@ SweepSpec LoadSweepSpec(const std::string& path) {
   ReadLaws(top, spec);
   ReadSets(top, spec);
   a.Unsigned("seed", spec.seed);
-  a.Choice("gains", spec.gains, {"fixed", "resynthesise"});
+  a.Enum("gains", spec.gains, {{GainsPolicy::kFixed, "fixed"}, {GainsPolicy::kResynthesise, "resynthesise"}});
   a.Section("synthesis", spec.synthesis);
   a.Number("divergence_threshold", spec.divergence_threshold, Positive());
   a.Number("analysis_dt", spec.analysis_dt, [](double v) {
@@ -313,13 +324,13 @@ SweepSpec LoadSweepSpec(const std::string& path) {
 
 std::vector<SweepPoint> ExpandPoints(const SweepSpec& spec) {
   std::vector<int> grid, sampled;
-  for (std::size_t k = 0; k < spec.axes.size(); ++k) (spec.axes[k].kind == "sampled" ? sampled : grid).push_back(static_cast<int>(k));
+  for (std::size_t k = 0; k < spec.axes.size(); ++k) (spec.axes[k].kind == AxisKind::kSampled ? sampled : grid).push_back(static_cast<int>(k));
   std::size_t grid_size = 1;
   for (int k : grid) grid_size *= spec.axes[k].values.size();
   const std::size_t nsamples = sampled.empty() ? 1 : static_cast<std::size_t>(spec.samples.n);
   // Latin hypercube: per axis a permutation of the strata, from the seed and the axis only.
   std::vector<std::vector<std::size_t>> perm(spec.axes.size());
-  if (spec.samples.method == "lhs") {
+  if (spec.samples.method == SampleMethod::kLhs) {
     for (int k : sampled) {
       auto& p = perm[k];
       p.resize(nsamples);
@@ -350,8 +361,8 @@ std::vector<SweepPoint> ExpandPoints(const SweepSpec& spec) {
         for (int k : sampled) {
           const SweepAxis& ax = spec.axes[k];
           const double u = CounterUniform(spec.seed, 2 * k, s);
-          const double f = spec.samples.method == "lhs" ? (static_cast<double>(perm[k][s]) + u) / static_cast<double>(nsamples) : u;
-          const double v = ax.scale == "log" ? std::exp(std::log(ax.from) + f * (std::log(ax.to) - std::log(ax.from)))
+          const double f = spec.samples.method == SampleMethod::kLhs ? (static_cast<double>(perm[k][s]) + u) / static_cast<double>(nsamples) : u;
+          const double v = ax.scale == AxisScale::kLog ? std::exp(std::log(ax.from) + f * (std::log(ax.to) - std::log(ax.from)))
                                              : ax.from + f * (ax.to - ax.from);
           p.values[k] = ExactNumber(v);
         }

@@ -15,18 +15,27 @@ class Archive;
 
 // One axis: a list of values, a range (linear or log, n points, ends included), or bounds that
 // the spec's samples (random or Latin hypercube) draw from.
+enum class AxisKind { kValues, kRange, kSampled };  // values | range | sampled
+enum class AxisScale { kLinear, kLog };                // linear | log
+enum class SampleMethod { kLhs, kRandom };             // lhs | random
+enum class GainsPolicy { kFixed, kResynthesise };      // fixed | resynthesise
+const char* ToString(AxisKind k);
+const char* ToString(AxisScale s);
+const char* ToString(SampleMethod m);
+const char* ToString(GainsPolicy g);
+
 struct SweepAxis {
   std::string key;                  // a scenario key, e.g. law.r, faults.robot_scale.2, topology
-  std::string kind = "values";      // values | range | sampled
+  AxisKind kind = AxisKind::kValues;
   std::vector<std::string> values;  // kind values: as written (YAML scalars)
   double from = 0.0, to = 0.0;      // range; sampled: the bounds
   int n = 0;                        // range: number of points
-  std::string scale = "linear";     // linear | log
+  AxisScale scale = AxisScale::kLinear;
   bool numeric = true;              // every value a number (heat maps need numbers)
 };
 
 struct SweepSamples {
-  std::string method = "lhs";  // lhs | random
+  SampleMethod method = SampleMethod::kLhs;
   int n = 0;                   // number of samples (0: no sampled axes)
   void Serialize(Archive& a);
 };
@@ -61,7 +70,7 @@ struct SweepSpec {
   std::vector<SweepAxis> axes;    // in spec order; grid axes first vary slowest
   SweepSamples samples;
   std::uint64_t seed = 1;
-  std::string gains = "fixed";  // fixed | resynthesise
+  GainsPolicy gains = GainsPolicy::kFixed;
   SweepSynthesis synthesis;
   double divergence_threshold = 1e8;  // |state| above it: diverged
   // Grid of the Lyapunov analysis (V-dot, the margin of (20)): every k-th output sample, k the

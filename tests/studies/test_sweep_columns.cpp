@@ -79,7 +79,7 @@ BOOST_AUTO_TEST_CASE(a_point_that_failed_before_running) {
   const SweepPoint p = Point();
   PointOutcome o;
   o.point = &p;
-  o.status = "failed";
+  o.status = PointStatus::kFailed;
   o.reason = "--set law.r: expected a positive number";
   const auto columns = SweepColumns(spec, 2);
   const auto cells = SweepCells(spec, 2, o);
@@ -102,7 +102,7 @@ BOOST_AUTO_TEST_CASE(a_diverged_point_has_metrics_and_statics_but_no_lyapunov) {
   const SweepPoint p = Point();
   PointOutcome o;
   o.point = &p;
-  o.status = "diverged";
+  o.status = PointStatus::kDiverged;
   o.diverged_time = 3.25;
   o.reason = "|state 4| = 1e9";
   PointOutcome::Simulation sim;
@@ -154,7 +154,7 @@ BOOST_AUTO_TEST_CASE(an_ok_point_has_its_lyapunov_figures) {
   const SweepPoint p = Point();
   PointOutcome o;
   o.point = &p;
-  o.status = "ok";
+  o.status = PointStatus::kOk;
   o.simulation = PointOutcome::Simulation{};
   PointOutcome::Lyapunov ly;
   ly.summary.margin_positive = 3;

@@ -32,7 +32,7 @@ BOOST_AUTO_TEST_CASE(status_counts_list_only_the_statuses_that_occur) {
 BOOST_AUTO_TEST_CASE(a_journal_line_reads_back_and_foreign_lines_are_refused) {
   SweepPointResult r;
   r.index = 3;
-  r.status = "diverged";
+  r.status = PointStatus::kDiverged;
   r.cells = {"3", "proposed", "diverged"};
   r.json = "{\"index\":3}";
   r.wall_s = 0.25;
@@ -42,7 +42,7 @@ BOOST_AUTO_TEST_CASE(a_journal_line_reads_back_and_foreign_lines_are_refused) {
   BOOST_TEST_REQUIRE(e.has_value());
   BOOST_TEST(e->rank == 2);
   BOOST_TEST(e->result.index == 3);
-  BOOST_TEST(e->result.status == "diverged");
+  BOOST_TEST((e->result.status == PointStatus::kDiverged));
   BOOST_TEST(e->result.cells == r.cells);
   BOOST_TEST(e->result.json == r.json);
   BOOST_TEST(e->result.wall_s == 0.25);
@@ -50,8 +50,10 @@ BOOST_AUTO_TEST_CASE(a_journal_line_reads_back_and_foreign_lines_are_refused) {
   BOOST_TEST(!ParseJournalLine(line.substr(0, line.size() / 2), 3, 10));  // torn
   BOOST_TEST(!ParseJournalLine(line, 4, 10));                             // another width
   BOOST_TEST(!ParseJournalLine(line, 3, 3));                              // index outside the points
-  r.status = "exploded";
-  BOOST_TEST(!ParseJournalLine(JournalLine(r, 0), 3, 10));                // unknown status
+  std::string foreign = JournalLine(r, 0);
+  const std::string field = "\"status\":\"diverged\"";
+  foreign.replace(foreign.find(field), field.size(), "\"status\":\"exploded\"");
+  BOOST_TEST(!ParseJournalLine(foreign, 3, 10));                          // unknown status
 }
 
 BOOST_AUTO_TEST_CASE(one_rank_runs_every_point_not_done) {
@@ -78,7 +80,7 @@ BOOST_AUTO_TEST_CASE(cells_reach_halfway_to_the_neighbours) {
   BOOST_TEST(e[3] == 5.0);
 
   SweepAxis lg = lin;
-  lg.scale = "log";
+  lg.scale = AxisScale::kLog;
   lg.values = {"1", "100"};
   const auto g = CellEdges(lg);
   BOOST_TEST(g[0] == 0.1, boost::test_tools::tolerance(1e-12));
