@@ -36,7 +36,22 @@ DimensionError::DimensionError(std::string source, std::string field, const std:
                                long rows, long cols, long expected_rows, long expected_cols)
     : InputError(std::move(source), std::move(field),
                  matrix + " is " + Size(rows, cols) + ", expected " +
-                     Size(expected_rows, expected_cols)) {}
+                     Size(expected_rows, expected_cols)),
+      matrix_(matrix),
+      rows_(rows),
+      cols_(cols),
+      expected_rows_(expected_rows),
+      expected_cols_(expected_cols) {}
+
+DimensionError::DimensionError(std::string source, std::string field, const std::string& matrix,
+                               long rows, long cols, const std::string& expected)
+    : InputError(std::move(source), std::move(field),
+                 matrix + " is " + Size(rows, cols) + ", expected " + expected),
+      matrix_(matrix),
+      rows_(rows),
+      cols_(cols),
+      expected_rows_(-1),
+      expected_cols_(-1) {}
 
 void ThrowInternal(const char* condition, const char* file, int line, const std::string& detail) {
   throw InternalError(std::string(condition) + " failed at " + file + ":" +

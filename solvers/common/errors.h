@@ -21,11 +21,24 @@ class InputError : public std::runtime_error {
   std::string field_;
 };
 
-// A matrix or vector of the wrong size: names it and its expected size.
+// A matrix or vector of the wrong size: names it and its expected size ("P is 3 x 4, expected
+// 4 x 4"; an expected size of -1 reads "any"). A vector is a matrix of one column.
 class DimensionError : public InputError {
  public:
   DimensionError(std::string source, std::string field, const std::string& matrix, long rows,
                  long cols, long expected_rows, long expected_cols);
+  // An expectation that is not one size: "A is 3 x 2, expected a square matrix".
+  DimensionError(std::string source, std::string field, const std::string& matrix, long rows,
+                 long cols, const std::string& expected);
+  const std::string& matrix() const { return matrix_; }
+  long rows() const { return rows_; }
+  long cols() const { return cols_; }
+  long expected_rows() const { return expected_rows_; }  // -1: any (or not one size)
+  long expected_cols() const { return expected_cols_; }
+
+ private:
+  std::string matrix_;
+  long rows_, cols_, expected_rows_, expected_cols_;
 };
 
 // An invariant of concord's own broken: a bug, never the user's input.

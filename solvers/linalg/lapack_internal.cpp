@@ -1,10 +1,13 @@
 #include "solvers/linalg/lapack_internal.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdio>
-#include <stdexcept>
+#include <string>
 #include <vector>
+
+#include "solvers/common/errors.h"
 
 // Fortran LAPACK (reference 3.11, gfortran ABI): every argument by reference, LOGICAL is a 4-byte
 // int, and each CHARACTER argument adds a hidden trailing length (size_t since gfortran 8). The
@@ -81,23 +84,21 @@ Eigen::VectorXcd Eigenvalues(const Eigen::Ref<const Eigen::MatrixXd>& a) {
 
 void RequireSquare(const char* routine, const char* name,
                    const Eigen::Ref<const Eigen::MatrixXd>& m) {
-  if (m.rows() != m.cols())
-    throw std::invalid_argument(std::string(routine) + ": " + name + " must be square, got " +
-                                std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
+  if (m.rows() != m.cols()) throw DimensionError(routine, "", name, m.rows(), m.cols(), "a square matrix");
 }
 
 void RequireShape(const char* routine, const char* name, const Eigen::Ref<const Eigen::MatrixXd>& m,
                   Eigen::Index rows, Eigen::Index cols) {
-  if (m.rows() != rows || m.cols() != cols)
-    throw std::invalid_argument(std::string(routine) + ": " + name + " must be " +
-                                std::to_string(rows) + "x" + std::to_string(cols) + ", got " +
-                                std::to_string(m.rows()) + "x" + std::to_string(m.cols()));
+  if (m.rows() != rows || m.cols() != cols) throw DimensionError(routine, "", name, m.rows(), m.cols(), rows, cols);
 }
 
 void RequireFinite(const char* routine, const char* name,
                    const Eigen::Ref<const Eigen::MatrixXd>& m) {
-  if (!m.allFinite())
-    throw std::invalid_argument(std::string(routine) + ": " + name + " has non-finite entries");
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      if (!std::isfinite(m(i, j)))
+        throw InputError(routine, name, "expected finite entries, found " + Sci(m(i, j)) + " at (" +
+                                            std::to_string(i) + ", " + std::to_string(j) + ")");
 }
 
 std::string Sci(double x) {

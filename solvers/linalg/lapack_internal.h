@@ -36,7 +36,8 @@ SylvesterResult TriangularSylvester(char op1, char op2, const Eigen::MatrixXd& t
 // Eigenvalues of a general real matrix (dgees without vectors).
 Eigen::VectorXcd Eigenvalues(const Eigen::Ref<const Eigen::MatrixXd>& a);
 
-// Throw std::invalid_argument naming the routine and the argument.
+// DimensionError (RequireSquare, RequireShape) or InputError (RequireFinite) naming the routine
+// and the argument.
 void RequireSquare(const char* routine, const char* name, const Eigen::Ref<const Eigen::MatrixXd>& m);
 void RequireShape(const char* routine, const char* name, const Eigen::Ref<const Eigen::MatrixXd>& m,
                   Eigen::Index rows, Eigen::Index cols);

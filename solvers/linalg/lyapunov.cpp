@@ -19,6 +19,43 @@ std::string ToString(LyapunovStatus s) {
 
 namespace {
 
+// min_{i,j} |λ_i + λ_j| / ‖A‖_F (0 when A = 0): how far the Sylvester operator is from singular.
+double Separation(const Eigen::VectorXcd& eigenvalues, double norm_a) {
+  double sep = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i)
+    for (Eigen::Index j = i; j < eigenvalues.size(); ++j)
+      sep = std::min(sep, std::abs(eigenvalues[i] + eigenvalues[j]));
+  return norm_a > 0.0 ? sep / norm_a : 0.0;
+}
+
+// A = U T Uᵀ: A X + X Aᵀ = −Q becomes T Y + Y Tᵀ = −Uᵀ Q U with Y = Uᵀ X U (transposed:
+// Tᵀ Y + Y T). Sets r.x and r.sylvester_scale; returns dtrsyl's INFO.
+int SolveInSchurBasis(const detail::RealSchurResult& schur, const Eigen::Ref<const Eigen::MatrixXd>& q,
+                      bool transposed, LyapunovResult& r) {
+  const Eigen::MatrixXd& u = schur.u;
+  const Eigen::MatrixXd c = -(u.transpose() * q * u);
+  const detail::SylvesterResult syl = transposed
+                                          ? detail::TriangularSylvester('T', 'N', schur.t, schur.t, c)
+                                          : detail::TriangularSylvester('N', 'T', schur.t, schur.t, c);
+  r.sylvester_scale = syl.scale;
+  if (syl.info < 0) return syl.info;
+  r.x = u * syl.y * u.transpose();
+  const double eps = std::numeric_limits<double>::epsilon();
+  if (r.options.symmetrise && detail::RelativeAsymmetry(q) <= 100.0 * eps)
+    r.x = (0.5 * (r.x + r.x.transpose())).eval();
+  return syl.info;
+}
+
+// The certificate, recomputed from the returned X.
+void Residual(const Eigen::Ref<const Eigen::MatrixXd>& a, const Eigen::Ref<const Eigen::MatrixXd>& q,
+              double norm_a, LyapunovResult& r) {
+  const Eigen::MatrixXd res = r.transposed_form ? Eigen::MatrixXd(a.transpose() * r.x + r.x * a + q)
+                                                : Eigen::MatrixXd(a * r.x + r.x * a.transpose() + q);
+  r.residual_abs = res.norm();
+  const double denom = 2.0 * norm_a * r.x.norm() + q.norm();
+  r.residual_rel = denom > 0.0 ? r.residual_abs / denom : r.residual_abs;
+}
+
 LyapunovResult Solve(const char* routine, const Eigen::Ref<const Eigen::MatrixXd>& a,
                      const Eigen::Ref<const Eigen::MatrixXd>& q, bool transposed,
                      const LyapunovOptions& options) {
@@ -30,60 +67,36 @@ LyapunovResult Solve(const char* routine, const Eigen::Ref<const Eigen::MatrixXd
   LyapunovResult r;
   r.options = options;
   r.transposed_form = transposed;
-  const Eigen::Index n = a.rows();
-  if (n == 0) {
+  if (a.rows() == 0) {
     r.status = LyapunovStatus::kOk;
     r.x.resize(0, 0);
     return r;
   }
-
   const detail::RealSchurResult schur = detail::RealSchur(a, detail::SchurOrder::kNone, true);
   if (schur.info != 0) {
     r.message = "dgees failed (INFO = " + std::to_string(schur.info) + ")";
     return r;
   }
-
   // λ(A) + λ(A) = 0 makes the Sylvester operator singular; check it before dtrsyl perturbs it.
   const double norm_a = a.norm();
-  double sep = std::numeric_limits<double>::infinity();
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = i; j < n; ++j)
-      sep = std::min(sep, std::abs(schur.eigenvalues[i] + schur.eigenvalues[j]));
-  r.separation = norm_a > 0.0 ? sep / norm_a : 0.0;
+  r.separation = Separation(schur.eigenvalues, norm_a);
   if (r.separation <= options.singular_tol) {
     r.status = LyapunovStatus::kSingular;
     r.message = "A has eigenvalues with λ_i + λ_j ≈ 0 (relative separation " +
                 detail::Sci(r.separation) + ")";
     return r;
   }
-
-  // A = U T Uᵀ: A X + X Aᵀ = −Q becomes T Y + Y Tᵀ = −Uᵀ Q U with Y = Uᵀ X U (transposed: Tᵀ Y + Y T).
-  const Eigen::MatrixXd& u = schur.u;
-  const Eigen::MatrixXd c = -(u.transpose() * q * u);
-  const detail::SylvesterResult syl = transposed
-                                          ? detail::TriangularSylvester('T', 'N', schur.t, schur.t, c)
-                                          : detail::TriangularSylvester('N', 'T', schur.t, schur.t, c);
-  r.sylvester_scale = syl.scale;
-  if (syl.info < 0) {
-    r.message = "dtrsyl rejected argument " + std::to_string(-syl.info);
+  const int info = SolveInSchurBasis(schur, q, transposed, r);
+  if (info < 0) {
+    r.message = "dtrsyl rejected argument " + std::to_string(-info);
     return r;
   }
-  r.x = u * syl.y * u.transpose();
-  const double eps = std::numeric_limits<double>::epsilon();
-  if (options.symmetrise && detail::RelativeAsymmetry(q) <= 100.0 * eps)
-    r.x = (0.5 * (r.x + r.x.transpose())).eval();
-
-  const Eigen::MatrixXd res = transposed ? Eigen::MatrixXd(a.transpose() * r.x + r.x * a + q)
-                                         : Eigen::MatrixXd(a * r.x + r.x * a.transpose() + q);
-  r.residual_abs = res.norm();
-  const double denom = 2.0 * norm_a * r.x.norm() + q.norm();
-  r.residual_rel = denom > 0.0 ? r.residual_abs / denom : r.residual_abs;
-
+  Residual(a, q, norm_a, r);
   if (!r.x.allFinite()) {
     r.message = "solution is not finite";
     return r;
   }
-  if (syl.info == 1) {
+  if (info == 1) {
     // dtrsyl had to perturb (near-)common eigenvalues: the solution is not unique to working accuracy.
     r.status = LyapunovStatus::kSingular;
     r.message = "dtrsyl reported nearly common eigenvalues of A and -A";

@@ -42,7 +42,7 @@ struct LyapunovResult {
   std::string message;
 };
 
-// Throw std::invalid_argument on mismatched sizes or non-finite entries.
+// Throw DimensionError on mismatched sizes, InputError on non-finite entries.
 LyapunovResult lyap(const Eigen::Ref<const Eigen::MatrixXd>& a,
                     const Eigen::Ref<const Eigen::MatrixXd>& q, const LyapunovOptions& options = {});
 LyapunovResult lyap_t(const Eigen::Ref<const Eigen::MatrixXd>& a,

@@ -79,7 +79,8 @@ struct CareResult {
   std::string message;
 };
 
-// Throws std::invalid_argument on mismatched sizes, non-finite entries, or R not positive definite.
+// Throws DimensionError on mismatched sizes, InputError on non-finite entries or R not positive
+// definite.
 // Q and R enter through their symmetric parts (input asymmetry is reported, not fatal).
 CareResult care(const Eigen::Ref<const Eigen::MatrixXd>& a, const Eigen::Ref<const Eigen::MatrixXd>& b,
                 const Eigen::Ref<const Eigen::MatrixXd>& q, const Eigen::Ref<const Eigen::MatrixXd>& r,

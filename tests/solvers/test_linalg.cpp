@@ -4,11 +4,13 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <limits>
 #include <complex>
 #include <random>
 #include <stdexcept>
 #include <string>
 
+#include "solvers/common/errors.h"
 #include "solvers/linalg/certificates.h"
 #include "solvers/linalg/lyapunov.h"
 #include "solvers/linalg/riccati.h"
@@ -35,6 +37,21 @@ MatrixXd RandomOrthogonal(Eigen::Index n, std::mt19937& rng) {
 double MaxRealEig(const MatrixXd& a) { return Eigen::EigenSolver<MatrixXd>(a, false).eigenvalues().real().maxCoeff(); }
 
 double RelDiff(const MatrixXd& x, const MatrixXd& y) { return (x - y).norm() / y.norm(); }
+
+// The message of the E that f throws ("" and a failure when it throws none, or another type).
+template <class E, class F>
+std::string Message(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    BOOST_ERROR("another exception type: " << e.what());
+    return "";
+  }
+  BOOST_ERROR("no exception");
+  return "";
+}
 
 // The paper's robot: state [p_x, p_y, v_x, v_y], input [u_x, u_y].
 MatrixXd RobotA(double m) {
@@ -300,12 +317,30 @@ BOOST_AUTO_TEST_CASE(robot_proof_form) {
 
 BOOST_AUTO_TEST_CASE(bad_input_throws) {
   const MatrixXd a = MatrixXd::Identity(2, 2), b = MatrixXd::Ones(2, 1), q = MatrixXd::Identity(2, 2);
-  BOOST_CHECK_THROW(care(a, b, q, -MatrixXd::Identity(1, 1)), std::invalid_argument);
-  BOOST_CHECK_THROW(care(a, b, MatrixXd::Identity(3, 3), MatrixXd::Identity(1, 1)), std::invalid_argument);
-  BOOST_CHECK_THROW(care(a, MatrixXd::Ones(3, 1), q, MatrixXd::Identity(1, 1)), std::invalid_argument);
+  const MatrixXd r = MatrixXd::Identity(1, 1);
+  BOOST_TEST(Message<concord::InputError>([&] { care(a, b, q, -r); }) ==
+             "care: R: must be symmetric positive definite");
+  // Sizes: the matrix, its size and the expected one.
+  BOOST_TEST(Message<concord::DimensionError>([&] { care(a, b, MatrixXd::Identity(3, 3), r); }) ==
+             "care: Q is 3 x 3, expected 2 x 2");
+  BOOST_TEST(Message<concord::DimensionError>([&] { care(a, MatrixXd::Ones(3, 1), q, r); }) ==
+             "care: B is 3 x 1, expected 2 x 1");
+  BOOST_TEST(Message<concord::DimensionError>([&] { care(MatrixXd::Ones(2, 3), b, q, r); }) ==
+             "care: A is 2 x 3, expected a square matrix");
+  BOOST_TEST(Message<concord::DimensionError>([&] { care(a, b, q, MatrixXd::Identity(2, 2)); }) ==
+             "care: R is 2 x 2, expected 1 x 1");
+  try {
+    care(a, b, MatrixXd::Zero(2, 3), r);
+    BOOST_FAIL("no DimensionError");
+  } catch (const concord::DimensionError& e) {
+    BOOST_TEST(e.matrix() == "Q");
+    BOOST_TEST((e.rows() == 2 && e.cols() == 3 && e.expected_rows() == 2 && e.expected_cols() == 2));
+    BOOST_TEST(concord::ExitCode(e) == 2);
+  }
   MatrixXd nan = q;
   nan(0, 1) = std::nan("");
-  BOOST_CHECK_THROW(care(a, b, nan, MatrixXd::Identity(1, 1)), std::invalid_argument);
+  BOOST_TEST(Message<concord::InputError>([&] { care(a, b, nan, r); }) ==
+             "care: Q: expected finite entries, found nan at (0, 1)");
 }
 
 BOOST_AUTO_TEST_SUITE_END()
@@ -338,6 +373,18 @@ BOOST_AUTO_TEST_CASE(scalar_and_2x2_closed_forms) {
   BOOST_TEST(RelDiff(l.x, expect) < 1e-14);
   BOOST_TEST(RelDiff(lt.x, expect_t) < 1e-14);
   BOOST_TEST(l.residual_rel < 1e-15);
+}
+
+BOOST_AUTO_TEST_CASE(bad_input_is_typed) {
+  const MatrixXd a = -MatrixXd::Identity(2, 2);
+  BOOST_TEST(Message<concord::DimensionError>([&] { lyap(a, MatrixXd::Identity(3, 2)); }) ==
+             "lyap: Q is 3 x 2, expected 2 x 2");
+  BOOST_TEST(Message<concord::DimensionError>([&] { lyap_t(MatrixXd::Ones(1, 2), MatrixXd::Ones(1, 1)); }) ==
+             "lyap_t: A is 1 x 2, expected a square matrix");
+  MatrixXd inf = a;
+  inf(1, 0) = -std::numeric_limits<double>::infinity();
+  BOOST_TEST(Message<concord::InputError>([&] { lyap(inf, MatrixXd::Identity(2, 2)); }) ==
+             "lyap: A: expected finite entries, found -inf at (1, 0)");
 }
 
 BOOST_AUTO_TEST_CASE(random_stable_cases) {
