@@ -48,8 +48,8 @@ class Backend {
 
   // Before anything else happens with a system (at the start of a run and whenever an event
   // handler continues with another one): check that it suits the backend and read its structure
-  // (sizes, Jacobian pattern). Evaluates nothing; throws std::invalid_argument when it does not
-  // suit (e.g. a sparse direct solver and no Jacobian).
+  // (sizes, Jacobian pattern). Evaluates nothing; throws InputError when it does not suit (e.g.
+  // a sparse direct solver and no Jacobian, or a malformed Jacobian pattern).
   virtual void Bind(OdeSystem& system) = 0;
 
   // (1) Start from (t, y, q) with the segment that begins at t active. kFresh: as at the start of

@@ -9,6 +9,10 @@
 
 namespace concord::ode {
 
+// The source named by the InputErrors of a run given a malformed problem or a system the backend
+// cannot take.
+inline constexpr const char* kRunSource = "ode::Driver::Run";
+
 inline bool AllFinite(const double* v, int n) {
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(v[i])) return false;

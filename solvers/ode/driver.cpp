@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 #include "solvers/common/errors.h"
@@ -24,8 +23,8 @@ double TimeList::NextTime(double t) const {
 
 PeriodicTimes::PeriodicTimes(double origin, double period) : origin_(origin), period_(period) {
   if (!std::isfinite(origin) || !(period > 0.0) || !std::isfinite(period)) {
-    throw std::invalid_argument("periodic time events need a finite origin and a period > 0, got " +
-                                FormatTime(origin) + " and " + FormatTime(period));
+    throw InputError("ode::PeriodicTimes", "", "expected a finite origin and a period > 0, got " +
+                                                   FormatTime(origin) + " and " + FormatTime(period));
   }
 }
 
@@ -286,7 +285,11 @@ bool RunLoop::HandleEvent(const Event& event) {
   }
   if (next && next != system_) {
     if (next->StateSize() != n_ || next->QuadratureSize() != nq_ || next->RootCount() < 0) {
-      throw std::invalid_argument("an event handler continued with a system of another size");
+      throw InputError(kRunSource, "EventContext.next_system",
+                       "has " + std::to_string(next->StateSize()) + " states and " +
+                           std::to_string(next->QuadratureSize()) + " quadratures, expected " +
+                           std::to_string(n_) + " and " + std::to_string(nq_) +
+                           " (and a root count >= 0)");
     }
     BindSystem(*next);
   }

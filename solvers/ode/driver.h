@@ -136,8 +136,8 @@ class Driver {
   const DenseHistory& history() const { return history_; }
 
   // Integrates from (t0, y0) to t1. Never throws on numerical failure (the status says what
-  // happened and where); throws std::invalid_argument for a malformed problem or a system the
-  // backend cannot take.
+  // happened and where); throws InputError (DimensionError for y0) for a malformed problem or a
+  // system the backend cannot take.
   IntegrationResult Run(OdeSystem& system, double t0, double t1, const std::vector<double>& y0,
                         OutputSink& sink);
 

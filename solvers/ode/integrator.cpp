@@ -4,8 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <stdexcept>
-
+#include "solvers/common/errors.h"
 #include "solvers/ode/backend.h"
 #include "solvers/ode/backend_support.h"
 #include "solvers/ode/driver.h"
@@ -49,12 +48,15 @@ std::vector<std::string> IntegratorNames() { return Integrators().Names(); }
 
 namespace {
 
+// Option errors name the option as the scenario does ("integrator.rtol").
+InputError OptionError(const char* name, const std::string& what) {
+  return InputError("", std::string("integrator.") + name, what);
+}
+
 void RequirePositive(double value, const char* name) {
   // Written as !(v > 0) so that NaN is refused too.
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("integrator option '") + name +
-                                "' must be a finite number > 0, got " + FormatTime(value));
-  }
+  if (!(value > 0.0) || !std::isfinite(value))
+    throw OptionError(name, "must be a finite number > 0, got " + FormatTime(value));
 }
 
 }  // namespace
@@ -65,25 +67,17 @@ void CheckIntegratorOptions(const IntegratorOptions& options) {
   RequirePositive(options.atol, "atol");
   RequirePositive(options.step, "step");
   RequirePositive(options.output_dt, "output_dt");
-  if (options.max_steps <= 0) {
-    throw std::invalid_argument("integrator option 'max_steps' must be > 0, got " +
-                                std::to_string(options.max_steps));
-  }
-  if (!(options.max_step >= 0.0) || !std::isfinite(options.max_step)) {
-    throw std::invalid_argument(
-        "integrator option 'max_step' must be a finite number >= 0 (0: no limit), got " +
-        FormatTime(options.max_step));
-  }
-  if (std::isinf(options.output_origin)) {
-    throw std::invalid_argument("integrator option 'output_origin' must be finite (or NaN: t0), got " +
-                                FormatTime(options.output_origin));
-  }
+  if (options.max_steps <= 0)
+    throw OptionError("max_steps", "must be > 0, got " + std::to_string(options.max_steps));
+  if (!(options.max_step >= 0.0) || !std::isfinite(options.max_step))
+    throw OptionError("max_step", "must be a finite number >= 0 (0: no limit), got " + FormatTime(options.max_step));
+  if (std::isinf(options.output_origin))
+    throw OptionError("output_origin", "must be finite (or NaN: t0), got " + FormatTime(options.output_origin));
   const auto& solvers = entry.capabilities.linear_solvers;
   if (!solvers.empty() &&
       std::find(solvers.begin(), solvers.end(), options.linear_solver) == solvers.end()) {
-    throw std::invalid_argument("integrator option 'linear_solver': unknown linear solver '" +
-                                options.linear_solver + "' for " + options.name +
-                                " (expected one of " + JoinNames(solvers) + ")");
+    throw OptionError("linear_solver", "'" + options.linear_solver + "' is not a linear solver of " +
+                                           options.name + ": expected one of " + JoinNames(solvers));
   }
 }
 

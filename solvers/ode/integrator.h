@@ -144,7 +144,7 @@ class Integrator {
   const std::string& Name() const { return options_.name; }
   const IntegratorOptions& options() const { return options_; }
   // Never throws on numerical failure: the status says what happened and where. Throws
-  // std::invalid_argument for a malformed problem or a system the backend cannot take.
+  // InputError (DimensionError for y0) for a malformed problem or a system the backend cannot take.
   IntegrationResult Integrate(OdeSystem& system, double t0, double t1,
                               const std::vector<double>& y0, const OutputFn& output) const;
 
@@ -153,7 +153,7 @@ class Integrator {
 };
 
 // InputError (solvers/common/errors.h) for a name no backend is registered under, listing the
-// names; std::invalid_argument for an option out of range or one the backend does not take.
+// names, and for an option out of range or one the backend does not take (field "integrator.X").
 std::unique_ptr<Integrator> MakeIntegrator(const IntegratorOptions& options);
 void CheckIntegratorOptions(const IntegratorOptions& options);
 // The registered backends' names, in registration order.

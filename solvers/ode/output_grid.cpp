@@ -1,8 +1,8 @@
 #include "solvers/ode/output_grid.h"
 
-#include <stdexcept>
 #include <string>
 
+#include "solvers/common/errors.h"
 #include "solvers/ode/backend_support.h"
 
 namespace concord::ode::detail {
@@ -13,24 +13,20 @@ double TimeTolerance(double t0, double t1) {
 
 void CheckProblem(const OdeSystem& system, double t0, double t1, const std::vector<double>& y0) {
   if (!std::isfinite(t0) || !std::isfinite(t1) || t1 < t0) {
-    throw std::invalid_argument("integration window must be finite with t1 >= t0, got [" +
-                                FormatTime(t0) + ", " + FormatTime(t1) + "]");
+    throw InputError(kRunSource, "[t0, t1]", "expected a finite window with t1 >= t0, got [" +
+                                                 FormatTime(t0) + ", " + FormatTime(t1) + "]");
   }
   const int n = system.StateSize();
-  if (n <= 0) {
-    throw std::invalid_argument("ODE system state size must be > 0, got " + std::to_string(n));
-  }
+  if (n <= 0) throw InputError(kRunSource, "system.StateSize()", "must be > 0, got " + std::to_string(n));
   if (system.QuadratureSize() < 0) {
-    throw std::invalid_argument("ODE system quadrature size must be >= 0, got " +
-                                std::to_string(system.QuadratureSize()));
+    throw InputError(kRunSource, "system.QuadratureSize()",
+                     "must be >= 0, got " + std::to_string(system.QuadratureSize()));
   }
-  if (y0.size() != static_cast<std::size_t>(n)) {
-    throw std::invalid_argument("initial state has " + std::to_string(y0.size()) +
-                                " entries, the ODE system has " + std::to_string(n) + " states");
-  }
+  if (y0.size() != static_cast<std::size_t>(n))
+    throw DimensionError(kRunSource, "", "y0", static_cast<long>(y0.size()), 1, n, 1);
   if (system.RootCount() < 0) {
-    throw std::invalid_argument("ODE system root count must be >= 0, got " +
-                                std::to_string(system.RootCount()));
+    throw InputError(kRunSource, "system.RootCount()",
+                     "must be >= 0, got " + std::to_string(system.RootCount()));
   }
 }
 
@@ -56,8 +52,9 @@ OutputGrid::OutputGrid(double origin, double t0, double t1, double dt, bool at_t
   const double first = at_t0 ? t0 - tol : t0 + BoundaryTolerance(dt, t0);  // and at or above this
   const double span = (std::max(std::fabs(t0 - origin), std::fabs(t1 - origin))) / dt;
   if (span > 1e15) {
-    throw std::invalid_argument("output grid too fine: output_dt " + FormatTime(dt) +
-                                " over [" + FormatTime(t0) + ", " + FormatTime(t1) + "]");
+    throw InputError(kRunSource, "integrator.output_dt",
+                     FormatTime(dt) + " is too fine for the window [" + FormatTime(t0) + ", " +
+                         FormatTime(t1) + "]: more than 1e15 grid points");
   }
   auto at = [&](long k) { return origin_ + static_cast<double>(k) * dt_; };
   // Estimates can be off by one through rounding; settle them with the formula Next() uses.

@@ -15,7 +15,7 @@ namespace concord::ode::detail {
 // merged, and output times within it of a segment end belong to that segment.
 double TimeTolerance(double t0, double t1);
 
-// Throws std::invalid_argument when the problem itself is malformed (sizes, times).
+// Throws InputError when the problem itself is malformed (times, sizes; DimensionError for y0).
 void CheckProblem(const OdeSystem& system, double t0, double t1, const std::vector<double>& y0);
 
 // t0 = ends[0] < ends[1] < ... < ends.back() = t1: the system's breakpoints, sorted, de-duplicated,

@@ -1,17 +1,15 @@
 #include "solvers/ode/root_tracker.h"
 
-#include <stdexcept>
 #include <string>
 
+#include "solvers/common/errors.h"
 #include "solvers/ode/backend_support.h"
 
 namespace concord::ode::detail {
 
 RootTracker::RootTracker(OdeSystem& system) : system_(system), count_(system.RootCount()) {
-  if (count_ < 0) {
-    throw std::invalid_argument("ODE system root count must be >= 0, got " +
-                                std::to_string(count_));
-  }
+  if (count_ < 0)
+    throw InputError(kRunSource, "system.RootCount()", "must be >= 0, got " + std::to_string(count_));
   dir_.resize(count_);
   for (int k = 0; k < count_; ++k) {
     const int d = system.RootDirection(k);

@@ -159,7 +159,7 @@ BOOST_AUTO_TEST_CASE(option_checks_follow_the_capabilities) {
     if (Integrators().Get(name).capabilities.linear_solvers.empty()) {
       BOOST_CHECK_NO_THROW(MakeIntegrator(o));
     } else {
-      BOOST_CHECK_THROW(MakeIntegrator(o), std::invalid_argument);
+      BOOST_CHECK_THROW(MakeIntegrator(o), concord::InputError);
     }
   }
 }
@@ -266,6 +266,39 @@ BOOST_DATA_TEST_CASE(a_handler_can_continue_with_another_system, bdata::make(kBa
   BOOST_TEST(down.steps > 0);
 }
 
+BOOST_AUTO_TEST_CASE(a_malformed_problem_is_an_input_error) {
+  Clock clock;
+  Driver driver(Options("dopri5"));
+  CountingSink sink;
+  try {
+    driver.Run(clock, 1.0, 0.0, {0.0}, sink);
+    BOOST_ERROR("no InputError for t1 < t0");
+  } catch (const concord::InputError& e) {
+    BOOST_TEST(e.source() == "ode::Driver::Run");
+    BOOST_TEST(e.field() == "[t0, t1]");
+    BOOST_TEST(std::string(e.what()).find("t1 >= t0, got [1, 0]") != std::string::npos);
+  }
+  // A handler may switch systems, but not to one of another size.
+  struct ToRotation final : EventHandler {
+    Rotation rotation;
+    EventAction OnEvent(const Event&, EventContext& c) override {
+      c.next_system = &rotation;
+      return EventAction::kContinue;
+    }
+  } handler;
+  const TimeList at_one({1.0});
+  driver.AddTimeEvents(at_one);
+  driver.SetEventHandler(&handler);
+  try {
+    driver.Run(clock, 0.0, 2.0, {0.0}, sink);
+    BOOST_ERROR("no InputError for a next system of another size");
+  } catch (const concord::InputError& e) {
+    BOOST_TEST(e.field() == "EventContext.next_system");
+    BOOST_TEST(std::string(e.what()).find("has 2 states and 0 quadratures, expected 1 and 1") != std::string::npos);
+    BOOST_TEST(concord::ExitCode(e) == 2);
+  }
+}
+
 BOOST_DATA_TEST_CASE(cancellation_stops_within_one_step, bdata::make(kBackends), name) {
   std::atomic<bool> cancel{false};
   Clock sys;
@@ -356,7 +389,7 @@ BOOST_AUTO_TEST_CASE(periodic_times_are_exact_multiples) {
     t = p.NextTime(t);
     BOOST_TEST(t == 0.1 * k);
   }
-  BOOST_CHECK_THROW(PeriodicTimes(0.0, 0.0), std::invalid_argument);
+  BOOST_CHECK_THROW(PeriodicTimes(0.0, 0.0), concord::InputError);
   const TimeList list({2.0, 1.0});
   BOOST_TEST(list.NextTime(0.0) == 1.0);
   BOOST_TEST(list.NextTime(1.0) == 2.0);

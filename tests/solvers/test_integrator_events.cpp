@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "solvers/common/errors.h"
 #include "solvers/ode/integrator.h"
 
 namespace bdata = boost::unit_test::data;
@@ -234,5 +235,5 @@ BOOST_AUTO_TEST_CASE(non_finite_root_is_a_failure) {
 BOOST_AUTO_TEST_CASE(infinite_output_origin_is_refused) {
   IntegratorOptions o;
   o.output_origin = std::numeric_limits<double>::infinity();
-  BOOST_CHECK_THROW(MakeIntegrator(o), std::invalid_argument);
+  BOOST_CHECK_THROW(MakeIntegrator(o), concord::InputError);
 }

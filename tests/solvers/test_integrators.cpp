@@ -386,12 +386,13 @@ BOOST_AUTO_TEST_CASE(make_integrator_rejects_bad_options) {
   auto rejects = [](IntegratorOptions o, const std::string& word) {
     try {
       MakeIntegrator(o);
-    } catch (const std::invalid_argument& e) {
+    } catch (const concord::InputError& e) {
       BOOST_TEST_INFO("message: " << e.what());
       BOOST_TEST(std::string(e.what()).find(word) != std::string::npos);
+      BOOST_TEST(e.field() == "integrator." + word);
       return;
     }
-    BOOST_ERROR("no std::invalid_argument for " << word);
+    BOOST_ERROR("no InputError for " << word);
   };
   for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
     IntegratorOptions o;
@@ -623,7 +624,7 @@ BOOST_AUTO_TEST_CASE(klu_without_jacobian_throws_before_doing_anything) {
   auto integrator = MakeIntegrator(OptionsFor("cvode-bdf/klu"));
   BOOST_CHECK_THROW(integrator->Integrate(sys, 0.0, 1.0, ToStd(TestInitialState()),
                                           [&](double, const double*, const double*) { ++outputs; }),
-                    std::invalid_argument);
+                    concord::InputError);
   BOOST_TEST(outputs == 0);
   BOOST_TEST(sys.segments.empty());
   BOOST_TEST(sys.rhs_calls == 0);
@@ -633,9 +634,14 @@ BOOST_AUTO_TEST_CASE(wrong_initial_state_size_throws) {
   LinearTestSystem sys;
   for (const auto& name : concord::ode::IntegratorNames()) {
     auto integrator = MakeIntegrator(OptionsFor(name));
-    BOOST_CHECK_THROW(integrator->Integrate(sys, 0.0, 1.0, {1.0, 2.0},
-                                            [](double, const double*, const double*) {}),
-                      std::invalid_argument);
+    try {
+      integrator->Integrate(sys, 0.0, 1.0, {1.0, 2.0}, [](double, const double*, const double*) {});
+      BOOST_ERROR(name << ": no DimensionError");
+    } catch (const concord::DimensionError& e) {
+      BOOST_TEST(e.matrix() == "y0");
+      BOOST_TEST(std::string(e.what()) == "ode::Driver::Run: y0 is 2 x 1, expected " +
+                                              std::to_string(sys.StateSize()) + " x 1");
+    }
   }
 }
 

@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -155,7 +154,7 @@ void LoadJacobianPattern(const OdeSystem& system, int n, bool sparse, CallbackDa
   const auto& cp = d.sys_colptr;
   const auto& ri = d.sys_rowind;
   auto bad = [](const std::string& what) {
-    throw std::invalid_argument("ODE system Jacobian pattern (compressed sparse column): " + what);
+    throw InputError(kRunSource, "system.JacobianPattern()", what + " (compressed sparse column)");
   };
   if (cp.size() != static_cast<std::size_t>(n) + 1) {
     bad("colptr has " + std::to_string(cp.size()) + " entries, expected StateSize()+1 = " +
@@ -270,9 +269,9 @@ class CvodesBackend final : public Backend {
 void CvodesBackend::Bind(OdeSystem& system) {
   const std::string& ls_name = o_.linear_solver;
   if (bdf_ && ls_name == "klu" && !system.HasJacobian()) {
-    throw std::invalid_argument(
-        "cvode-bdf with linear_solver 'klu' needs the system's analytic sparse Jacobian, but the "
-        "system has none (HasJacobian() is false); use linear_solver 'dense' or 'spgmr'");
+    throw InputError(kRunSource, "integrator.linear_solver",
+                     "cvode-bdf with 'klu' needs the system's analytic sparse Jacobian, but the system "
+                     "has none (HasJacobian() is false); use 'dense' or 'spgmr'");
   }
   // The dense solver uses the analytic Jacobian when there is one, CVODES' difference quotients
   // otherwise; SPGMR is matrix-free (difference-quotient Jacobian-vector products).
