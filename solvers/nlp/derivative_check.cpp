@@ -2,8 +2,10 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <stdexcept>
+#include <string>
+#include <vector>
 
+#include "solvers/common/errors.h"
 #include "solvers/nlp/nlp.h"
 
 namespace concord::nlp {
@@ -16,109 +18,122 @@ namespace {
 // not cancel.
 double RowWeight(int k) { return (k % 2 == 0 ? 1.0 : -1.0) * (1.0 + 0.37 * (k % 5)); }
 
-}  // namespace
-
-DerivativeErrors CheckDerivatives(const Problem& problem, const Eigen::VectorXd& x, double h) {
-  const int n = problem.NumVariables();
-  const int m = problem.NumConstraints();
-  if (x.size() != n) {
-    throw std::invalid_argument("CheckDerivatives: x has " + std::to_string(x.size()) +
-                                " entries, the problem " + std::to_string(n) + " variables");
+// One check: the analytic derivatives at x, their differences column by column, and the worst
+// entry seen so far.
+class Checker {
+ public:
+  Checker(const Problem& problem, const Eigen::VectorXd& x, double h)
+      : p_(problem), x_(x), h_(h), n_(problem.NumVariables()), m_(problem.NumConstraints()) {
+    grad_.resize(n_);
+    p_.CostGradient(x_, grad_);
+    jac_ = p_.DenseJacobian(x_);
+    out_.hessian_checked = p_.HasHessian();
+    if (out_.hessian_checked) AnalyticHessians();
   }
-  if (!(h > 0.0) || !std::isfinite(h)) {
-    throw std::invalid_argument("CheckDerivatives: step h must be a finite number > 0");
+
+  DerivativeErrors Run() {
+    Eigen::VectorXd xp = x_, xm = x_;
+    for (int j = 0; j < n_; ++j) {
+      const double step = h_ * std::max(1.0, std::abs(x_[j]));
+      xp[j] = x_[j] + step;
+      xm[j] = x_[j] - step;
+      Column(j, xp, xm, xp[j] - xm[j]);  // the step actually taken, after rounding
+      xp[j] = x_[j];
+      xm[j] = x_[j];
+    }
+    if (out_.hessian_checked) CompareHessians();
+    return out_;
   }
 
-  DerivativeErrors out;
-  double worst = -1.0;
-  auto consider = [&](double& slot, double analytic, double fd,
-                      const std::function<std::string()>& where) {
+ private:
+  void Consider(double& slot, double analytic, double fd, const std::function<std::string()>& where) {
     double err = std::abs(analytic - fd) / std::max(1.0, std::abs(fd));
     if (!std::isfinite(err)) err = kInfinity;
     slot = std::max(slot, err);
-    if (err > worst) {
-      worst = err;
-      out.worst = where();
+    if (err > worst_) {
+      worst_ = err;
+      out_.worst = where();
     }
-  };
+  }
 
-  Eigen::VectorXd grad(n), grad_p(n), grad_m(n);
-  problem.CostGradient(x, grad);
-  const Eigen::MatrixXd jac = problem.DenseJacobian(x);
-
-  const auto& blocks = problem.ConstraintBlocks();
-  const bool hess = problem.HasHessian();
-  out.hessian_checked = hess;
-  Eigen::MatrixXd cost_hess, cost_hess_fd;
-  std::vector<Eigen::VectorXd> weights;
-  std::vector<Eigen::MatrixXd> block_hess, block_hess_fd;
-  if (hess) {
-    const Eigen::VectorXd no_lambda = Eigen::VectorXd::Zero(m);
-    cost_hess = problem.DenseLagrangianHessian(x, 1.0, no_lambda);
-    cost_hess_fd.resize(n, n);
-    for (const auto& b : blocks) {
-      Eigen::VectorXd w = Eigen::VectorXd::Zero(m);
-      const int offset = problem.ConstraintOffset(b->Name());
+  // The cost Hessian, and per constraint block the Hessian of its weighted rows.
+  void AnalyticHessians() {
+    cost_hess_ = p_.DenseLagrangianHessian(x_, 1.0, Eigen::VectorXd::Zero(m_));
+    cost_hess_fd_.resize(n_, n_);
+    for (const auto& b : p_.ConstraintBlocks()) {
+      Eigen::VectorXd w = Eigen::VectorXd::Zero(m_);
+      const int offset = p_.ConstraintOffset(b->Name());
       for (int k = 0; k < b->Size(); ++k) w[offset + k] = RowWeight(k);
-      block_hess.push_back(problem.DenseLagrangianHessian(x, 0.0, w));
-      block_hess_fd.emplace_back(n, n);
-      weights.push_back(std::move(w));
+      block_hess_.push_back(p_.DenseLagrangianHessian(x_, 0.0, w));
+      block_hess_fd_.emplace_back(n_, n_);
+      weights_.push_back(std::move(w));
     }
   }
 
-  Eigen::VectorXd xp = x, xm = x, gp(m), gm(m);
-  for (int j = 0; j < n; ++j) {
-    const double step = h * std::max(1.0, std::abs(x[j]));
-    xp[j] = x[j] + step;
-    xm[j] = x[j] - step;
-    const double two_step = xp[j] - xm[j];  // the step actually taken, after rounding
-
-    const double dfd = (problem.Cost(xp) - problem.Cost(xm)) / two_step;
-    consider(out.gradient, grad[j], dfd, [&] { return "gradient " + problem.DescribeVariable(j); });
-
-    if (m > 0) {
-      problem.Constraints(xp, gp);
-      problem.Constraints(xm, gm);
-      for (int r = 0; r < m; ++r) {
-        consider(out.jacobian, jac(r, j), (gp[r] - gm[r]) / two_step, [&] {
-          return "jacobian " + problem.DescribeConstraint(r) + " / " + problem.DescribeVariable(j);
+  // Central differences in x_j: the gradient and Jacobian entries now, a column of each
+  // differenced Hessian for later.
+  void Column(int j, const Eigen::VectorXd& xp, const Eigen::VectorXd& xm, double two_step) {
+    const double dfd = (p_.Cost(xp) - p_.Cost(xm)) / two_step;
+    Consider(out_.gradient, grad_[j], dfd, [&] { return "gradient " + p_.DescribeVariable(j); });
+    if (m_ > 0) {
+      Eigen::VectorXd gp(m_), gm(m_);
+      p_.Constraints(xp, gp);
+      p_.Constraints(xm, gm);
+      for (int r = 0; r < m_; ++r) {
+        Consider(out_.jacobian, jac_(r, j), (gp[r] - gm[r]) / two_step, [&] {
+          return "jacobian " + p_.DescribeConstraint(r) + " / " + p_.DescribeVariable(j);
         });
       }
     }
-
-    if (hess) {
-      problem.CostGradient(xp, grad_p);
-      problem.CostGradient(xm, grad_m);
-      cost_hess_fd.col(j) = (grad_p - grad_m) / two_step;
-      if (!blocks.empty()) {
-        const Eigen::MatrixXd jp = problem.DenseJacobian(xp);
-        const Eigen::MatrixXd jm = problem.DenseJacobian(xm);
-        for (std::size_t b = 0; b < blocks.size(); ++b) {
-          block_hess_fd[b].col(j) = (jp - jm).transpose() * weights[b] / two_step;
-        }
-      }
-    }
-    xp[j] = x[j];
-    xm[j] = x[j];
+    if (!out_.hessian_checked) return;
+    Eigen::VectorXd grad_p(n_), grad_m(n_);
+    p_.CostGradient(xp, grad_p);
+    p_.CostGradient(xm, grad_m);
+    cost_hess_fd_.col(j) = (grad_p - grad_m) / two_step;
+    if (block_hess_.empty()) return;
+    const Eigen::MatrixXd jp = p_.DenseJacobian(xp);
+    const Eigen::MatrixXd jm = p_.DenseJacobian(xm);
+    for (std::size_t b = 0; b < block_hess_.size(); ++b)
+      block_hess_fd_[b].col(j) = (jp - jm).transpose() * weights_[b] / two_step;
   }
 
-  if (hess) {
-    for (int j = 0; j < n; ++j) {
-      for (int i = 0; i < n; ++i) {
-        consider(out.hessian, cost_hess(i, j), cost_hess_fd(i, j), [&] {
-          return "hessian of the cost / " + problem.DescribeVariable(i) + ", " +
-                 problem.DescribeVariable(j);
+  void CompareHessians() {
+    const auto& blocks = p_.ConstraintBlocks();
+    for (int j = 0; j < n_; ++j) {
+      for (int i = 0; i < n_; ++i) {
+        Consider(out_.hessian, cost_hess_(i, j), cost_hess_fd_(i, j), [&] {
+          return "hessian of the cost / " + p_.DescribeVariable(i) + ", " + p_.DescribeVariable(j);
         });
         for (std::size_t b = 0; b < blocks.size(); ++b) {
-          consider(out.hessian, block_hess[b](i, j), block_hess_fd[b](i, j), [&] {
-            return "hessian of constraint '" + blocks[b]->Name() + "' / " +
-                   problem.DescribeVariable(i) + ", " + problem.DescribeVariable(j);
+          Consider(out_.hessian, block_hess_[b](i, j), block_hess_fd_[b](i, j), [&] {
+            return "hessian of constraint '" + blocks[b]->Name() + "' / " + p_.DescribeVariable(i) +
+                   ", " + p_.DescribeVariable(j);
           });
         }
       }
     }
   }
-  return out;
+
+  const Problem& p_;
+  const Eigen::VectorXd& x_;
+  const double h_;
+  const int n_, m_;
+  DerivativeErrors out_;
+  double worst_ = -1.0;
+  Eigen::VectorXd grad_;
+  Eigen::MatrixXd jac_, cost_hess_, cost_hess_fd_;
+  std::vector<Eigen::VectorXd> weights_;
+  std::vector<Eigen::MatrixXd> block_hess_, block_hess_fd_;
+};
+
+}  // namespace
+
+DerivativeErrors CheckDerivatives(const Problem& problem, const Eigen::VectorXd& x, double h) {
+  constexpr const char* kSource = "nlp::CheckDerivatives";
+  if (x.size() != problem.NumVariables())
+    throw DimensionError(kSource, "", "x", x.size(), 1, problem.NumVariables(), 1);
+  if (!(h > 0.0) || !std::isfinite(h)) throw InputError(kSource, "h", "must be a finite number > 0");
+  return Checker(problem, x, h).Run();
 }
 
 }  // namespace concord::nlp

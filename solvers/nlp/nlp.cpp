@@ -3,20 +3,28 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <string>
+
+#include "solvers/common/errors.h"
 
 namespace concord::nlp {
 
 namespace {
 
-[[noreturn]] void Fail(const std::string& what) { throw std::invalid_argument("nlp problem: " + what); }
+constexpr const char* kSource = "nlp::Problem";
+
+// A piece built wrong by the caller.
+[[noreturn]] void Fail(const std::string& what) { throw InputError(kSource, "", what); }
+
+// A piece's vector or matrix of the wrong size.
+[[noreturn]] void FailSize(const std::string& piece, const std::string& matrix, Eigen::Index rows,
+                           Eigen::Index cols, Eigen::Index expected_rows, Eigen::Index expected_cols) {
+  throw DimensionError(kSource, piece, matrix, rows, cols, expected_rows, expected_cols);
+}
 
 void CheckBounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                  const std::string& piece) {
-  if (lower.size() != upper.size()) {
-    Fail(piece + ": lower has " + std::to_string(lower.size()) + " entries, upper " +
-         std::to_string(upper.size()));
-  }
+  if (lower.size() != upper.size()) FailSize(piece, "upper", upper.size(), 1, lower.size(), 1);
   for (Eigen::Index i = 0; i < lower.size(); ++i) {
     const double lo = lower[i], up = upper[i];
     // NaN fails every comparison, so these also refuse NaN bounds.
@@ -77,10 +85,8 @@ class FunctionCost final : public CostTerm {
 
 // Evaluators of the fixed-size helpers refuse an x too short for them (a problem built wrong).
 void RequireSize(const ConstVectorRef& x, Eigen::Index needed, const std::string& piece) {
-  if (x.size() < needed) {
-    Fail(piece + " needs " + std::to_string(needed) + " variables, the problem has " +
-         std::to_string(x.size()));
-  }
+  if (x.size() < needed)
+    throw DimensionError(kSource, piece, "x", x.size(), 1, "at least " + std::to_string(needed) + " x 1");
 }
 
 class LinearConstraint final : public ConstraintBlock {
@@ -88,10 +94,7 @@ class LinearConstraint final : public ConstraintBlock {
   LinearConstraint(std::string name, const Eigen::SparseMatrix<double>& a, Eigen::VectorXd lower,
                    Eigen::VectorXd upper)
       : ConstraintBlock(std::move(name), std::move(lower), std::move(upper)), a_(a) {
-    if (a_.rows() != Size()) {
-      Fail("linear constraint '" + Name() + "': A has " + std::to_string(a_.rows()) +
-           " rows, the bounds " + std::to_string(Size()));
-    }
+    if (a_.rows() != Size()) FailSize("linear constraint '" + Name() + "'", "A", a_.rows(), a_.cols(), Size(), -1);
     a_.makeCompressed();
     for (int k = 0; k < a_.outerSize(); ++k) {
       for (Eigen::SparseMatrix<double>::InnerIterator it(a_, k); it; ++it) {
@@ -120,10 +123,9 @@ class QuadraticCost final : public CostTerm {
  public:
   QuadraticCost(std::string name, const Eigen::SparseMatrix<double>& q, Eigen::VectorXd c, double c0)
       : CostTerm(std::move(name)), c_(std::move(c)), c0_(c0) {
-    if (q.rows() != q.cols() || q.rows() != c_.size()) {
-      Fail("quadratic cost '" + Name() + "': Q is " + std::to_string(q.rows()) + " x " +
-           std::to_string(q.cols()) + ", c has " + std::to_string(c_.size()) + " entries");
-    }
+    // c sets the size: Q is c.size() x c.size().
+    if (q.rows() != q.cols() || q.rows() != c_.size())
+      FailSize("quadratic cost '" + Name() + "'", "Q", q.rows(), q.cols(), c_.size(), c_.size());
     // Keep the lower triangle and use it as the whole symmetric Q.
     q_lower_ = q.triangularView<Eigen::Lower>();
     q_lower_.makeCompressed();
@@ -179,10 +181,7 @@ Pattern LowerTrianglePattern(int begin, int size) {
 
 ConstraintBlock::ConstraintBlock(std::string name, Eigen::VectorXd lower, Eigen::VectorXd upper)
     : name_(std::move(name)), lower_(std::move(lower)), upper_(std::move(upper)) {
-  if (lower_.size() != upper_.size()) {
-    Fail("constraint '" + name_ + "': lower has " + std::to_string(lower_.size()) +
-         " entries, upper " + std::to_string(upper_.size()));
-  }
+  if (lower_.size() != upper_.size()) FailSize("constraint '" + name_ + "'", "upper", upper_.size(), 1, lower_.size(), 1);
 }
 
 std::shared_ptr<const ConstraintBlock> MakeConstraint(std::string name, Eigen::VectorXd lower,
@@ -229,10 +228,7 @@ VariableRange Problem::AddVariables(const std::string& name, Eigen::VectorXd low
   }
   if (lower.size() == 0) Fail(piece + ": size must be > 0");
   CheckBounds(lower, upper, piece);
-  if (initial.size() != lower.size()) {
-    Fail(piece + ": initial has " + std::to_string(initial.size()) + " entries, expected " +
-         std::to_string(lower.size()));
-  }
+  if (initial.size() != lower.size()) FailSize(piece, "initial", initial.size(), 1, lower.size(), 1);
   if (!initial.allFinite()) Fail(piece + ": initial values must be finite");
 
   VariableBlock block;
@@ -322,10 +318,9 @@ void Problem::AddCost(std::shared_ptr<const CostTerm> term) {
 
 void Problem::SetInitialValues(const std::string& variable_block, const Eigen::VectorXd& values) {
   const VariableBlock& v = Variables(variable_block);
-  if (values.size() != v.range.size || !values.allFinite()) {
-    Fail("variable block '" + variable_block + "': initial values need " +
-         std::to_string(v.range.size) + " finite entries");
-  }
+  const std::string piece = "variable block '" + variable_block + "'";
+  if (values.size() != v.range.size) FailSize(piece, "initial", values.size(), 1, v.range.size, 1);
+  if (!values.allFinite()) Fail(piece + ": initial values must be finite");
   x_initial_.segment(v.range.offset, v.range.size) = values;
   for (auto& b : variables_) {
     if (b.name == variable_block) b.initial = values;
@@ -333,9 +328,8 @@ void Problem::SetInitialValues(const std::string& variable_block, const Eigen::V
 }
 
 void Problem::SetInitialValues(const Eigen::VectorXd& x) {
-  if (x.size() != NumVariables() || !x.allFinite()) {
-    Fail("initial values need " + std::to_string(NumVariables()) + " finite entries");
-  }
+  if (x.size() != NumVariables()) FailSize("", "x", x.size(), 1, NumVariables(), 1);
+  if (!x.allFinite()) Fail("initial values must be finite");
   x_initial_ = x;
   for (auto& b : variables_) b.initial = x.segment(b.range.offset, b.range.size);
 }
@@ -423,7 +417,7 @@ Eigen::MatrixXd Problem::DenseJacobian(const ConstVectorRef& x) const {
 
 void Problem::LagrangianHessian(const ConstVectorRef& x, double sigma, const ConstVectorRef& lambda,
                                 double* values) const {
-  if (!has_hessian_) throw std::logic_error("nlp problem: some pieces provide no Hessian");
+  if (!has_hessian_) Fail("LagrangianHessian: some pieces provide no Hessian (HasHessian() is false)");
   std::fill(values, values + hess_pattern_.size(), 0.0);
   std::vector<double> local;
   if (sigma != 0.0) {

@@ -130,8 +130,8 @@ std::shared_ptr<const CostTerm> MakeQuadraticCost(std::string name,
                                                   Eigen::VectorXd c, double c0 = 0.0);
 
 // The stacked problem. Building it validates every piece (sizes, bounds, pattern indices) and
-// throws std::invalid_argument naming the piece; evaluation is const and thread-safe as long as
-// the pieces' evaluators are.
+// throws InputError naming the piece (DimensionError for a vector or matrix of the wrong size);
+// evaluation is const and thread-safe as long as the pieces' evaluators are.
 class Problem {
  public:
   // Variables must be added before the pieces that use them.

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
 
+#include "solvers/common/errors.h"
 #include "solvers/nlp/solver_impl.h"
 
 namespace concord::nlp {
@@ -28,39 +28,28 @@ std::string ToString(SolveStatus status) {
   return "failed";
 }
 
-const std::vector<std::string>& SolverNames() {
-  static const std::vector<std::string> names = {"ipopt", "nlopt"};
-  return names;
+Registry<SolverEntry>& Solvers() {
+  static Registry<SolverEntry> registry("nlp solver");
+  static const bool registered = [] {
+    // One line per built-in backend file (solvers/nlp/backends/), in the order names are listed.
+    RegisterIpoptSolver(registry);
+    RegisterNloptSolver(registry);
+    return true;
+  }();
+  (void)registered;
+  return registry;
 }
+
+std::vector<std::string> SolverNames() { return Solvers().Names(); }
 
 const std::vector<std::string>& NloptAlgorithmNames() {
-  static const std::vector<std::string> names = {"slsqp", "mma", "cobyla"};
-  return names;
+  return Solvers().Get("nlopt").capabilities.algorithms;
 }
-
-namespace {
-
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string list;
-  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
-
-}  // namespace
 
 std::unique_ptr<Solver> MakeSolver(const std::string& name) {
-  std::unique_ptr<Solver> solver;
-  if (name == "ipopt") {
-    solver = std::make_unique<IpoptSolver>();
-  } else if (name == "nlopt") {
-    solver = std::make_unique<NloptSolver>();
-  } else {
-    throw std::invalid_argument("nlp solver: unknown solver '" + name + "' (expected one of " +
-                                JoinNames(SolverNames()) + ")");
-  }
-  if (!solver->available()) {
-    throw std::invalid_argument("nlp solver: '" + name + "' is not compiled into this build");
-  }
+  std::unique_ptr<Solver> solver = Solvers().Get(name, "nlp::MakeSolver", "name").factory();
+  if (!solver->available())
+    throw InputError("nlp::MakeSolver", "name", "'" + name + "' is not compiled into this build");
   return solver;
 }
 
@@ -74,11 +63,14 @@ std::string FormatNumber(double value) {
 
 namespace {
 
+// Option errors name the option of SolverOptions.
+InputError OptionError(const char* name, const std::string& what) {
+  return InputError(kOptionsSource, name, what);
+}
+
 void RequirePositive(double value, const char* name) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("nlp solver option '") + name +
-                                "' must be a finite number > 0, got " + FormatNumber(value));
-  }
+  if (!(value > 0.0) || !std::isfinite(value))
+    throw OptionError(name, "must be a finite number > 0, got " + FormatNumber(value));
 }
 
 }  // namespace
@@ -88,29 +80,18 @@ void ValidateOptions(const SolverOptions& o) {
   RequirePositive(o.constraint_tolerance, "constraint_tolerance");
   RequirePositive(o.dual_tolerance, "dual_tolerance");
   RequirePositive(o.acceptable_tolerance, "acceptable_tolerance");
-  if (o.acceptable_iterations < 0) {
-    throw std::invalid_argument("nlp solver option 'acceptable_iterations' must be >= 0, got " +
-                                std::to_string(o.acceptable_iterations));
-  }
-  if (o.max_iterations <= 0) {
-    throw std::invalid_argument("nlp solver option 'max_iterations' must be > 0, got " +
-                                std::to_string(o.max_iterations));
-  }
-  if (!(o.max_time_s >= 0.0) || !std::isfinite(o.max_time_s)) {
-    throw std::invalid_argument(
-        "nlp solver option 'max_time_s' must be a finite number >= 0 (0: no limit), got " +
-        FormatNumber(o.max_time_s));
-  }
-  if (o.print_level < 0 || o.print_level > 12) {
-    throw std::invalid_argument("nlp solver option 'print_level' must be in 0..12, got " +
-                                std::to_string(o.print_level));
-  }
+  if (o.acceptable_iterations < 0)
+    throw OptionError("acceptable_iterations", "must be >= 0, got " + std::to_string(o.acceptable_iterations));
+  if (o.max_iterations <= 0)
+    throw OptionError("max_iterations", "must be > 0, got " + std::to_string(o.max_iterations));
+  if (!(o.max_time_s >= 0.0) || !std::isfinite(o.max_time_s))
+    throw OptionError("max_time_s", "must be a finite number >= 0 (0: no limit), got " + FormatNumber(o.max_time_s));
+  if (o.print_level < 0 || o.print_level > 12)
+    throw OptionError("print_level", "must be in 0..12, got " + std::to_string(o.print_level));
 }
 
-void ValidateProblem(const Problem& problem) {
-  if (problem.NumVariables() == 0) {
-    throw std::invalid_argument("nlp solver: the problem has no variables");
-  }
+void ValidateProblem(const Problem& problem, const std::string& solver) {
+  if (problem.NumVariables() == 0) throw InputError(solver, "problem", "has no variables");
 }
 
 Eigen::VectorXd ClampToBounds(const Problem& problem, const Eigen::VectorXd& x) {

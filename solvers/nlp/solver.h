@@ -1,17 +1,19 @@
-// One Solver interface for the NLP backends (Ipopt, NLopt), a registry, and results as objects.
+// One Solver interface for the NLP backends (Ipopt, NLopt), their registry, and results as objects.
 // Every answer is re-checked against the problem itself: objective and constraint violation in
 // a SolveResult are recomputed at the returned x, never taken from the backend.
 #pragma once
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <limits>
-#include <ostream>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "solvers/common/registry.h"
 #include "solvers/nlp/nlp.h"
 
 namespace concord::nlp {
@@ -88,47 +90,47 @@ class Solver {
   // Usable at run time; Solve on a solver that is not reports kFailed and why.
   virtual bool enabled() const = 0;
   // Empty when this solver can take the problem with these options, else why not (as Drake's
-  // ExplainUnsatisfiedProgramAttributes). Throws std::invalid_argument for unknown options.
+  // ExplainUnsatisfiedProgramAttributes). Throws InputError for unknown options.
   virtual std::string ExplainUnsupported(const Problem& problem,
                                          const SolverOptions& options) const {
     return {};
   }
-  // Throws std::invalid_argument for options out of range, an empty problem, or a problem the
-  // solver does not take (ExplainUnsupported). Numerical trouble, a throwing evaluator included,
-  // is a result, never an exception: Ipopt takes a throw (or a non-finite value) as an
-  // evaluation error at that trial point and cuts its step back; NLopt stops (kFailed). The first
-  // message thrown is in SolveResult::message either way.
+  // Throws InputError for options out of range, an empty problem, or a problem the solver does
+  // not take (ExplainUnsupported). Numerical trouble, a throwing evaluator included, is a result,
+  // never an exception: Ipopt takes a throw (or a non-finite value) as an evaluation error at
+  // that trial point and cuts its step back; NLopt stops (kFailed). The first message thrown is
+  // in SolveResult::message either way.
   virtual SolveResult Solve(const Problem& problem, const SolverOptions& options) const = 0;
 };
 
-// Interior point (MUMPS), exact Jacobian and Hessian. Ipopt 3.11's MUMPS is not thread-safe:
-// solves from any number of threads are serialised by one process-wide lock.
-class IpoptSolver final : public Solver {
- public:
-  std::string Name() const override { return "ipopt"; }
-  bool available() const override;
-  bool enabled() const override { return available(); }
-  SolveResult Solve(const Problem& problem, const SolverOptions& options) const override;
+// What a backend takes, for `concord --list` and for callers choosing one.
+struct SolverCapabilities {
+  // Uses the problem's exact Hessians when every piece has one (else quasi-Newton or none).
+  bool exact_hessian = false;
+  // Reports infeasibility itself (kInfeasible); otherwise an infeasible answer is only kFailed.
+  bool detects_infeasibility = false;
+  // The values SolverOptions::algorithm may take, the default first; empty: it ignores the option.
+  std::vector<std::string> algorithms;
 };
 
-// NLopt's SLSQP and MMA (exact gradients) and COBYLA (derivative-free). NLopt does not detect
-// infeasibility: a point that violates the constraints is kFailed, whatever NLopt said.
-// MMA takes no equality constraints (ExplainUnsupported says so, Solve throws).
-class NloptSolver final : public Solver {
- public:
-  std::string Name() const override { return "nlopt"; }
-  bool available() const override;
-  bool enabled() const override { return available(); }
-  std::string ExplainUnsupported(const Problem& problem,
-                                 const SolverOptions& options) const override;
-  SolveResult Solve(const Problem& problem, const SolverOptions& options) const override;
+struct SolverEntry {
+  std::string name;
+  std::string summary;  // one line, for `concord --list`
+  SolverCapabilities capabilities;
+  std::function<std::unique_ptr<Solver>()> factory;
 };
 
-// Every backend concord knows, compiled in or not.
-const std::vector<std::string>& SolverNames();
-// Throws std::invalid_argument for an unknown name or a backend not compiled into this build.
+// The NLP backends by name; the built-ins are registered on first use (RegisterBuiltinSolvers).
+Registry<SolverEntry>& Solvers();
+// One per built-in backend file (solvers/nlp/backends/).
+void RegisterIpoptSolver(Registry<SolverEntry>& registry);
+void RegisterNloptSolver(Registry<SolverEntry>& registry);
+
+// The registered backends' names, in registration order.
+std::vector<std::string> SolverNames();
+// InputError listing the names for an unknown one, and for a backend not compiled into this build.
 std::unique_ptr<Solver> MakeSolver(const std::string& name);
-// The algorithms NloptSolver accepts in SolverOptions::algorithm.
+// The algorithms the nlopt backend accepts in SolverOptions::algorithm (its capabilities).
 const std::vector<std::string>& NloptAlgorithmNames();
 
 }  // namespace concord::nlp

@@ -4,13 +4,17 @@
 #include <chrono>
 #include <string>
 
+#include "solvers/common/errors.h"
 #include "solvers/nlp/solver.h"
 
 namespace concord::nlp::detail {
 
-// Throws std::invalid_argument naming the option and what was expected.
+// The source named by option errors: InputError(kOptionsSource, option, what was expected).
+inline constexpr const char* kOptionsSource = "nlp::SolverOptions";
+
+// Throw InputError naming the option (or the solver) and what was expected.
 void ValidateOptions(const SolverOptions& options);
-void ValidateProblem(const Problem& problem);
+void ValidateProblem(const Problem& problem, const std::string& solver);
 
 // Recomputes objective and violation at result.x from the problem, and demotes kOptimal and
 // kFeasible to kFailed when that point is not feasible to options.constraint_tolerance (or the

@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "solvers/common/errors.h"
 #include "solvers/linalg/certificates.h"
 #include "solvers/nlp/solver.h"
 #include "synthesis/axis_decoupling.h"
@@ -214,7 +214,7 @@ AgentResult SolveByNlp(const AgentRequest& q, const NlpTraits& t, const std::str
 std::string Unavailable(const std::string& solver) {
   try {
     return nlp::MakeSolver(solver)->enabled() ? "" : "this backend is not usable in this build";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {  // an unknown name, or a backend not compiled in
     return e.what();
   }
 }

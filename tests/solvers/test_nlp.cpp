@@ -12,11 +12,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "solvers/common/errors.h"
 #include "solvers/nlp/nlp.h"
 #include "solvers/nlp/solver.h"
 
@@ -350,38 +352,62 @@ BOOST_AUTO_TEST_CASE(problem_stacks_blocks_and_merges_patterns) {
 BOOST_AUTO_TEST_CASE(problem_refuses_bad_pieces) {
   Problem p;
   p.AddVariables("x", 2, -1, 1, 0);
-  BOOST_CHECK_THROW(p.AddVariables("x", 1), std::invalid_argument);                 // twice
-  BOOST_CHECK_THROW(p.AddVariables("y", 1, 2.0, 1.0), std::invalid_argument);       // lower > upper
-  BOOST_CHECK_THROW(p.AddVariables("y", 1, NAN, 1.0), std::invalid_argument);
-  BOOST_CHECK_THROW(p.AddVariables("y", 1, kInfinity, kInfinity), std::invalid_argument);
-  BOOST_CHECK_THROW(p.AddVariables("y", 0), std::invalid_argument);
-  BOOST_CHECK_THROW(p.Variables("nope"), std::invalid_argument);
-  BOOST_CHECK_THROW(p.SetInitialValues("x", Vec({1})), std::invalid_argument);
+  BOOST_CHECK_THROW(p.AddVariables("x", 1), concord::InputError);                 // twice
+  BOOST_CHECK_THROW(p.AddVariables("y", 1, 2.0, 1.0), concord::InputError);       // lower > upper
+  BOOST_CHECK_THROW(p.AddVariables("y", 1, NAN, 1.0), concord::InputError);
+  BOOST_CHECK_THROW(p.AddVariables("y", 1, kInfinity, kInfinity), concord::InputError);
+  BOOST_CHECK_THROW(p.AddVariables("y", 0), concord::InputError);
+  BOOST_CHECK_THROW(p.Variables("nope"), concord::InputError);
+  BOOST_CHECK_THROW(p.SetInitialValues("x", Vec({1})), concord::InputError);
 
   ConstraintFunctions c;
   c.value = [](const ConstVectorRef& x, VectorRef g) { g[0] = x[0]; };
   c.jacobian_pattern = {{0, 2}};  // column 2 does not exist
   c.jacobian = [](const ConstVectorRef&, double* j) { j[0] = 1; };
   BOOST_CHECK_THROW(p.AddConstraint(MakeConstraint("c", Vec({0}), Vec({1}), c)),
-                    std::invalid_argument);
+                    concord::InputError);
   c.jacobian_pattern = {{1, 0}};  // row 1 of a 1-row block
   BOOST_CHECK_THROW(p.AddConstraint(MakeConstraint("c", Vec({0}), Vec({1}), c)),
-                    std::invalid_argument);
+                    concord::InputError);
   c.jacobian_pattern = {{0, 0}};
   BOOST_CHECK_THROW(p.AddConstraint(MakeConstraint("c", Vec({2}), Vec({1}), c)),
-                    std::invalid_argument);
-  BOOST_CHECK_THROW(MakeConstraint("c", Vec({0, 0}), Vec({1}), c), std::invalid_argument);
+                    concord::InputError);
+  BOOST_CHECK_THROW(MakeConstraint("c", Vec({0, 0}), Vec({1}), c), concord::InputError);
   p.AddConstraint(MakeConstraint("c", Vec({0}), Vec({1}), c));
   BOOST_CHECK_THROW(p.AddConstraint(MakeConstraint("c", Vec({0}), Vec({1}), c)),
-                    std::invalid_argument);
+                    concord::InputError);
   BOOST_TEST(!p.HasHessian());  // c has none
   try {
     c.jacobian_pattern = {{0, 7}};
     p.AddConstraint(MakeConstraint("named", Vec({0}), Vec({1}), c));
     BOOST_FAIL("expected an exception");
-  } catch (const std::invalid_argument& e) {
+  } catch (const concord::InputError& e) {
     BOOST_TEST(std::string(e.what()).find("'named'") != std::string::npos, e.what());
   }
+  // Sizes are dimension errors naming the piece, the vector and the size expected.
+  try {
+    p.SetInitialValues("x", Vec({1}));
+    BOOST_FAIL("expected a DimensionError");
+  } catch (const concord::DimensionError& e) {
+    BOOST_TEST(std::string(e.what()) == "nlp::Problem: variable block 'x': initial is 1 x 1, expected 2 x 1");
+  }
+  BOOST_CHECK_THROW(MakeConstraint("c", Vec({0, 0}), Vec({1}), c), concord::DimensionError);
+  BOOST_CHECK_THROW(p.SetInitialValues(Vec({1, 2, 3})), concord::DimensionError);
+  BOOST_CHECK_THROW(MakeQuadraticCost("q", Eigen::SparseMatrix<double>(2, 3), Vec({0, 0})),
+                    concord::DimensionError);
+  Eigen::SparseMatrix<double> a(2, 2);
+  a.insert(0, 0) = 1.0;
+  try {
+    MakeLinearConstraint("lin", a, Vec({0}), Vec({1}));
+    BOOST_FAIL("expected a DimensionError");
+  } catch (const concord::DimensionError& e) {
+    BOOST_TEST(std::string(e.what()) == "nlp::Problem: linear constraint 'lin': A is 2 x 2, expected 1 x any");
+  }
+  // A Hessian asked of a problem without one is the caller's mistake.
+  std::vector<double> values(8);
+  BOOST_CHECK_THROW(p.LagrangianHessian(Vec({0, 0}), 1.0, Vec({0}), values.data()), concord::InputError);
+  BOOST_CHECK_THROW(CheckDerivatives(p, Vec({0})), concord::DimensionError);
+  BOOST_CHECK_THROW(CheckDerivatives(p, Vec({0, 0}), -1.0), concord::InputError);
 }
 
 BOOST_AUTO_TEST_CASE(derivatives_of_every_test_problem) {
@@ -453,24 +479,72 @@ BOOST_AUTO_TEST_CASE(derivative_check_catches_wrong_and_missing_entries) {
 // ---- Registry ----
 
 BOOST_AUTO_TEST_CASE(registry) {
-  BOOST_TEST(SolverNames() == (std::vector<std::string>{"ipopt", "nlopt"}));
+  const std::vector<std::string> names = SolverNames();  // the built-ins first, in this order
+  BOOST_TEST_REQUIRE(names.size() >= 2u);
+  BOOST_TEST((std::vector<std::string>(names.begin(), names.begin() + 2) == std::vector<std::string>{"ipopt", "nlopt"}));
   for (const auto& name : SolverNames()) {
     const auto solver = MakeSolver(name);
     BOOST_TEST(solver->Name() == name);
     BOOST_TEST(solver->available());
     BOOST_TEST(solver->enabled());
+    BOOST_TEST(!Solvers().Get(name).summary.empty());
   }
-  BOOST_CHECK_THROW(MakeSolver("snopt"), std::invalid_argument);
+  BOOST_TEST(Solvers().Get("ipopt").capabilities.exact_hessian);
+  BOOST_TEST(Solvers().Get("ipopt").capabilities.detects_infeasibility);
+  BOOST_TEST(!Solvers().Get("nlopt").capabilities.detects_infeasibility);
+  BOOST_TEST(NloptAlgorithmNames() == (std::vector<std::string>{"slsqp", "mma", "cobyla"}));
+  // An unknown name is refused with the list, never served by another backend.
+  try {
+    MakeSolver("ipopf");
+    BOOST_FAIL("an unknown solver was accepted");
+  } catch (const concord::InputError& e) {
+    const std::string m = e.what();
+    BOOST_TEST(m.find("unknown nlp solver 'ipopf'") != std::string::npos, m);
+    BOOST_TEST(m.find("ipopt, nlopt") != std::string::npos, m);
+    BOOST_TEST(m.find("did you mean 'ipopt'") != std::string::npos, m);
+  }
   SolverOptions bad;
   bad.algorithm = "bfgs";
-  BOOST_CHECK_THROW(MakeSolver("nlopt")->Solve(Circle(), bad), std::invalid_argument);
+  try {
+    MakeSolver("nlopt")->Solve(Circle(), bad);
+    BOOST_FAIL("an unknown algorithm was accepted");
+  } catch (const concord::InputError& e) {
+    BOOST_TEST(e.field() == "algorithm");
+    BOOST_TEST(std::string(e.what()).find("slsqp, mma, cobyla") != std::string::npos, e.what());
+  }
   bad = {};
   bad.tolerance = -1;
-  BOOST_CHECK_THROW(MakeSolver("ipopt")->Solve(Circle(), bad), std::invalid_argument);
+  try {
+    MakeSolver("ipopt")->Solve(Circle(), bad);
+    BOOST_FAIL("a negative tolerance was accepted");
+  } catch (const concord::InputError& e) {
+    BOOST_TEST(std::string(e.what()) == "nlp::SolverOptions: tolerance: must be a finite number > 0, got -1");
+  }
   bad = {};
   bad.max_iterations = 0;
-  BOOST_CHECK_THROW(MakeSolver("nlopt")->Solve(Circle(), bad), std::invalid_argument);
-  BOOST_CHECK_THROW(MakeSolver("ipopt")->Solve(Problem(), SolverOptions()), std::invalid_argument);
+  BOOST_CHECK_THROW(MakeSolver("nlopt")->Solve(Circle(), bad), concord::InputError);
+  BOOST_CHECK_THROW(MakeSolver("ipopt")->Solve(Problem(), SolverOptions()), concord::InputError);
+}
+
+// A backend a user registers is reachable by name like the built-ins.
+BOOST_AUTO_TEST_CASE(a_user_backend_is_reachable_by_name) {
+  struct Stub final : Solver {
+    std::string Name() const override { return "stub"; }
+    bool available() const override { return true; }
+    bool enabled() const override { return true; }
+    SolveResult Solve(const Problem& problem, const SolverOptions& options) const override {
+      SolveResult r;
+      r.solver = Name();
+      r.x = problem.InitialValues();
+      return r;
+    }
+  };
+  Solvers().Add({"stub", "a test backend", {}, [] { return std::make_unique<Stub>(); }});
+  BOOST_TEST(MakeSolver("stub")->Name() == "stub");
+  const auto names = SolverNames();
+  BOOST_TEST(names.back() == "stub");
+  BOOST_CHECK_THROW(Solvers().Add({"stub", "", {}, [] { return std::make_unique<Stub>(); }}),
+                    concord::InternalError);
 }
 
 // NLopt's first steps: one finite positive step per variable, or a clear refusal. COBYLA runs
@@ -479,9 +553,9 @@ BOOST_AUTO_TEST_CASE(nlopt_initial_step) {
   const Problem p = Circle();
   SolverOptions o = OptionsFor("nlopt/cobyla");
   o.initial_step.assign(p.NumVariables() + 1, 0.1);
-  BOOST_CHECK_THROW(MakeSolver("nlopt")->Solve(p, o), std::invalid_argument);
+  BOOST_CHECK_THROW(MakeSolver("nlopt")->Solve(p, o), concord::DimensionError);
   o.initial_step.assign(p.NumVariables(), -1.0);
-  BOOST_CHECK_THROW(MakeSolver("nlopt")->Solve(p, o), std::invalid_argument);
+  BOOST_CHECK_THROW(MakeSolver("nlopt")->Solve(p, o), concord::InputError);
   o.initial_step.assign(p.NumVariables(), 0.1);
   const SolveResult r = SolveWith("nlopt/cobyla", p, o);
   BOOST_TEST(Converged("nlopt/cobyla", r), Describe(r));
@@ -643,7 +717,7 @@ BOOST_AUTO_TEST_CASE(mma_refuses_equality_constraints) {
   mma.algorithm = "mma";
   BOOST_TEST(!nlopt->ExplainUnsupported(Circle(), mma).empty());
   BOOST_TEST(nlopt->ExplainUnsupported(TwoSided(), mma).empty());
-  BOOST_CHECK_THROW(nlopt->Solve(Hs071(), mma), std::invalid_argument);
+  BOOST_CHECK_THROW(nlopt->Solve(Hs071(), mma), concord::InputError);
   for (const auto& spec : kEqualityBackends) {
     BOOST_TEST(MakeSolver(spec.substr(0, spec.find('/')))
                    ->ExplainUnsupported(Hs071(), OptionsFor(spec))

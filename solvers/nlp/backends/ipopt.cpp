@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <utility>
@@ -310,13 +311,78 @@ SolveStatus MapStatus(Ipopt::ApplicationReturnStatus s, std::string& why) {
   }
 }
 
-}  // namespace
+// Interior point (MUMPS), exact Jacobian and Hessian. Ipopt 3.11's MUMPS is not thread-safe:
+// solves from any number of threads are serialised by one process-wide lock.
+class IpoptSolver final : public Solver {
+ public:
+  std::string Name() const override { return "ipopt"; }
+  bool available() const override { return true; }
+  bool enabled() const override { return available(); }
+  SolveResult Solve(const Problem& problem, const SolverOptions& options) const override;
+};
 
-bool IpoptSolver::available() const { return true; }
+// Reads what the TNLP saw and Ipopt counted after a solve; returns why it stopped.
+std::string ReadOutcome(Ipopt::ApplicationReturnStatus status, const ProblemTnlp& tnlp,
+                        Ipopt::IpoptApplication& app, SolveResult& r) {
+  std::string why;
+  r.solver_status = ToString(status);
+  r.status = MapStatus(status, why);
+  if (!tnlp.evaluation_error().empty())
+    why += (why.empty() ? "" : "; ") + ("an evaluation threw: " + tnlp.evaluation_error());
+  if (tnlp.finalized()) {
+    r.x = tnlp.x();
+    r.multipliers = tnlp.lambda();
+    r.solver_objective = tnlp.objective();
+  }
+  r.iterations = tnlp.iterations();
+  const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app.Statistics();
+  if (Ipopt::IsValid(stats)) {
+    Index obj = 0, con = 0, grad = 0, jac = 0, hess = 0;
+    stats->NumberOfEvaluations(obj, con, grad, jac, hess);
+    r.evaluations = obj;
+  }
+  return why;
+}
+
+// One Ipopt application: options, initialisation, the solve. Holds the process-wide lock;
+// returns why it stopped, and no exception escapes.
+std::string Run(const Problem& problem, const SolverOptions& options, bool exact, SolveResult& r) {
+  const std::lock_guard<std::mutex> lock(IpoptMutex());
+  const detail::Stopwatch clock;
+  std::string why;
+  try {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
+    OptionWriter writer(*app->Options(), r);
+    SetOptions(writer, options, exact);
+    if (!writer.refused().empty()) {
+      why = "Ipopt refused options: " + writer.refused();
+      r.solver_status = "Invalid_Option";
+    } else if (const auto init = app->Initialize(""); init != Ipopt::Solve_Succeeded) {  // "": no file
+      r.solver_status = ToString(init);
+      why = "Ipopt initialisation failed";
+    } else {
+      Ipopt::SmartPtr<ProblemTnlp> tnlp = new ProblemTnlp(problem, exact);
+      const Ipopt::ApplicationReturnStatus status =
+          app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
+      why = ReadOutcome(status, *tnlp, *app, r);
+    }
+  } catch (const Ipopt::IpoptException& e) {
+    r.status = SolveStatus::kFailed;
+    why = "Ipopt threw: " + e.Message();
+  } catch (const std::exception& e) {
+    r.status = SolveStatus::kFailed;
+    why = std::string("Ipopt threw: ") + e.what();
+  } catch (...) {
+    r.status = SolveStatus::kFailed;
+    why = "Ipopt threw an unknown exception";
+  }
+  r.wall_time_s = clock.Seconds();
+  return why;
+}
 
 SolveResult IpoptSolver::Solve(const Problem& problem, const SolverOptions& options) const {
   detail::ValidateOptions(options);
-  detail::ValidateProblem(problem);
+  detail::ValidateProblem(problem, Name());
 
   SolveResult r;
   r.solver = Name();
@@ -332,64 +398,20 @@ SolveResult IpoptSolver::Solve(const Problem& problem, const SolverOptions& opti
     r.message = "ipopt is not enabled";
     return r;
   }
-
-  std::string why;
-  {
-    const std::lock_guard<std::mutex> lock(IpoptMutex());
-    const detail::Stopwatch clock;
-    try {
-      Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
-      OptionWriter writer(*app->Options(), r);
-      SetOptions(writer, options, exact);
-      if (!writer.refused().empty()) {
-        why = "Ipopt refused options: " + writer.refused();
-        r.solver_status = "Invalid_Option";
-      } else {
-        // "" reads no options file at all.
-        Ipopt::ApplicationReturnStatus status = app->Initialize("");
-        if (status != Ipopt::Solve_Succeeded) {
-          r.solver_status = ToString(status);
-          why = "Ipopt initialisation failed";
-        } else {
-          Ipopt::SmartPtr<ProblemTnlp> tnlp = new ProblemTnlp(problem, exact);
-          status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
-          r.solver_status = ToString(status);
-          r.status = MapStatus(status, why);
-          if (!tnlp->evaluation_error().empty()) {
-            why += (why.empty() ? "" : "; ") +
-                   ("an evaluation threw: " + tnlp->evaluation_error());
-          }
-          if (tnlp->finalized()) {
-            r.x = tnlp->x();
-            r.multipliers = tnlp->lambda();
-            r.solver_objective = tnlp->objective();
-          }
-          r.iterations = tnlp->iterations();
-          const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
-          if (Ipopt::IsValid(stats)) {
-            Index obj = 0, con = 0, grad = 0, jac = 0, hess = 0;
-            stats->NumberOfEvaluations(obj, con, grad, jac, hess);
-            r.evaluations = obj;
-          }
-        }
-      }
-    } catch (const Ipopt::IpoptException& e) {
-      r.status = SolveStatus::kFailed;
-      why = "Ipopt threw: " + e.Message();
-    } catch (const std::exception& e) {
-      r.status = SolveStatus::kFailed;
-      why = std::string("Ipopt threw: ") + e.what();
-    } catch (...) {
-      r.status = SolveStatus::kFailed;
-      why = "Ipopt threw an unknown exception";
-    }
-    r.wall_time_s = clock.Seconds();
-  }
-
-  r.message = why;
+  r.message = Run(problem, options, exact, r);
   if (!notes.empty()) r.message += (r.message.empty() ? "" : "; ") + notes;
   detail::Certify(problem, r);
   return r;
+}
+
+}  // namespace
+
+void RegisterIpoptSolver(Registry<SolverEntry>& registry) {
+  SolverCapabilities caps;
+  caps.exact_hessian = true;
+  caps.detects_infeasibility = true;
+  registry.Add({"ipopt", "Ipopt 3.11: interior point (MUMPS), exact Jacobian and Hessian (limited-memory when a piece has none)",
+                caps, [] { return std::make_unique<IpoptSolver>(); }});
 }
 
 }  // namespace concord::nlp

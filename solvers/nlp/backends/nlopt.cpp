@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "solvers/common/errors.h"
+#include "solvers/common/names.h"
 #include "solvers/nlp/solver_impl.h"
 
 namespace concord::nlp {
@@ -118,14 +122,13 @@ void Equalities(unsigned m, double* result, unsigned n, const double* x, double*
   RowsOf(static_cast<Callbacks*>(data)->equalities, m, result, n, x, grad, data);
 }
 
+const std::vector<std::string> kAlgorithms = {"slsqp", "mma", "cobyla"};
+
 nlopt::algorithm AlgorithmFor(const std::string& name) {
   if (name == "slsqp") return nlopt::LD_SLSQP;
   if (name == "mma") return nlopt::LD_MMA;
   if (name == "cobyla") return nlopt::LN_COBYLA;
-  std::string list;
-  for (const auto& n : NloptAlgorithmNames()) list += (list.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("nlp solver option 'algorithm': unknown NLopt algorithm '" + name +
-                              "' (expected one of " + list + ")");
+  throw InputError(detail::kOptionsSource, "algorithm", "unknown NLopt algorithm " + NotOneOf(name, kAlgorithms));
 }
 
 std::string ToString(nlopt::result r) {
@@ -177,9 +180,18 @@ SolveStatus MapResult(nlopt::result r, std::string& why) {
   }
 }
 
-}  // namespace
-
-bool NloptSolver::available() const { return true; }
+// NLopt's SLSQP and MMA (exact gradients) and COBYLA (derivative-free). NLopt does not detect
+// infeasibility: a point that violates the constraints is kFailed, whatever NLopt said.
+// MMA takes no equality constraints (ExplainUnsupported says so, Solve throws).
+class NloptSolver final : public Solver {
+ public:
+  std::string Name() const override { return "nlopt"; }
+  bool available() const override { return true; }
+  bool enabled() const override { return available(); }
+  std::string ExplainUnsupported(const Problem& problem,
+                                 const SolverOptions& options) const override;
+  SolveResult Solve(const Problem& problem, const SolverOptions& options) const override;
+};
 
 std::string NloptSolver::ExplainUnsupported(const Problem& problem,
                                             const SolverOptions& options) const {
@@ -190,20 +202,131 @@ std::string NloptSolver::ExplainUnsupported(const Problem& problem,
   int equalities = 0;
   for (Eigen::Index i = 0; i < lo.size(); ++i) equalities += lo[i] == up[i] ? 1 : 0;
   if (equalities == 0) return {};
-  // Neither work-around is honest: as pairs of inequalities MMA crawls along the feasible set
-  // and stops far from the optimum, and NLopt's AUGLAG_EQ around MMA stopped at f = 19.5 on
-  // HS071 (optimum 17.01) claiming convergence (tolerance 1e-8).
+  // Neither pairs of inequalities nor NLopt's AUGLAG_EQ around MMA gives an honest answer
+  // (docs/synthesis.md, "NLopt's algorithms").
   return "nlopt/mma takes no equality constraints, and the problem has " +
          std::to_string(equalities) + " (use ipopt, nlopt/slsqp or nlopt/cobyla)";
 }
 
+void CheckInitialStep(const SolverOptions& options, int n) {
+  if (options.initial_step.empty()) return;
+  if (options.initial_step.size() != static_cast<std::size_t>(n)) {
+    throw DimensionError(detail::kOptionsSource, "", "initial_step",
+                         static_cast<long>(options.initial_step.size()), 1, n, 1);
+  }
+  for (double h : options.initial_step) {
+    if (!(h > 0) || !std::isfinite(h))
+      throw InputError(detail::kOptionsSource, "initial_step", "needs one finite step > 0 per variable, got " +
+                                                                   detail::FormatNumber(h));
+  }
+}
+
+// g_L <= g <= g_U as NLopt rows; infinite sides are dropped.
+void SplitRows(const Problem& problem, Callbacks& cb) {
+  for (int i = 0; i < problem.NumConstraints(); ++i) {
+    const double lo = problem.ConstraintLower()[i], up = problem.ConstraintUpper()[i];
+    if (lo == up) {
+      cb.equalities.push_back({i, 1.0, lo});
+      continue;
+    }
+    if (std::isfinite(up)) cb.inequalities.push_back({i, 1.0, up});
+    if (std::isfinite(lo)) cb.inequalities.push_back({i, -1.0, lo});
+  }
+}
+
+// Bounds, objective, constraints and stopping rules, each recorded in r.backend_options.
+void Configure(nlopt::opt& opt, const Problem& problem, const SolverOptions& options, Callbacks& cb,
+               SolveResult& r) {
+  auto record = [&r](const std::string& name, const std::string& value) {
+    r.backend_options.emplace_back(name, value);
+  };
+  const int n = problem.NumVariables();
+  record("algorithm", opt.get_algorithm_name());
+  const auto& lo = problem.VariableLower();
+  const auto& up = problem.VariableUpper();
+  opt.set_lower_bounds(std::vector<double>(lo.data(), lo.data() + n));
+  opt.set_upper_bounds(std::vector<double>(up.data(), up.data() + n));
+  opt.set_min_objective(Objective, &cb);
+  // Half of constraint_tolerance, so that points NLopt accepts pass the independent check.
+  const double ctol = 0.5 * options.constraint_tolerance;
+  if (!cb.inequalities.empty())
+    opt.add_inequality_mconstraint(Inequalities, &cb, std::vector<double>(cb.inequalities.size(), ctol));
+  if (!cb.equalities.empty())
+    opt.add_equality_mconstraint(Equalities, &cb, std::vector<double>(cb.equalities.size(), ctol));
+  record("inequalities", std::to_string(cb.inequalities.size()));
+  record("equalities", std::to_string(cb.equalities.size()));
+  record("constraint_tol", detail::FormatNumber(ctol));
+  opt.set_xtol_rel(options.tolerance);
+  record("xtol_rel", detail::FormatNumber(options.tolerance));
+  // COBYLA: no ftol test, which fires at infeasible iterates too; its trust radius (xtol_rel)
+  // ends the run (docs/synthesis.md, "NLopt's algorithms").
+  if (options.algorithm != "cobyla") {
+    opt.set_ftol_rel(options.tolerance);
+    record("ftol_rel", detail::FormatNumber(options.tolerance));
+  }
+  opt.set_maxeval(options.max_iterations);
+  record("maxeval", std::to_string(options.max_iterations));
+  opt.set_maxtime(options.max_time_s);
+  record("maxtime", detail::FormatNumber(options.max_time_s));
+  if (!options.initial_step.empty()) {
+    opt.set_initial_step(options.initial_step);
+    record("initial_step", "per variable");
+  }
+  opt.set_stopval(kUnboundedObjective);
+  record("stopval", detail::FormatNumber(kUnboundedObjective));
+}
+
+// NLopt's exceptions become its result codes; why gets the message of those that have one.
+nlopt::result Optimize(nlopt::opt& opt, std::vector<double>& x, double& f, std::string& why) {
+  try {
+    return opt.optimize(x, f);
+  } catch (const nlopt::roundoff_limited&) {
+    return nlopt::ROUNDOFF_LIMITED;
+  } catch (const nlopt::forced_stop&) {
+    return nlopt::FORCED_STOP;
+  } catch (const std::invalid_argument& e) {  // NLopt's own type for arguments it refuses
+    why = e.what();
+    return nlopt::INVALID_ARGS;
+  } catch (const std::bad_alloc&) {
+    return nlopt::OUT_OF_MEMORY;
+  } catch (const std::exception& e) {
+    why = e.what();
+    return nlopt::FAILURE;
+  }
+}
+
+// Sets up and runs NLopt from x; returns why it stopped (empty when it says it converged).
+std::string Run(nlopt::algorithm algorithm, const Problem& problem, const SolverOptions& options,
+                Callbacks& cb, std::vector<double>& x, SolveResult& r) {
+  nlopt::result code = nlopt::FAILURE;
+  try {
+    nlopt::opt opt(algorithm, static_cast<unsigned>(problem.NumVariables()));
+    cb.opt = &opt;
+    Configure(opt, problem, options, cb, r);
+    double f = HUGE_VAL;
+    std::string why;
+    code = Optimize(opt, x, f, why);
+    r.solver_objective = f;
+    r.solver_status = ToString(code);
+    std::string mapped_why;
+    r.status = MapResult(code, mapped_why);
+    return mapped_why + (why.empty() || why == mapped_why ? "" : ": " + why);
+  } catch (const std::exception& e) {  // setting the problem up failed
+    r.status = SolveStatus::kFailed;
+    r.solver_status = ToString(code);
+    return std::string("NLopt refused the problem: ") + e.what();
+  } catch (...) {
+    r.status = SolveStatus::kFailed;
+    return "NLopt threw an unknown exception";
+  }
+}
+
 SolveResult NloptSolver::Solve(const Problem& problem, const SolverOptions& options) const {
   detail::ValidateOptions(options);
-  detail::ValidateProblem(problem);
+  detail::ValidateProblem(problem, Name());
   const nlopt::algorithm algorithm = AlgorithmFor(options.algorithm);
-  if (const std::string why = ExplainUnsupported(problem, options); !why.empty()) {
-    throw std::invalid_argument(why);
-  }
+  if (const std::string why = ExplainUnsupported(problem, options); !why.empty())
+    throw InputError(Name(), "algorithm", why);
 
   SolveResult r;
   r.solver = Name() + "/" + options.algorithm;
@@ -215,122 +338,39 @@ SolveResult NloptSolver::Solve(const Problem& problem, const SolverOptions& opti
     return r;
   }
   const int n = problem.NumVariables();
-  if (!options.initial_step.empty()) {
-    bool ok = options.initial_step.size() == static_cast<std::size_t>(n);
-    for (double h : options.initial_step) ok = ok && h > 0 && std::isfinite(h);
-    if (!ok)
-      throw std::invalid_argument("nlp solver option 'initial_step' needs one finite step > 0 per variable (" +
-                                  std::to_string(n) + ")");
-  }
-  std::vector<std::string> notes;
-
-  // g_L <= g <= g_U as NLopt rows; infinite sides are dropped.
+  CheckInitialStep(options, n);
   Callbacks cb;
   cb.problem = &problem;
-  for (int i = 0; i < problem.NumConstraints(); ++i) {
-    const double lo = problem.ConstraintLower()[i], up = problem.ConstraintUpper()[i];
-    if (lo == up) {
-      cb.equalities.push_back({i, 1.0, lo});
-      continue;
-    }
-    if (std::isfinite(up)) cb.inequalities.push_back({i, 1.0, up});
-    if (std::isfinite(lo)) cb.inequalities.push_back({i, -1.0, lo});
-  }
+  SplitRows(problem, cb);
   // NLopt refuses a starting point outside the bounds.
   const Eigen::VectorXd x0 = detail::ClampToBounds(problem, problem.InitialValues());
-  if (x0 != problem.InitialValues()) notes.push_back("initial point moved into the bounds");
+  const bool moved = x0 != problem.InitialValues();
   std::vector<double> x(x0.data(), x0.data() + n);
 
-  auto record = [&r](const std::string& name, const std::string& value) {
-    r.backend_options.emplace_back(name, value);
-  };
-  nlopt::result code = nlopt::FAILURE;
-  std::string why;
   const detail::Stopwatch clock;
-  try {
-    nlopt::opt opt(algorithm, static_cast<unsigned>(n));
-    cb.opt = &opt;
-    record("algorithm", opt.get_algorithm_name());
-    const auto& lo = problem.VariableLower();
-    const auto& up = problem.VariableUpper();
-    opt.set_lower_bounds(std::vector<double>(lo.data(), lo.data() + n));
-    opt.set_upper_bounds(std::vector<double>(up.data(), up.data() + n));
-    opt.set_min_objective(Objective, &cb);
-    // Half of constraint_tolerance, so that points NLopt accepts pass the independent check.
-    const double ctol = 0.5 * options.constraint_tolerance;
-    if (!cb.inequalities.empty()) {
-      opt.add_inequality_mconstraint(Inequalities, &cb,
-                                     std::vector<double>(cb.inequalities.size(), ctol));
-    }
-    if (!cb.equalities.empty()) {
-      opt.add_equality_mconstraint(Equalities, &cb,
-                                   std::vector<double>(cb.equalities.size(), ctol));
-    }
-    record("inequalities", std::to_string(cb.inequalities.size()));
-    record("equalities", std::to_string(cb.equalities.size()));
-    record("constraint_tol", detail::FormatNumber(ctol));
-    opt.set_xtol_rel(options.tolerance);
-    record("xtol_rel", detail::FormatNumber(options.tolerance));
-    // COBYLA: no ftol test, which fires at infeasible iterates too; its trust radius (xtol_rel)
-    // ends the run. With it, synthesis's COBYLA missed 5 of 180 probe requests instead of 2.
-    if (options.algorithm != "cobyla") {
-      opt.set_ftol_rel(options.tolerance);
-      record("ftol_rel", detail::FormatNumber(options.tolerance));
-    }
-    opt.set_maxeval(options.max_iterations);
-    record("maxeval", std::to_string(options.max_iterations));
-    opt.set_maxtime(options.max_time_s);
-    record("maxtime", detail::FormatNumber(options.max_time_s));
-    if (!options.initial_step.empty()) {
-      opt.set_initial_step(options.initial_step);
-      record("initial_step", "per variable");
-    }
-    opt.set_stopval(kUnboundedObjective);
-    record("stopval", detail::FormatNumber(kUnboundedObjective));
-
-    double f = HUGE_VAL;
-    try {
-      code = opt.optimize(x, f);
-    } catch (const nlopt::roundoff_limited&) {
-      code = nlopt::ROUNDOFF_LIMITED;
-    } catch (const nlopt::forced_stop&) {
-      code = nlopt::FORCED_STOP;
-    } catch (const std::invalid_argument& e) {
-      code = nlopt::INVALID_ARGS;
-      why = e.what();
-    } catch (const std::bad_alloc&) {
-      code = nlopt::OUT_OF_MEMORY;
-    } catch (const std::exception& e) {
-      code = nlopt::FAILURE;
-      why = e.what();
-    }
-    r.solver_objective = f;
-    r.solver_status = ToString(code);
-    std::string mapped_why;
-    r.status = MapResult(code, mapped_why);
-    why = mapped_why + (why.empty() || why == mapped_why ? "" : ": " + why);
-  } catch (const std::exception& e) {  // setting the problem up failed
-    r.status = SolveStatus::kFailed;
-    r.solver_status = ToString(code);
-    why = std::string("NLopt refused the problem: ") + e.what();
-  } catch (...) {
-    r.status = SolveStatus::kFailed;
-    why = "NLopt threw an unknown exception";
-  }
+  std::string why = Run(algorithm, problem, options, cb, x, r);
   r.wall_time_s = clock.Seconds();
   if (!cb.error.empty()) why += (why.empty() ? "" : "; ") + ("an evaluation threw: " + cb.error);
   r.x = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
   r.iterations = cb.evaluations;
   r.evaluations = cb.evaluations;
-
   r.message = why;
-  for (const auto& note : notes) r.message += (r.message.empty() ? "" : "; ") + note;
+  if (moved) r.message += (r.message.empty() ? "" : "; ") + std::string("initial point moved into the bounds");
   const SolveStatus claimed = r.status;
   detail::Certify(problem, r);
   if (claimed != r.status && r.constraint_violation > options.constraint_tolerance) {
     r.message += "; NLopt does not detect infeasibility: the problem may be infeasible";
   }
   return r;
+}
+
+}  // namespace
+
+void RegisterNloptSolver(Registry<SolverEntry>& registry) {
+  SolverCapabilities caps;
+  caps.algorithms = kAlgorithms;
+  registry.Add({"nlopt", "NLopt: SLSQP and MMA (exact gradients), COBYLA (derivative-free); no Hessians", caps,
+                [] { return std::make_unique<NloptSolver>(); }});
 }
 
 }  // namespace concord::nlp
