@@ -4,9 +4,10 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "solvers/common/errors.h"
 
 namespace concord {
 
@@ -60,9 +61,48 @@ std::vector<double> SortedUnique(std::vector<Event> events) {
 }
 
 void CheckRange(double t0, double t1, const char* who) {
-  if (std::isnan(t0) || std::isnan(t1)) {
-    throw std::invalid_argument(std::string("FaultModel::") + who + ": time range is NaN");
+  if (std::isnan(t0) || std::isnan(t1))
+    throw InputError(std::string("FaultModel::") + who, "[t0, t1]", "the time range is NaN");
+}
+
+// A signal or a term the caller built wrong: "FaultModel: signals[2].terms[0].sigma: ...".
+[[noreturn]] void Refuse(const std::string& field, const std::string& what) {
+  throw InputError("FaultModel", field, what);
+}
+
+void CheckTerm(const FaultTerm& term, const std::string& at) {
+  auto finite = [&](double v, const char* name) {
+    if (!std::isfinite(v)) Refuse(at + name, "must be finite, got " + Str(v));
+  };
+  switch (term.kind) {
+    case FaultTerm::Kind::kConstant:
+      finite(term.b, "b");
+      return;
+    case FaultTerm::Kind::kRamp:
+      finite(term.a, "a");
+      finite(term.b, "b");
+      return;
+    case FaultTerm::Kind::kNoise:
+      finite(term.mean, "mean");
+      finite(term.sigma, "sigma");
+      if (term.sigma < 0.0) Refuse(at + "sigma", "must be >= 0, got " + Str(term.sigma));
+      return;
   }
+  Refuse(at + "kind", "unknown term kind");
+}
+
+void CheckSignal(const FaultSignal& sig, std::size_t s) {
+  const std::string at = "signals[" + std::to_string(s) + "].";
+  if (sig.robot < 1)
+    Refuse(at + "robot", "must be >= 1 (the leader 0 is fault-free), got " + std::to_string(sig.robot));
+  if (sig.component < 0) Refuse(at + "component", "must be >= 0, got " + std::to_string(sig.component));
+  if (!std::isfinite(sig.t_on)) Refuse(at + "t_on", "must be finite, got " + Str(sig.t_on));
+  if (std::isnan(sig.t_off)) Refuse(at + "t_off", "is NaN");
+  if (!(sig.t_on <= sig.t_off))
+    Refuse(at + "t_on", "must be <= t_off, got [" + Str(sig.t_on) + ", " + Str(sig.t_off) + "]");
+  if (!std::isfinite(sig.severity)) Refuse(at + "severity", "must be finite, got " + Str(sig.severity));
+  for (std::size_t k = 0; k < sig.terms.size(); ++k)
+    CheckTerm(sig.terms[k], at + "terms[" + std::to_string(k) + "].");
 }
 
 // Philox4x32 constants (Salmon, Moraes, Dror, Shaw, "Parallel random numbers: as easy as 1, 2, 3").
@@ -107,56 +147,12 @@ double FaultModel::StandardNormal(std::uint64_t seed, std::uint64_t stream, std:
 
 FaultModel::FaultModel(std::vector<FaultSignal> signals, std::uint64_t seed, double sample_period)
     : signals_(std::move(signals)), seed_(seed), sample_period_(sample_period) {
-  if (!std::isfinite(sample_period_) || sample_period_ <= 0.0) {
-    throw std::invalid_argument("FaultModel: sample_period must be finite and > 0, got " +
-                                Str(sample_period_));
-  }
+  if (!std::isfinite(sample_period_) || sample_period_ <= 0.0)
+    Refuse("sample_period", "must be finite and > 0, got " + Str(sample_period_));
   int max_robot = 0;
   for (std::size_t s = 0; s < signals_.size(); ++s) {
-    const FaultSignal& sig = signals_[s];
-    const std::string where = "FaultModel: fault signal " + std::to_string(s) + ": ";
-    if (sig.robot < 1) {
-      throw std::invalid_argument(where + "robot must be >= 1 (the leader 0 is fault-free), got " +
-                                  std::to_string(sig.robot));
-    }
-    if (sig.component < 0) {
-      throw std::invalid_argument(where + "component must be >= 0, got " + std::to_string(sig.component));
-    }
-    if (!std::isfinite(sig.t_on)) {
-      throw std::invalid_argument(where + "t_on must be finite, got " + Str(sig.t_on));
-    }
-    if (std::isnan(sig.t_off)) throw std::invalid_argument(where + "t_off is NaN");
-    if (!(sig.t_on <= sig.t_off)) {
-      throw std::invalid_argument(where + "t_on (" + Str(sig.t_on) + ") must be <= t_off (" +
-                                  Str(sig.t_off) + ")");
-    }
-    if (!std::isfinite(sig.severity)) {
-      throw std::invalid_argument(where + "severity must be finite, got " + Str(sig.severity));
-    }
-    for (std::size_t k = 0; k < sig.terms.size(); ++k) {
-      const FaultTerm& term = sig.terms[k];
-      const std::string at = where + "term " + std::to_string(k) + ": ";
-      auto finite = [&](double v, const char* field) {
-        if (!std::isfinite(v)) throw std::invalid_argument(at + field + " must be finite, got " + Str(v));
-      };
-      switch (term.kind) {
-        case FaultTerm::Kind::kConstant:
-          finite(term.b, "b");
-          break;
-        case FaultTerm::Kind::kRamp:
-          finite(term.a, "a");
-          finite(term.b, "b");
-          break;
-        case FaultTerm::Kind::kNoise:
-          finite(term.mean, "mean");
-          finite(term.sigma, "sigma");
-          if (term.sigma < 0.0) throw std::invalid_argument(at + "sigma must be >= 0, got " + Str(term.sigma));
-          break;
-        default:
-          throw std::invalid_argument(at + "unknown term kind");
-      }
-    }
-    max_robot = std::max(max_robot, sig.robot);
+    CheckSignal(signals_[s], s);
+    max_robot = std::max(max_robot, signals_[s].robot);
   }
 
   by_robot_.assign(max_robot + 1, {});
@@ -199,8 +195,8 @@ double FaultModel::TermsValue(const FaultSignal& sig, double t, std::int64_t k) 
 
 double FaultModel::Value(int s, double t) const {
   if (s < 0 || s >= static_cast<int>(signals_.size())) {
-    throw std::out_of_range("FaultModel::Value: signal index " + std::to_string(s) + " is out of range 0.." +
-                            std::to_string(static_cast<int>(signals_.size()) - 1));
+    throw InputError("FaultModel::Value", "s", "signal index " + std::to_string(s) + " is out of range 0.." +
+                                                   std::to_string(static_cast<int>(signals_.size()) - 1));
   }
   const FaultSignal& sig = signals_[s];
   if (!(sig.t_on <= t && t <= sig.t_off)) return 0.0;
@@ -225,15 +221,16 @@ std::vector<double> FaultModel::Discontinuities(double t0, double t1) const {
     const double lo = std::max(sig.t_on, t0);
     const double hi = std::min(sig.t_off, t1);
     if (!(lo < hi)) continue;
+    const std::string at = "signals[" + std::to_string(s) + "]";
     if (!std::isfinite(hi)) {
-      throw std::invalid_argument("FaultModel::Discontinuities: fault signal " + std::to_string(s) +
-                                  " holds noise on a permanent window, so (t0, t1) must be bounded");
+      throw InputError("FaultModel::Discontinuities", "[t0, t1]",
+                       "must be bounded: " + at + " holds noise on a permanent window");
     }
     const double count = (hi - lo) / T;
     if (count > 1e9) {
-      throw std::invalid_argument("FaultModel::Discontinuities: fault signal " + std::to_string(s) +
-                                  " would give " + Str(count) + " sample times in (" + Str(t0) + ", " +
-                                  Str(t1) + "); ask for a shorter range");
+      throw InputError("FaultModel::Discontinuities", "[t0, t1]",
+                       "(" + Str(t0) + ", " + Str(t1) + ") would give " + at + " " + Str(count) +
+                           " sample times; ask for a shorter range");
     }
     events.reserve(events.size() + static_cast<std::size_t>(count) + 2);
     // Sample times strictly inside the window (and the range); those within Tolerance of lo or hi

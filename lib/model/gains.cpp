@@ -40,9 +40,9 @@ GainSet LoadGains(const std::string& path) {
     try {
       std::size_t used = 0;
       id = std::stoi(key, &used);
-      if (used != key.size()) throw std::invalid_argument(key);
-    } catch (const std::exception&) {
-      robots.Fail(key, "robot ids are integers 1..N");
+      if (used != key.size()) id = 0;  // trailing text: not an id
+    } catch (const std::exception&) {  // not a number, or beyond int
+      id = 0;
     }
     if (id < 1) robots.Fail(key, "robot ids are integers 1..N");
     YamlReader r = robots.Map(key);

@@ -5,15 +5,20 @@
 #include <complex>
 #include <cstdio>
 #include <deque>
-#include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "solvers/common/errors.h"
+#include "solvers/common/names.h"
 
 namespace concord {
 
 namespace {
 
 std::string Str(int v) { return std::to_string(v); }
+
+// A caller's bad argument; the messages read "Graph: ...".
+[[noreturn]] void Refuse(const std::string& what) { throw InputError("Graph", "", what); }
 
 std::string Str(double v) {
   // std::to_string prints fixed with 6 decimals, which hides small or huge weights.
@@ -25,9 +30,7 @@ std::string Str(double v) {
 }  // namespace
 
 Graph::Graph(int followers) : n_(followers) {
-  if (followers < 0) {
-    throw std::invalid_argument("Graph: the number of followers must be >= 0, got " + Str(followers));
-  }
+  if (followers < 0) Refuse("the number of followers must be >= 0, got " + Str(followers));
   in_.resize(n_);
   g_.assign(n_, 0.0);
   removed_.assign(n_, false);
@@ -35,29 +38,22 @@ Graph::Graph(int followers) : n_(followers) {
 
 void Graph::CheckIndex(int i, const char* what) const {
   if (i < 1 || i > n_) {
-    throw std::invalid_argument(std::string("Graph: ") + what + " index " + Str(i) +
-                                " is out of range: followers are numbered 1.." + Str(n_) +
-                                " (the leader 0 is reached through the pinning g)");
+    Refuse(std::string(what) + " index " + Str(i) + " is out of range: followers are numbered 1.." + Str(n_) +
+           " (the leader 0 is reached through the pinning g)");
   }
 }
 
 void Graph::SetEdge(int i, int j, double w) {
   CheckIndex(i, "receiving robot (i)");
   CheckIndex(j, "sending robot (j)");
-  if (i == j) {
-    throw std::invalid_argument("Graph: self loop a(" + Str(i) + ", " + Str(i) +
-                                ") is not allowed (the Laplacian ignores it)");
-  }
+  if (i == j) Refuse("self loop a(" + Str(i) + ", " + Str(i) + ") is not allowed (the Laplacian ignores it)");
   if (!std::isfinite(w) || w <= 0.0) {
-    throw std::invalid_argument("Graph: edge weight a(" + Str(i) + ", " + Str(j) +
-                                ") must be finite and > 0, got " + Str(w) +
-                                " (use RemoveEdge to delete an edge)");
+    Refuse("edge weight a(" + Str(i) + ", " + Str(j) + ") must be finite and > 0, got " + Str(w) +
+           " (use RemoveEdge to delete an edge)");
   }
   // A removed robot has no edge in or out: adding one would silently re-join it.
-  if (removed_[i - 1] || removed_[j - 1]) {
-    throw std::invalid_argument("Graph: edge a(" + Str(i) + ", " + Str(j) + ") touches removed robot " +
-                                Str(removed_[i - 1] ? i : j));
-  }
+  if (removed_[i - 1] || removed_[j - 1])
+    Refuse("edge a(" + Str(i) + ", " + Str(j) + ") touches removed robot " + Str(removed_[i - 1] ? i : j));
   auto& row = in_[i - 1];
   auto it = std::lower_bound(row.begin(), row.end(), j,
                              [](const Neighbour& n, int key) { return n.j < key; });
@@ -80,12 +76,8 @@ void Graph::RemoveEdge(int i, int j) {
 
 void Graph::SetPinning(int i, double g) {
   CheckIndex(i, "pinned robot");
-  if (!std::isfinite(g) || g < 0.0) {
-    throw std::invalid_argument("Graph: pinning g(" + Str(i) + ") must be finite and >= 0, got " + Str(g));
-  }
-  if (removed_[i - 1] && g > 0.0) {
-    throw std::invalid_argument("Graph: cannot pin removed robot " + Str(i) + " to the leader");
-  }
+  if (!std::isfinite(g) || g < 0.0) Refuse("pinning g(" + Str(i) + ") must be finite and >= 0, got " + Str(g));
+  if (removed_[i - 1] && g > 0.0) Refuse("cannot pin removed robot " + Str(i) + " to the leader");
   g_[i - 1] = g;
 }
 
@@ -97,6 +89,11 @@ void Graph::RemoveRobot(int i) {
   }
   g_[i - 1] = 0.0;
   removed_[i - 1] = true;
+}
+
+bool Graph::removed(int i) const {
+  CheckIndex(i, "robot");
+  return removed_[i - 1];
 }
 
 double Graph::a(int i, int j) const {
@@ -149,35 +146,34 @@ Eigen::MatrixXd Graph::Pinning() const {
 
 Eigen::MatrixXd Graph::H() const { return Laplacian() + Pinning(); }
 
-Eigen::VectorXcd Graph::HEigenvalues() const {
-  // H is block triangular once ordered by strongly connected components, so its spectrum is the
-  // union of the diagonal blocks' spectra. Working per block gives the exact diagonal entries for
-  // acyclic graphs (the chain's H is one defective Jordan block, whose eigenvalues a dense QR
-  // would scatter by ~eps^(1/N)) and smaller problems otherwise.
-  // Never forms the dense H: a large generated acyclic graph needs only its diagonal.
-  const Eigen::VectorXd diag = InDegree() + Eigen::Map<const Eigen::VectorXd>(g_.data(), n_);
-  // Tarjan's algorithm over "v depends on j when a_vj > 0", iterative so that large generated
-  // graphs cannot overflow the stack.
-  std::vector<int> index(n_, -1), low(n_, 0), comp(n_, -1);
-  std::vector<char> on_stack(n_, 0);
+namespace {
+
+// Strongly connected components of "v depends on j when a_vj > 0" (Tarjan's algorithm,
+// iterative so that large generated graphs cannot overflow the stack): comp[v] for each vertex
+// (0-based), numbered in the order the components complete.
+int StronglyConnectedComponents(const std::vector<std::vector<Graph::Neighbour>>& in, std::vector<int>& comp) {
+  const int n = static_cast<int>(in.size());
+  std::vector<int> index(n, -1), low(n, 0);
+  comp.assign(n, -1);
+  std::vector<char> on_stack(n, 0);
   std::vector<int> stack;
   std::vector<std::pair<int, std::size_t>> call;  // (vertex, next in-neighbour to look at)
   int counter = 0, ncomp = 0;
-  for (int root = 0; root < n_; ++root) {
+  auto visit = [&](int v) {
+    index[v] = low[v] = counter++;
+    stack.push_back(v);
+    on_stack[v] = 1;
+    call.emplace_back(v, 0);
+  };
+  for (int root = 0; root < n; ++root) {
     if (index[root] >= 0) continue;
-    call.emplace_back(root, 0);
-    index[root] = low[root] = counter++;
-    stack.push_back(root);
-    on_stack[root] = 1;
+    visit(root);
     while (!call.empty()) {
       auto& [v, next] = call.back();
-      if (next < in_[v].size()) {
-        const int w = in_[v][next++].j - 1;
+      if (next < in[v].size()) {
+        const int w = in[v][next++].j - 1;
         if (index[w] < 0) {
-          index[w] = low[w] = counter++;
-          stack.push_back(w);
-          on_stack[w] = 1;
-          call.emplace_back(w, 0);  // invalidates v and next: the loop re-reads call.back()
+          visit(w);  // invalidates v and next: the loop re-reads call.back()
         } else if (on_stack[w]) {
           low[v] = std::min(low[v], index[w]);
         }
@@ -186,46 +182,60 @@ Eigen::VectorXcd Graph::HEigenvalues() const {
       const int done = v;
       call.pop_back();
       if (!call.empty()) low[call.back().first] = std::min(low[call.back().first], low[done]);
-      if (low[done] == index[done]) {
-        int w;
-        do {
-          w = stack.back();
-          stack.pop_back();
-          on_stack[w] = 0;
-          comp[w] = ncomp;
-        } while (w != done);
-        ++ncomp;
-      }
+      if (low[done] != index[done]) continue;
+      int w;
+      do {
+        w = stack.back();
+        stack.pop_back();
+        on_stack[w] = 0;
+        comp[w] = ncomp;
+      } while (w != done);
+      ++ncomp;
     }
   }
+  return ncomp;
+}
 
+// Eigenvalues of H's diagonal block on the vertices m (increasing), appended to eig.
+void BlockEigenvalues(const std::vector<std::vector<Graph::Neighbour>>& in, const Eigen::VectorXd& diag,
+                      const std::vector<int>& comp, const std::vector<int>& m,
+                      std::vector<std::complex<double>>& eig) {
+  const int k = static_cast<int>(m.size());
+  if (k == 1) {
+    eig.emplace_back(diag(m[0]), 0.0);
+    return;
+  }
+  // m is increasing, so a binary search maps a robot to its place in the block.
+  Eigen::MatrixXd block = Eigen::MatrixXd::Zero(k, k);
+  for (int r = 0; r < k; ++r) {
+    block(r, r) = diag(m[r]);
+    for (const auto& nb : in[m[r]]) {
+      if (comp[nb.j - 1] != comp[m[r]]) continue;
+      const int c = static_cast<int>(std::lower_bound(m.begin(), m.end(), nb.j - 1) - m.begin());
+      block(r, c) -= nb.w;
+    }
+  }
+  Eigen::EigenSolver<Eigen::MatrixXd> es(block, /*computeEigenvectors=*/false);
+  CONCORD_THROW_UNLESS(es.info() == Eigen::Success, "Graph::HEigenvalues: the eigenvalue iteration did not converge");
+  for (int r = 0; r < k; ++r) eig.push_back(es.eigenvalues()(r));
+}
+
+}  // namespace
+
+Eigen::VectorXcd Graph::HEigenvalues() const {
+  // H is block triangular once ordered by strongly connected components, so its spectrum is the
+  // union of the diagonal blocks' spectra. Working per block gives the exact diagonal entries for
+  // acyclic graphs (the chain's H is one defective Jordan block, whose eigenvalues a dense QR
+  // would scatter by ~eps^(1/N)) and smaller problems otherwise.
+  // Never forms the dense H: a large generated acyclic graph needs only its diagonal.
+  const Eigen::VectorXd diag = InDegree() + Eigen::Map<const Eigen::VectorXd>(g_.data(), n_);
+  std::vector<int> comp;
+  const int ncomp = StronglyConnectedComponents(in_, comp);
   std::vector<std::vector<int>> members(ncomp);
   for (int v = 0; v < n_; ++v) members[comp[v]].push_back(v);
-
   std::vector<std::complex<double>> eig;
   eig.reserve(n_);
-  for (const auto& m : members) {
-    const int k = static_cast<int>(m.size());
-    if (k == 1) {
-      eig.emplace_back(diag(m[0]), 0.0);
-      continue;
-    }
-    // m is increasing, so a binary search maps a robot to its place in the block.
-    Eigen::MatrixXd block = Eigen::MatrixXd::Zero(k, k);
-    for (int r = 0; r < k; ++r) {
-      block(r, r) = diag(m[r]);
-      for (const auto& nb : in_[m[r]]) {
-        if (comp[nb.j - 1] != comp[m[r]]) continue;
-        const int c = static_cast<int>(std::lower_bound(m.begin(), m.end(), nb.j - 1) - m.begin());
-        block(r, c) -= nb.w;
-      }
-    }
-    Eigen::EigenSolver<Eigen::MatrixXd> es(block, /*computeEigenvectors=*/false);
-    if (es.info() != Eigen::Success) {
-      throw std::runtime_error("Graph::HEigenvalues: the eigenvalue iteration did not converge");
-    }
-    for (int r = 0; r < k; ++r) eig.push_back(es.eigenvalues()(r));
-  }
+  for (const auto& m : members) BlockEigenvalues(in_, diag, comp, m, eig);
   // A deterministic order (real part, then imaginary part) makes outputs comparable.
   std::sort(eig.begin(), eig.end(), [](const auto& x, const auto& y) {
     return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag();
@@ -324,9 +334,7 @@ const std::vector<std::string>& TopologyNames() {
 Graph NamedTopology(const std::string& name) {
   if (name == "fig3") return Fig3Topology();
   if (name == "fig14") return Fig14Topology();
-  std::string known;
-  for (const auto& n : TopologyNames()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown topology name '" + name + "'; known names: " + known);
+  throw InputError("NamedTopology", "name", "unknown topology " + NotOneOf(name, TopologyNames()));
 }
 
 }  // namespace concord

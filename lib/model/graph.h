@@ -21,12 +21,13 @@ class Graph {
   explicit Graph(int followers = 0);
 
   int size() const { return n_; }
-  void SetEdge(int i, int j, double w = 1.0);  // throws std::invalid_argument for i == j, w <= 0, range
+  // Every method taking a robot index throws InputError when it is outside 1..size().
+  void SetEdge(int i, int j, double w = 1.0);  // InputError for i == j, w <= 0 or a removed robot
   void RemoveEdge(int i, int j);     // a no-op when there is no such edge
   void SetPinning(int i, double g);  // g >= 0 (g > 0 on a removed robot throws)
   // Removes every edge in and out of i and its pinning; later SetEdge touching i throws.
   void RemoveRobot(int i);
-  bool removed(int i) const { return removed_.at(i - 1); }
+  bool removed(int i) const;
 
   double a(int i, int j) const;
   double g(int i) const;
@@ -65,7 +66,7 @@ Graph RingTopology(int followers);
 // Seeded: each robot i hears one robot of 0..i-1 (0: the leader), so there is a spanning tree
 // rooted at the leader, plus each other ordered pair with probability 1/4; a function of the seed only.
 Graph RandomTopology(int followers, std::uint64_t seed);
-// "fig3" | "fig14"; throws std::invalid_argument naming the known names.
+// "fig3" | "fig14"; throws InputError naming the known names.
 Graph NamedTopology(const std::string& name);
 const std::vector<std::string>& TopologyNames();
 

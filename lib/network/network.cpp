@@ -5,8 +5,48 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <string>
+
+#include "solvers/common/errors.h"
 
 namespace concord {
+
+namespace {
+
+constexpr const char* kSource = "PlatoonSystem";
+
+void CheckAgent(const Agent& a, const std::string& who, Eigen::Index n, Eigen::Index m) {
+  if (a.A.rows() != n || a.A.cols() != n) throw DimensionError(kSource, who, "A", a.A.rows(), a.A.cols(), n, n);
+  if (a.B.rows() != n || a.B.cols() != m) throw DimensionError(kSource, who, "B", a.B.rows(), a.B.cols(), n, m);
+  if (a.x0.size() != n) throw DimensionError(kSource, who, "x0", a.x0.size(), 1, n, 1);
+}
+
+// What the state layout and the hot loop take for granted: every robot has the leader's n states
+// and m inputs, and each follower a vertex of the graph, a gain set and a formation offset.
+void CheckPlatoon(const Platoon& p) {
+  const Eigen::Index n = p.leader.A.rows(), m = p.leader.B.cols();
+  CheckAgent(p.leader, "leader", n, m);
+  if (p.leader_u.size() != m) throw DimensionError(kSource, "leader", "leader_u", p.leader_u.size(), 1, m, 1);
+  const int N = static_cast<int>(p.followers.size());
+  if (p.graph.size() != N) {
+    throw InputError(kSource, "graph", "has " + std::to_string(p.graph.size()) + " followers, the platoon " +
+                                           std::to_string(N));
+  }
+  if (!p.participation.empty() && static_cast<int>(p.participation.size()) != N) {
+    throw InputError(kSource, "participation", "has " + std::to_string(p.participation.size()) +
+                                                   " entries, expected none or one per follower (" +
+                                                   std::to_string(N) + ")");
+  }
+  for (int i = 1; i <= N; ++i) {
+    const Agent& a = p.followers[i - 1];
+    const std::string who = "robot " + std::to_string(i);
+    CheckAgent(a, who, n, m);
+    if (a.offset.size() != n) throw DimensionError(kSource, who, "offset", a.offset.size(), 1, n, 1);
+    if (!p.gains.robots.count(i)) throw InputError(kSource, "gains", "has no gains for " + who);
+  }
+}
+
+}  // namespace
 
 PlatoonSystem::PlatoonSystem(const Platoon& platoon, ControlLaw& law)
     : p_(platoon),
@@ -16,6 +56,7 @@ PlatoonSystem::PlatoonSystem(const Platoon& platoon, ControlLaw& law)
       n_(platoon.leader.n()),
       m_(platoon.leader.m()),
       na_(static_cast<int>(law.AdaptiveNames().size())) {
+  CheckPlatoon(p_);
   size_ = n_ * (N_ + 1) + na_ * N_;
   leader_drift_ = p_.leader.B * p_.leader_u;
   xi_.assign(N_ * n_, 0.0);

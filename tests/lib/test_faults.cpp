@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lib/model/faults.h"
+#include "solvers/common/errors.h"
 
 using concord::FaultModel;
 using concord::FaultSignal;
@@ -69,7 +70,7 @@ double Added(FaultModel& m, int robot, int component, double ta, double tb, doub
 bool ThrowsWith(const std::function<void()>& f, const std::vector<std::string>& fragments) {
   try {
     f();
-  } catch (const std::invalid_argument& e) {
+  } catch (const concord::InputError& e) {
     const std::string what = e.what();
     for (const auto& frag : fragments) {
       if (what.find(frag) == std::string::npos) {
@@ -94,8 +95,8 @@ BOOST_AUTO_TEST_CASE(constant_window_closed) {
   BOOST_TEST(m.Value(0, 50.0) == 2.0);  // closed at t_off
   BOOST_TEST(m.Value(0, std::nextafter(50.0, 100.0)) == 0.0);
   BOOST_TEST(m.Value(0, 60.0) == 0.0);
-  BOOST_CHECK_THROW(m.Value(1, 40.0), std::out_of_range);
-  BOOST_CHECK_THROW(m.Value(-1, 40.0), std::out_of_range);
+  BOOST_CHECK_THROW(m.Value(1, 40.0), concord::InputError);
+  BOOST_CHECK_THROW(m.Value(-1, 40.0), concord::InputError);
 }
 
 BOOST_AUTO_TEST_CASE(ramp_and_severity) {
@@ -196,7 +197,7 @@ BOOST_AUTO_TEST_CASE(discontinuities_permanent_noise_and_merging) {
   const std::vector<double> want = {0.3, 0.6, 0.9, 4 * 0.3, 5 * 0.3, 6 * 0.3, 2.0, 7 * 0.3, 8 * 0.3};
   BOOST_TEST(c == want, boost::test_tools::per_element());
   BOOST_TEST(d.back() == 999 * T);
-  BOOST_CHECK_THROW(m.Discontinuities(0, kInf), std::invalid_argument);
+  BOOST_CHECK_THROW(m.Discontinuities(0, kInf), concord::InputError);
 }
 
 BOOST_AUTO_TEST_CASE(begin_segment_selects_the_open_piece) {
@@ -378,19 +379,26 @@ BOOST_AUTO_TEST_CASE(validation) {
   auto make = [](FaultSignal s, double T = 1e-3) {
     return [s, T] { FaultModel m({Signal(1, 2, 0, 1, {Constant(1)}), s}, 0, T); };
   };
-  BOOST_TEST(ThrowsWith(make(Signal(0, 2, 0, 1, {Constant(1)})), {"fault signal 1", "robot"}));
-  BOOST_TEST(ThrowsWith(make(Signal(1, -1, 0, 1, {Constant(1)})), {"fault signal 1", "component"}));
-  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 5, 1, {Constant(1)})), {"fault signal 1", "t_on", "t_off"}));
-  BOOST_TEST(ThrowsWith(make(Signal(1, 2, -kInf, 1, {Constant(1)})), {"fault signal 1", "t_on"}));
-  BOOST_TEST(ThrowsWith(make(Signal(1, 2, std::nan(""), 1, {Constant(1)})), {"fault signal 1", "t_on"}));
-  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, std::nan(""), {Constant(1)})), {"fault signal 1", "t_off"}));
-  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Constant(1), Noise(-0.1, 0)})), {"fault signal 1", "term 1", "sigma"}));
-  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Constant(std::nan(""))})), {"fault signal 1", "term 0", "b"}));
-  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Ramp(kInf, 0)})), {"fault signal 1", "term 0", "a"}));
-  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Noise(0.1, 0, kInf)})), {"fault signal 1", "term 0", "mean"}));
-  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Constant(1)}, kInf)), {"fault signal 1", "severity"}));
+  BOOST_TEST(ThrowsWith(make(Signal(0, 2, 0, 1, {Constant(1)})), {"signals[1].", "robot"}));
+  BOOST_TEST(ThrowsWith(make(Signal(1, -1, 0, 1, {Constant(1)})), {"signals[1].", "component"}));
+  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 5, 1, {Constant(1)})), {"signals[1].", "t_on", "t_off"}));
+  BOOST_TEST(ThrowsWith(make(Signal(1, 2, -kInf, 1, {Constant(1)})), {"signals[1].", "t_on"}));
+  BOOST_TEST(ThrowsWith(make(Signal(1, 2, std::nan(""), 1, {Constant(1)})), {"signals[1].", "t_on"}));
+  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, std::nan(""), {Constant(1)})), {"signals[1].", "t_off"}));
+  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Constant(1), Noise(-0.1, 0)})), {"signals[1].", "terms[1]", "sigma"}));
+  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Constant(std::nan(""))})), {"signals[1].", "terms[0]", "b"}));
+  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Ramp(kInf, 0)})), {"signals[1].", "terms[0]", "a"}));
+  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Noise(0.1, 0, kInf)})), {"signals[1].", "terms[0]", "mean"}));
+  BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Constant(1)}, kInf)), {"signals[1].", "severity"}));
   BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Constant(1)}), 0.0), {"sample_period"}));
   BOOST_TEST(ThrowsWith(make(Signal(1, 2, 0, 1, {Constant(1)}), -1e-3), {"sample_period"}));
+  try {
+    make(Signal(0, 2, 0, 1, {Constant(1)}))();
+    BOOST_FAIL("robot 0 was accepted");
+  } catch (const concord::InputError& e) {
+    BOOST_TEST(std::string(e.what()) == "FaultModel: signals[1].robot: must be >= 1 (the leader 0 is fault-free), got 0");
+    BOOST_TEST(e.field() == "signals[1].robot");
+  }
   // Valid corner cases.
   BOOST_CHECK_NO_THROW(make(Signal(1, 0, 3, 3, {}))());            // a point window, no terms
   BOOST_CHECK_NO_THROW(make(Signal(9, 2, 0, kInf, {Noise(0, 0)}))());  // permanent, sigma = 0

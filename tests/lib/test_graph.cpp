@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "lib/model/graph.h"
+#include "solvers/common/errors.h"
 
 using concord::Graph;
 
@@ -36,7 +37,7 @@ void CheckEigenvalues(const Eigen::VectorXcd& got, const std::vector<std::comple
 bool Throws(const std::function<void()>& f, const std::string& fragment) {
   try {
     f();
-  } catch (const std::invalid_argument& e) {
+  } catch (const concord::InputError& e) {
     return std::string(e.what()).find(fragment) != std::string::npos;
   }
   return false;
@@ -92,6 +93,7 @@ BOOST_AUTO_TEST_CASE(fig3_and_fig14) {
   BOOST_TEST(concord::TopologyNames() == (std::vector<std::string>{"fig3", "fig14"}));
   BOOST_TEST(Throws([] { concord::NamedTopology("fig4"); }, "fig3, fig14"));
   BOOST_TEST(Throws([] { concord::NamedTopology("fig4"); }, "'fig4'"));
+  BOOST_TEST(Throws([] { concord::NamedTopology("fig4"); }, "did you mean"));
 }
 
 BOOST_AUTO_TEST_CASE(unpinned_cycle_has_no_spanning_tree) {
@@ -275,6 +277,15 @@ BOOST_AUTO_TEST_CASE(bad_input_throws) {
   BOOST_TEST(Throws([&] { (void)g.a(1, 0); }, "1..3"));
   BOOST_TEST(Throws([&] { (void)g.g(0); }, "1..3"));
   BOOST_TEST(Throws([] { Graph bad(-1); }, ">= 0"));
+  BOOST_TEST(Throws([&] { (void)g.removed(4); }, "1..3"));
+  try {
+    g.SetEdge(1, 5);
+    BOOST_FAIL("robot 5 of 3 was accepted");
+  } catch (const concord::InputError& e) {
+    BOOST_TEST(std::string(e.what()) == "Graph: sending robot (j) index 5 is out of range: followers are numbered "
+                                        "1..3 (the leader 0 is reached through the pinning g)");
+    BOOST_TEST(concord::ExitCode(e) == 2);
+  }
   BOOST_TEST(g.EdgeCount() == 0);  // nothing was added by the failed calls
   g.RemoveRobot(2);
   BOOST_TEST(Throws([&] { g.SetEdge(1, 2); }, "removed robot 2"));

@@ -7,6 +7,7 @@
 
 #include "lib/network/network.h"
 #include "lib/scenario/scenario.h"
+#include "solvers/common/errors.h"
 
 #include "tests/common/count_allocations.h"  // to check the right-hand side allocates nothing
 
@@ -119,4 +120,37 @@ BOOST_AUTO_TEST_CASE(initial_state_is_the_formation_at_rest) {
     BOOST_TEST(y[sys.AdaptiveOffset(i)] == 2.0);      // c_i(0)
     BOOST_TEST(y[sys.AdaptiveOffset(i) + 1] == 1.0);  // beta_i(0)
   }
+}
+
+BOOST_AUTO_TEST_CASE(an_inconsistent_platoon_is_refused_by_name) {
+  const Scenario s = LoadScenario(kScenario);
+  auto law = MakeLaw(s.law, 4, 2);
+  auto message = [&](const Platoon& p) -> std::string {
+    try {
+      PlatoonSystem sys(p, *law);
+    } catch (const InputError& e) {
+      BOOST_TEST(ExitCode(e) == 2);
+      return e.what();
+    }
+    return "accepted";
+  };
+  Platoon p = BuildPlatoon(s);
+  p.followers[1].B = Eigen::MatrixXd::Zero(4, 1);
+  BOOST_TEST(message(p) == "PlatoonSystem: robot 2: B is 4 x 1, expected 4 x 2");
+  p = BuildPlatoon(s);
+  p.followers[4].offset = Eigen::VectorXd::Zero(2);
+  BOOST_TEST(message(p) == "PlatoonSystem: robot 5: offset is 2 x 1, expected 4 x 1");
+  p = BuildPlatoon(s);
+  p.leader_u = Eigen::VectorXd::Zero(3);
+  BOOST_TEST(message(p) == "PlatoonSystem: leader: leader_u is 3 x 1, expected 2 x 1");
+  p = BuildPlatoon(s);
+  p.graph = Graph(4);
+  BOOST_TEST(message(p) == "PlatoonSystem: graph: has 4 followers, the platoon 5");
+  p = BuildPlatoon(s);
+  p.gains.robots.erase(3);
+  BOOST_TEST(message(p) == "PlatoonSystem: gains: has no gains for robot 3");
+  p = BuildPlatoon(s);
+  p.participation.assign(2, Participation::kActive);
+  BOOST_TEST(message(p).find("participation") != std::string::npos);
+  BOOST_TEST(message(BuildPlatoon(s)) == "accepted");
 }
