@@ -1,9 +1,8 @@
 #include "synthesis/network_r.h"
 
-#include <stdexcept>
-
 #include <fmt/format.h>
 
+#include "solvers/common/errors.h"
 #include "solvers/linalg/certificates.h"
 
 namespace concord::synthesis {
@@ -17,7 +16,7 @@ RequiredR MinimalR(const Graph& g, const std::string& reading) {
   } else if (reading == "symmetric_part") {
     out.lambda = linalg::MinEigSym(g.H());
   } else {
-    throw std::invalid_argument("reading must be eigenvalues or symmetric_part, not '" + reading + "'");
+    throw InputError("MinimalR", "reading", "expected eigenvalues or symmetric_part, found '" + reading + "'");
   }
   if (out.lambda > 0) {
     out.r = 1.0 / out.lambda;

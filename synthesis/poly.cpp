@@ -1,6 +1,6 @@
 #include "synthesis/poly.h"
 
-#include <stdexcept>
+#include "solvers/common/errors.h"
 
 namespace concord::synthesis {
 
@@ -40,7 +40,8 @@ Poly operator-(Poly a, const Poly& b) {
 Poly operator*(double s, Poly a) { return a *= s; }
 
 Poly Multiply(const Poly& a, const Poly& b) {
-  if (a.Degree() > 1 || b.Degree() > 1) throw std::logic_error("Multiply: degree above 2");
+  // The formulations multiply affine entries only (products of degree 2 at most).
+  CONCORD_THROW_UNLESS(a.Degree() <= 1 && b.Degree() <= 1, "Multiply: degree above 2");
   Poly p;
   p.c = a.c * b.c;
   for (const auto& [j, w] : a.lin) p.lin[j] += w * b.c;

@@ -30,7 +30,7 @@ struct Poly {
 Poly operator+(Poly a, const Poly& b);
 Poly operator-(Poly a, const Poly& b);
 Poly operator*(double s, Poly a);
-// Product of two polynomials of degree <= 1 (throws std::logic_error otherwise).
+// Product of two polynomials of degree <= 1 (InternalError otherwise).
 Poly Multiply(const Poly& a, const Poly& b);
 
 using PolyMatrix = std::vector<std::vector<Poly>>;  // row-major

@@ -177,6 +177,10 @@ BOOST_AUTO_TEST_CASE(minimal_r_for_the_chain_and_fig14) {
   const auto t = MinimalR(g, "symmetric_part");
   BOOST_TEST(!t.r.has_value());
   BOOST_TEST(MinimalR(g, "eigenvalues").r.has_value());
+  BOOST_CHECK_THROW(MinimalR(g, "singular_values"), concord::InputError);
+  // Products of degree above 2 are a bug of the formulation, not an input.
+  const Poly quadratic = Multiply(Poly::Variable(0), Poly::Variable(1));
+  BOOST_CHECK_THROW(Multiply(quadratic, Poly::Variable(2)), concord::InternalError);
 }
 
 // ---- Issue 3: backends agree on the certified objective, per form and objective, on the paper's
