@@ -35,6 +35,7 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+include(cmake/concord_library.cmake)
 
 # Dependencies run one way: solvers <- lib <- synthesis <- studies <- cli.
 add_subdirectory(solvers)

@@ -1,8 +1,7 @@
 # concord::solvers — generic numerics, no domain knowledge.
-file(GLOB_RECURSE CONCORD_SOLVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(concord_solvers STATIC ${CONCORD_SOLVERS_SOURCES})
-add_library(concord::solvers ALIAS concord_solvers)
-target_include_directories(concord_solvers PUBLIC ${PROJECT_SOURCE_DIR})
+concord_add_library(solvers)
+# The solver libraries are private (no header of solvers/ includes theirs); a consumer of the
+# installed static archive still links them, so cmake/concord-config.cmake.in finds them.
 target_link_libraries(concord_solvers
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared

@@ -1,9 +1,5 @@
 # concord::studies — experiments, outputs, reports; cli/ holds the thin executable.
-file(GLOB_RECURSE CONCORD_STUDIES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER CONCORD_STUDIES_SOURCES EXCLUDE REGEX "/cli/")
-add_library(concord_studies STATIC ${CONCORD_STUDIES_SOURCES})
-add_library(concord::studies ALIAS concord_studies)
-target_include_directories(concord_studies PUBLIC ${PROJECT_SOURCE_DIR})
+concord_add_library(studies EXCLUDE_REGEX "/cli/")
 # MPI before Ipopt (reached through concord::synthesis) on every link line: Ipopt's sequential
 # MUMPS exports dummy MPI symbols that must not shadow Open MPI's.
 if(MPI_CXX_FOUND)
