@@ -35,6 +35,7 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+include(GNUInstallDirs)
 include(cmake/concord_library.cmake)
 
 # Dependencies run one way: solvers <- lib <- synthesis <- studies <- cli.
@@ -43,6 +44,7 @@ add_subdirectory(lib)
 add_subdirectory(synthesis)
 add_subdirectory(studies)
 add_subdirectory(bench)
+include(cmake/install.cmake)
 
 if(CONCORD_BUILD_TESTS)
   enable_testing()

@@ -6,10 +6,11 @@ if(MPI_CXX_FOUND)
   target_link_libraries(concord_studies PUBLIC MPI::MPI_CXX)
 endif()
 target_link_libraries(concord_studies PUBLIC concord::synthesis nlohmann_json::nlohmann_json fmt::fmt)
-# Only common.cpp sees the version and the source path (so the other objects do not depend on
-# where the tree is checked out).
+# Only common.cpp sees the version, the source path and where data/ is installed relative to the
+# executable (so the other objects do not depend on where the tree is checked out).
+file(RELATIVE_PATH CONCORD_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/concord)
 set_source_files_properties(common/common.cpp PROPERTIES COMPILE_DEFINITIONS
-  "CONCORD_VERSION=\"${PROJECT_VERSION}\";CONCORD_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+  "CONCORD_VERSION=\"${PROJECT_VERSION}\";CONCORD_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";CONCORD_DATA_FROM_BIN=\"${CONCORD_DATA_FROM_BIN}\"")
 if(MPI_CXX_FOUND)
   target_compile_definitions(concord_studies PRIVATE CONCORD_HAVE_MPI=1)
 endif()

@@ -1,16 +1,38 @@
 #include "studies/common/common.h"
 
 #include <cmath>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "solvers/versions.h"
 
+#ifndef CONCORD_DATA_FROM_BIN  // set by studies/CMakeLists.txt from the install layout
+#define CONCORD_DATA_FROM_BIN "../share/concord"
+#endif
+
 namespace concord {
 
+namespace fs = std::filesystem;
+
 std::string ConcordVersion() { return CONCORD_VERSION; }
-std::string SourceDir() { return CONCORD_SOURCE_DIR; }
+
+// An executable with installed data beside it (PREFIX/bin/ and PREFIX/share/concord/data/) reads
+// that data, whatever became of the source tree; any other (the build tree's concord, a program of
+// one's own elsewhere) the source tree's. /proc/self/exe is the executable, symbolic links followed.
+std::string SourceDir() {
+  static const std::string dir = [] {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+      const fs::path installed = (exe.parent_path() / CONCORD_DATA_FROM_BIN).lexically_normal();
+      if (fs::is_regular_file(installed / "data/paper/scenario.yaml", ec)) return installed.string();
+    }
+    return std::string(CONCORD_SOURCE_DIR);
+  }();
+  return dir;
+}
 
 nlohmann::json VersionsJson() {
   const SolverVersions v = GetSolverVersions();

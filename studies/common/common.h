@@ -13,7 +13,9 @@
 namespace concord {
 
 std::string ConcordVersion();
-std::string SourceDir();  // the source tree concord was built from (to find data/)
+// The folder that holds data/: PREFIX/share/concord for an installed concord (PREFIX/bin/concord,
+// cmake/install.cmake), else the source tree concord was built from.
+std::string SourceDir();
 nlohmann::json VersionsJson();
 nlohmann::json YamlToJson(const YAML::Node& node);
 nlohmann::json IntegrationJson(const ode::IntegrationResult& r);
