@@ -33,6 +33,9 @@ foreach(part solvers lib synthesis studies)
   endforeach()
 endforeach()
 
+# The installed package and the out-of-tree example (tests/install/CMakeLists.txt).
+add_subdirectory(install)
+
 # The browser test: headless Chromium renders the verification report; it must not hang.
 if(TARGET studies_test_report_browser)
   set_tests_properties(studies_test_report_browser PROPERTIES TIMEOUT 240)
