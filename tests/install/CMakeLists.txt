@@ -1,7 +1,9 @@
 # The installed package, used from outside. A fixture installs this build into a prefix under
 # this folder (cmake --install copies, it never builds); then
 #   install_test_package: examples/custom_law configured and built out of tree against it with
-#     find_package(concord), run, and the installed concord run (test_package.cpp).
+#     find_package(concord), run, and the installed concord run (test_package.cpp);
+#   install_test_docs: every cpp block of docs/api.md and docs/extending.md compiled and linked
+#     against it, and their programs run (test_docs.cpp).
 # Same compiler and launcher (ccache) as this build, so a repeated run compiles next to nothing.
 set(CONCORD_PACKAGE_WORK ${CMAKE_CURRENT_BINARY_DIR}/package)
 add_test(NAME install_package
@@ -9,7 +11,7 @@ add_test(NAME install_package
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_package.cmake)
 set_tests_properties(install_package PROPERTIES FIXTURES_SETUP concord_package LABELS install TIMEOUT 120)
 
-foreach(stem test_package)
+foreach(stem test_package test_docs)
   concord_test(install_${stem} ${stem}.cpp LIBS nlohmann_json::nlohmann_json LABELS install TIMEOUT 300)
   set_tests_properties(install_${stem} PROPERTIES FIXTURES_REQUIRED concord_package)
   # What the fixture installs must exist when the tests run.
