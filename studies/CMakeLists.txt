@@ -1,19 +1,16 @@
 # concord::studies — experiments, outputs, reports; cli/ holds the thin executable.
-file(GLOB_RECURSE CONCORD_STUDIES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER CONCORD_STUDIES_SOURCES EXCLUDE REGEX "/cli/")
-add_library(concord_studies STATIC ${CONCORD_STUDIES_SOURCES})
-add_library(concord::studies ALIAS concord_studies)
-target_include_directories(concord_studies PUBLIC ${PROJECT_SOURCE_DIR})
+concord_add_library(studies EXCLUDE_REGEX "/cli/")
 # MPI before Ipopt (reached through concord::synthesis) on every link line: Ipopt's sequential
 # MUMPS exports dummy MPI symbols that must not shadow Open MPI's.
 if(MPI_CXX_FOUND)
   target_link_libraries(concord_studies PUBLIC MPI::MPI_CXX)
 endif()
 target_link_libraries(concord_studies PUBLIC concord::synthesis nlohmann_json::nlohmann_json fmt::fmt)
-# Only common.cpp sees the version and the source path (so the other objects do not depend on
-# where the tree is checked out).
+# Only common.cpp sees the version, the source path and where data/ is installed relative to the
+# executable (so the other objects do not depend on where the tree is checked out).
+file(RELATIVE_PATH CONCORD_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/concord)
 set_source_files_properties(common/common.cpp PROPERTIES COMPILE_DEFINITIONS
-  "CONCORD_VERSION=\"${PROJECT_VERSION}\";CONCORD_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+  "CONCORD_VERSION=\"${PROJECT_VERSION}\";CONCORD_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";CONCORD_DATA_FROM_BIN=\"${CONCORD_DATA_FROM_BIN}\"")
 if(MPI_CXX_FOUND)
   target_compile_definitions(concord_studies PRIVATE CONCORD_HAVE_MPI=1)
 endif()
