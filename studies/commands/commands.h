@@ -69,8 +69,8 @@ int RunSweep(const SweepOptions& o);
 
 std::string VersionText();
 
-// Every registered law (with its options), integrator, synthesis backend, topology and verify
-// check, one line each (concord --list).
+// Every registered law (with its options), integrator, synthesis backend, NLP solver, topology
+// and verify check, one line each (concord --list).
 int RunList(std::ostream& out);
 
 }  // namespace concord

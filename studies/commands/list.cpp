@@ -6,6 +6,7 @@
 #include "lib/laws/registry.h"
 #include "lib/model/topologies.h"
 #include "lib/scenario/schema.h"
+#include "solvers/nlp/solver.h"
 #include "solvers/ode/backend.h"
 #include "studies/commands/commands.h"
 #include "studies/verify/checks/check.h"
@@ -62,6 +63,11 @@ void ListSynthBackends(std::ostream& out) {
   }
 }
 
+void ListNlpSolvers(std::ostream& out) {
+  out << "NLP solvers (beneath the synthesis backends):\n";
+  for (const auto& s : nlp::Solvers().Entries()) Line(out, s.name, s.summary);
+}
+
 void ListTopologies(std::ostream& out) {
   out << "topologies (topology; or inline {pinning, edges}):\n";
   for (const auto& t : Topologies().Entries()) {
@@ -84,6 +90,7 @@ int RunList(std::ostream& out) {
   ListLaws(out);
   ListIntegrators(out);
   ListSynthBackends(out);
+  ListNlpSolvers(out);
   ListTopologies(out);
   ListChecks(out);
   return 0;

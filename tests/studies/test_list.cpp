@@ -6,6 +6,7 @@
 #include "lib/laws/registry.h"
 #include "lib/model/topologies.h"
 #include "lib/scenario/scenario.h"
+#include "solvers/nlp/solver.h"
 #include "solvers/ode/backend.h"
 #include "solvers/ode/integrator.h"
 #include "studies/commands/commands.h"
@@ -23,6 +24,7 @@ std::vector<std::pair<std::string, std::string>> Registered() {
   for (const auto& n : Laws().Names()) all.push_back({"law", n});
   for (const auto& n : ode::Integrators().Names()) all.push_back({"integrator", n});
   for (const auto& n : synthesis::SynthBackends().Names()) all.push_back({"backend", n});
+  for (const auto& n : nlp::Solvers().Names()) all.push_back({"nlp", n});
   for (const auto& n : Topologies().Names()) all.push_back({"topology", n});
   for (const auto& n : VerifyChecks().Names()) all.push_back({"check", n});
   return all;
