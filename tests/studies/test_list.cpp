@@ -1,6 +1,7 @@
 #define BOOST_TEST_MODULE list
 #include <boost/test/unit_test.hpp>
 
+#include <map>
 #include <sstream>
 
 #include "lib/laws/registry.h"
@@ -37,11 +38,25 @@ BOOST_AUTO_TEST_CASE(concord_list_prints_every_registered_plugin_once) {
   BOOST_TEST(r.code == 0, r.err);
   const auto all = Registered();
   BOOST_TEST(all.size() >= 4u + 5u + 5u + 5u + 18u);
+  // Each kind's section: from its header to the next one.
+  const std::map<std::string, std::string> header = {{"law", "laws ("}, {"integrator", "integrators ("},
+                                                     {"backend", "synthesis backends ("}, {"nlp", "NLP solvers ("},
+                                                     {"topology", "topologies ("}, {"check", "verify checks ("}};
+  auto section = [&](const std::string& kind) {
+    const auto from = r.out.find(header.at(kind));
+    BOOST_TEST_REQUIRE(from != std::string::npos);
+    std::size_t end = r.out.size();
+    for (const auto& [k, h] : header) {
+      const auto at = r.out.find("\n" + h, from);
+      if (at != std::string::npos) end = std::min(end, at + 1);
+    }
+    return r.out.substr(from, end - from);
+  };
   for (const auto& [kind, name] : all) {
-    const std::string line = "\n  " + name + " ";
-    const auto at = r.out.find(line);
+    const std::string text = section(kind), line = "\n  " + name + " ";
+    const auto at = text.find(line);
     BOOST_TEST(at != std::string::npos, kind << " " << name << " is not listed");
-    BOOST_TEST(r.out.find(line, at + 1) == std::string::npos, kind << " " << name << " is listed twice");
+    BOOST_TEST(text.find(line, at + 1) == std::string::npos, kind << " " << name << " is listed twice");
   }
   // The library call prints the same text.
   std::ostringstream s;
