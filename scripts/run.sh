@@ -11,7 +11,11 @@ case "$job" in
   main|test) ;;
   *) echo "usage: scripts/run.sh main|test" >&2; exit 2 ;;
 esac
+minutes() { awk -v s="$1" -v e="$(date +%s)" 'BEGIN { printf "%.1f", (e - s) / 60 }'; }
+start=$(date +%s)
 CONCORD_BUILD_DIR="$build" "$root/scripts/setup.sh"
+echo "run.sh: set-up and build took $(minutes "$start") min"
+start=$(date +%s)
 if [ "$job" = main ]; then
   out="${CONCORD_OUT:-$root/out}"
   # reproduce all runs the tables' and figures' runs, then verifies the paper scenario into
@@ -20,5 +24,8 @@ if [ "$job" = main ]; then
   echo "main job: open $out/paper/index.html"
 else
   cd "$build"
-  ctest --output-on-failure -j2
+  status=0
+  ctest --output-on-failure -j2 || status=$?
+  echo "run.sh: the test suite took $(minutes "$start") min"
+  exit "$status"
 fi
