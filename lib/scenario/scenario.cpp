@@ -23,21 +23,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-int RobotId(YamlReader& parent, const std::string& key, int followers) {
-  int id = 0;
-  try {
-    std::size_t used = 0;
-    id = std::stoi(key, &used);
-    if (used != key.size()) id = 0;
-  } catch (const std::exception&) {
-    id = 0;
-  }
-  if (id < 1 || (followers > 0 && id > followers))
-    parent.Fail(key, followers > 0 ? fmt::format("expected a robot id 1..{}", followers)
-                                   : std::string("expected a robot id 1, 2, ..."));
-  return id;
-}
-
 int ComponentIndex(Archive& a, const std::string& key, const std::string& value, int n) {
   static const std::vector<std::string> names = {"px", "py", "vx", "vy"};
   for (int k = 0; k < 4 && k < n; ++k)

@@ -44,8 +44,6 @@ void Archive::Fail(const std::string& key, const std::string& what) const {
 
 // ---- reading ----------------------------------------------------------------------------------
 
-namespace {
-
 // A robot id key: 1..followers (any id >= 1 when followers is 0).
 int RobotId(YamlReader& parent, const std::string& key, int followers) {
   int id = 0;
@@ -61,8 +59,6 @@ int RobotId(YamlReader& parent, const std::string& key, int followers) {
                                    : std::string("expected a robot id 1, 2, ..."));
   return id;
 }
-
-}  // namespace
 
 YamlReadArchive::YamlReadArchive(YamlReader reader) { stack_.push_back(std::move(reader)); }
 

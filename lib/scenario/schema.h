@@ -279,6 +279,9 @@ class VisitArchive : public Archive {
   void Leave() override {}
 };
 
+// A key naming a robot: its id 1..followers (any id >= 1 when followers is 0), else InputError.
+int RobotId(YamlReader& parent, const std::string& key, int followers);
+
 // Text of a number as the resolved YAML writes it (17 significant digits, shortest form).
 std::string NumberText(double v);
 
