@@ -8,11 +8,12 @@ build="${CONCORD_BUILD_DIR:-$root/build}"
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev liblapack-dev
-  libsundials-dev libsuitesparse-dev
+  libsundials-dev libsuitesparse-dev libspectra-dev libhdf5-dev
   coinor-libipopt-dev libnlopt-cxx-dev
   libboost-dev libboost-test-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   gnuplot-nox
+  python3-numpy python3-scipy python3-h5py
   libopenmpi-dev openmpi-bin
   chromium
 )
