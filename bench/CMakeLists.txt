@@ -4,5 +4,6 @@ foreach(src ${CONCORD_BENCH_SOURCES})
   get_filename_component(stem ${src} NAME_WE)
   add_executable(${stem} ${src})
   target_link_libraries(${stem} PRIVATE concord::studies)
-  target_compile_definitions(${stem} PRIVATE CONCORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(${stem} PRIVATE CONCORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                            CONCORD_BINARY="$<TARGET_FILE:concord>")
 endforeach()

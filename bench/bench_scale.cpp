@@ -1,0 +1,324 @@
+// Scale: concord against the NumPy/SciPy peer (bench/peers/scipy_network.py) on generated
+// networks, both sides run as a user runs them (whole process, wall time and peak resident
+// memory from wait4), each at the loosest rtol of a ladder whose total ISE is within 1e-6
+// relative of concord's rtol 1e-12 reference. Prints figures; asserts nothing about speed.
+//
+//   bench_scale [--sizes 1000,10000] [--topologies knearest,random,chain] [--no-peer]
+//               [--horizon T] [--scenario FILE] [--set KEY=VALUE ...] [--keep DIR] [--plain]
+// --plain runs the scenario as written (e.g. data/paper/scenario.yaml --set faults.enabled=false):
+// the check that both sides integrate the same closed loop.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "lib/scenario/scenario.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Options {
+  std::vector<int> sizes = {1000, 10000};
+  std::vector<std::string> topologies = {"knearest", "random", "chain"};
+  bool peer = true;
+  std::optional<double> horizon;
+  std::string scenario = std::string(CONCORD_SOURCE_DIR) + "/data/scenarios/platoon.yaml";
+  std::string concord = CONCORD_BINARY;
+  std::string keep;
+  std::vector<std::string> sets;  // --set KEY=VALUE, passed on to concord
+  bool plain = false;  // the scenario as written (no generator keys): one run, N from the file
+};
+
+struct Process {
+  int exit_code = -1;
+  double wall_s = 0.0;
+  double peak_mib = 0.0;
+  std::string stdout_text;
+};
+
+// Runs argv to completion, stdout to a file; peak RSS of the child from wait4.
+Process Run(const std::vector<std::string>& argv, const fs::path& log) {
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::FILE* out = std::fopen(log.c_str(), "w");
+    if (out) dup2(fileno(out), 1), dup2(fileno(out), 2);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  int status = 0;
+  rusage ru{};
+  wait4(pid, &status, 0, &ru);
+  Process p;
+  p.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  p.peak_mib = ru.ru_maxrss / 1024.0;
+  p.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  p.stdout_text = ss.str();
+  return p;
+}
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+struct Side {
+  std::string who;
+  double rtol = 0.0;
+  Process proc;
+  double integrate_s = 0.0, ise = NAN;
+  long rhs = 0, steps = 0;
+  bool ok = false;
+};
+
+double PerRobot(const json& law, const char* key, int i) {
+  const json& v = law.at(key);
+  if (v.is_number()) return v.get<double>();
+  const std::string id = std::to_string(i);
+  return v.contains(id) ? v.at(id).get<double>() : v.at("all").get<double>();
+}
+
+// The expanded network for the peer: agents, CSR in-neighbours, pinning, gains, law options.
+void WriteNetwork(const concord::Scenario& s, const fs::path& path) {
+  const concord::Platoon p = concord::BuildPlatoon(s);
+  const int N = static_cast<int>(p.followers.size());
+  auto flat = [](const Eigen::MatrixXd& M, json& out) {  // row-major
+    for (Eigen::Index r = 0; r < M.rows(); ++r)
+      for (Eigen::Index c = 0; c < M.cols(); ++c) out.push_back(M(r, c));
+  };
+  json d;
+  d["horizon"] = s.horizon;
+  d["output_dt"] = s.integrator.output_dt;
+  d["n"] = p.leader.n();
+  d["m"] = p.leader.m();
+  json& L = d["leader"];
+  L["A"] = json::array(), L["B"] = json::array();
+  flat(p.leader.A, L["A"]);
+  flat(p.leader.B, L["B"]);
+  L["x0"] = std::vector<double>(p.leader.x0.data(), p.leader.x0.data() + p.leader.n());
+  L["u"] = std::vector<double>(p.leader_u.data(), p.leader_u.data() + p.leader.m());
+  json& F = d["followers"];
+  F["count"] = N;
+  F["vx_index"] = p.leader.vx_index;
+  for (const char* k : {"A", "B", "x0", "offset"}) F[k] = json::array();
+  json& G = d["graph"];
+  G["rows"] = json::array({0}), G["cols"] = json::array(), G["weights"] = json::array(),
+  G["pinning"] = json::array();
+  json& K = d["gains"];
+  for (const char* k : {"P", "K", "Gamma"}) K[k] = json::array();
+  const json law = concord::ToJson(s).at("law");
+  json& W = d["law"];
+  W["name"] = law.at("name");
+  for (const char* k : {"r", "phi", "c0", "beta0"}) W[k] = json::array();
+  for (int i = 1; i <= N; ++i) {
+    const concord::Agent& a = p.followers[i - 1];
+    flat(a.A, F["A"]);
+    flat(a.B, F["B"]);
+    flat(a.x0.transpose(), F["x0"]);
+    flat(a.offset.transpose(), F["offset"]);
+    for (const auto& nb : p.graph.InNeighbours(i)) {
+      G["cols"].push_back(nb.j - 1);
+      G["weights"].push_back(nb.w);
+    }
+    G["rows"].push_back(G["cols"].size());
+    G["pinning"].push_back(p.graph.g(i));
+    const concord::AgentGains& g = p.gains.robots.at(i);
+    flat(g.P, K["P"]);
+    flat(g.K, K["K"]);
+    flat(g.Gamma, K["Gamma"]);
+    for (const char* k : {"r", "phi", "c0", "beta0"}) W[k].push_back(PerRobot(law, k, i));
+  }
+  std::ofstream(path) << d.dump();
+}
+
+// Total ISE of v_x over the robots, from metrics.json or the per-robot CSV beside it.
+double TotalIse(const fs::path& out) {
+  std::ifstream in(out / "metrics.json");
+  const json m = json::parse(in);
+  if (m.contains("robots") && m["robots"].is_array()) {
+    double total = 0.0;
+    for (const auto& r : m["robots"]) total += r.at("ise").get<double>();
+    return total;
+  }
+  if (m.contains("aggregate") && m["aggregate"].contains("ise_total")) return m["aggregate"]["ise_total"];
+  return NAN;
+}
+
+Side RunConcord(const Options& o, const std::vector<std::string>& sets, double rtol, const fs::path& dir) {
+  Side side;
+  side.who = "concord", side.rtol = rtol;
+  const fs::path out = dir / fmt::format("concord_{:.0e}", rtol);
+  std::vector<std::string> argv = {o.concord, "simulate", o.scenario, "--out", out.string(), "--force", "--no-plots"};
+  for (const auto& s : sets) argv.insert(argv.end(), {"--set", s});
+  argv.insert(argv.end(), {"--set", fmt::format("integrator.rtol={}", rtol)});
+  side.proc = Run(argv, dir / "concord.log");
+  if (side.proc.exit_code != 0) return side;
+  std::ifstream in(out / "metrics.json");
+  const json m = json::parse(in);
+  const json& st = m.at("integrator").at("statistics");
+  side.integrate_s = st.at("wall_time_s");
+  side.rhs = st.at("rhs_evals");
+  side.steps = st.at("steps");
+  side.ise = TotalIse(out);
+  side.ok = m.at("integrator").at("status") == "ok";
+  return side;
+}
+
+Side RunPeer(const fs::path& network, double rtol, const fs::path& dir) {
+  Side side;
+  side.who = "scipy", side.rtol = rtol;
+  const std::string script = std::string(CONCORD_SOURCE_DIR) + "/bench/peers/scipy_network.py";
+  side.proc = Run({"/usr/bin/python3", script, network.string(), "--rtol", fmt::format("{}", rtol), "--out",
+                   (dir / "peer_trajectory.npy").string()},
+                  dir / "peer.log");
+  if (side.proc.exit_code != 0) return side;
+  const std::string text = side.proc.stdout_text;
+  const json r = json::parse(text.substr(text.rfind('{')));
+  side.ok = r.at("status") == "ok";
+  side.integrate_s = r.at("integrate_s");
+  side.rhs = r.at("rhs_evals");
+  side.ise = r.at("ise_total");
+  return side;
+}
+
+void Print(const Side& s, int N, double ref) {
+  const double err = std::abs(s.ise - ref) / std::abs(ref);
+  std::printf("  %-8s rtol %-7.0e %9.2f s %9.0f MiB %11ld %9s %10.1f ns  %.1e%s\n", s.who.c_str(), s.rtol,
+              s.proc.wall_s, s.proc.peak_mib, s.rhs, s.steps ? std::to_string(s.steps).c_str() : "-",
+              s.rhs ? 1e9 * s.integrate_s / s.rhs / N : NAN, err,
+              s.ok ? "" : fmt::format("  (failed, exit {})", s.proc.exit_code).c_str());
+  std::fflush(stdout);
+}
+
+// The loosest rtol of the ladder within 1e-6 of the reference (the last one tried otherwise).
+template <class F>
+Side Ladder(F run, int N, double ref) {
+  Side last;
+  for (double rtol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
+    last = run(rtol);
+    Print(last, N, ref);
+    if (!last.ok) break;
+    if (std::abs(last.ise - ref) <= 1e-6 * std::abs(ref)) break;
+  }
+  return last;
+}
+
+Options Parse(int argc, char** argv) {
+  Options o;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    auto next = [&]() -> std::string {
+      if (k + 1 >= argc) throw std::runtime_error(a + " needs a value");
+      return argv[++k];
+    };
+    if (a == "--sizes") {
+      o.sizes.clear();
+      for (const auto& s : Split(next())) o.sizes.push_back(std::stoi(s));
+    } else if (a == "--topologies") {
+      o.topologies = Split(next());
+    } else if (a == "--no-peer") {
+      o.peer = false;
+    } else if (a == "--horizon") {
+      o.horizon = std::stod(next());
+    } else if (a == "--scenario") {
+      o.scenario = next();
+    } else if (a == "--concord") {
+      o.concord = next();
+    } else if (a == "--set") {
+      o.sets.push_back(next());
+    } else if (a == "--plain") {
+      o.plain = true;
+      o.sizes = {0};
+      o.topologies = {"as-written"};
+    } else if (a == "--keep") {
+      o.keep = next();
+    } else {
+      throw std::runtime_error("unknown option " + a);
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Options o = Parse(argc, argv);
+  const fs::path root = o.keep.empty() ? fs::temp_directory_path() / fmt::format("bench_scale_{}", getpid())
+                                       : fs::path(o.keep);
+  fs::create_directories(root);
+  std::printf("bench_scale: %s, the proposed law, dopri5 (concord) and DOP853 (scipy), atol 1e-10, output.dt "
+              "0.1, every robot's trajectory written, noise off\n",
+              o.scenario.c_str());
+  std::map<std::string, std::vector<std::pair<int, double>>> per_step;  // topology -> (N, s per step)
+  for (const auto& topo : o.topologies) {
+    for (int N : o.sizes) {
+      std::vector<std::string> sets = {"faults.noise_sigma=0", "output.dt=0.1"};
+      if (!o.plain) sets.insert(sets.end(), {fmt::format("agents.n={}", N), "topology.generator=" + topo});
+      if (o.horizon) sets.push_back(fmt::format("horizon={}", *o.horizon));
+      sets.insert(sets.end(), o.sets.begin(), o.sets.end());
+      if (o.plain) N = concord::LoadScenario(o.scenario, sets).followers();
+      const fs::path dir = root / fmt::format("{}_{}", topo, N);
+      fs::create_directories(dir);
+      std::printf("\n%s, N = %d\n", topo.c_str(), N);
+      const Side ref = RunConcord(o, sets, 1e-12, dir);
+      std::printf("  reference: concord rtol 1e-12, %.1f s, ISE %.10g%s\n", ref.proc.wall_s, ref.ise,
+                  ref.ok ? "" : " (failed)");
+      if (!ref.ok) {
+        std::printf("%s\n", ref.proc.stdout_text.c_str());
+        continue;
+      }
+      std::printf("  %-8s %-12s %11s %13s %11s %9s %13s  %s\n", "side", "tolerance", "wall", "peak RSS", "RHS evals",
+                  "steps", "per RHS/robot", "rel. ISE error");
+      const Side c = Ladder([&](double rtol) { return RunConcord(o, sets, rtol, dir); }, N, ref.ise);
+      if (c.steps > 0) per_step[topo].push_back({N, c.integrate_s / c.steps});
+      if (!o.peer) continue;
+      // The same network, expanded, for the peer: gains as concord used them.
+      std::vector<std::string> load_sets = sets;
+      const fs::path gains = dir / fmt::format("concord_{:.0e}", 1e-12) / "gains.yaml";
+      const concord::Scenario s =
+          concord::LoadScenario(o.scenario, load_sets, fs::exists(gains) ? gains.string() : "");
+      WriteNetwork(s, dir / "network.json");
+      const Side p = Ladder([&](double rtol) { return RunPeer(dir / "network.json", rtol, dir); }, N, ref.ise);
+      if (c.ok && p.ok)
+        std::printf("  concord is %.1fx faster (whole process) with %.2fx the peer's peak memory\n",
+                    p.proc.wall_s / c.proc.wall_s, c.proc.peak_mib / p.proc.peak_mib);
+    }
+  }
+  std::printf("\nLog-log slope of concord's integration time per step against N:\n");
+  for (const auto& [topo, pts] : per_step) {
+    if (pts.size() < 2) continue;
+    const auto& [n1, t1] = pts.front();
+    const auto& [n2, t2] = pts.back();
+    std::printf("  %-9s N %d -> %d: %.2f\n", topo.c_str(), n1, n2, std::log(t2 / t1) / std::log(double(n2) / n1));
+  }
+  if (o.keep.empty()) fs::remove_all(root);
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "bench_scale: %s\n", e.what());
+  return 2;
+}
