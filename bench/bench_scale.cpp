@@ -26,6 +26,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "bench/peers/network_json.h"
 #include "lib/scenario/scenario.h"
 
 namespace fs = std::filesystem;
@@ -95,66 +96,6 @@ struct Side {
   long rhs = 0, steps = 0;
   bool ok = false;
 };
-
-double PerRobot(const json& law, const char* key, int i) {
-  const json& v = law.at(key);
-  if (v.is_number()) return v.get<double>();
-  const std::string id = std::to_string(i);
-  return v.contains(id) ? v.at(id).get<double>() : v.at("all").get<double>();
-}
-
-// The expanded network for the peer: agents, CSR in-neighbours, pinning, gains, law options.
-void WriteNetwork(const concord::Scenario& s, const fs::path& path) {
-  const concord::Platoon p = concord::BuildPlatoon(s);
-  const int N = static_cast<int>(p.followers.size());
-  auto flat = [](const Eigen::MatrixXd& M, json& out) {  // row-major
-    for (Eigen::Index r = 0; r < M.rows(); ++r)
-      for (Eigen::Index c = 0; c < M.cols(); ++c) out.push_back(M(r, c));
-  };
-  json d;
-  d["horizon"] = s.horizon;
-  d["output_dt"] = s.integrator.output_dt;
-  d["n"] = p.leader.n();
-  d["m"] = p.leader.m();
-  json& L = d["leader"];
-  L["A"] = json::array(), L["B"] = json::array();
-  flat(p.leader.A, L["A"]);
-  flat(p.leader.B, L["B"]);
-  L["x0"] = std::vector<double>(p.leader.x0.data(), p.leader.x0.data() + p.leader.n());
-  L["u"] = std::vector<double>(p.leader_u.data(), p.leader_u.data() + p.leader.m());
-  json& F = d["followers"];
-  F["count"] = N;
-  F["vx_index"] = p.leader.vx_index;
-  for (const char* k : {"A", "B", "x0", "offset"}) F[k] = json::array();
-  json& G = d["graph"];
-  G["rows"] = json::array({0}), G["cols"] = json::array(), G["weights"] = json::array(),
-  G["pinning"] = json::array();
-  json& K = d["gains"];
-  for (const char* k : {"P", "K", "Gamma"}) K[k] = json::array();
-  const json law = concord::ToJson(s).at("law");
-  json& W = d["law"];
-  W["name"] = law.at("name");
-  for (const char* k : {"r", "phi", "c0", "beta0"}) W[k] = json::array();
-  for (int i = 1; i <= N; ++i) {
-    const concord::Agent& a = p.followers[i - 1];
-    flat(a.A, F["A"]);
-    flat(a.B, F["B"]);
-    flat(a.x0.transpose(), F["x0"]);
-    flat(a.offset.transpose(), F["offset"]);
-    for (const auto& nb : p.graph.InNeighbours(i)) {
-      G["cols"].push_back(nb.j - 1);
-      G["weights"].push_back(nb.w);
-    }
-    G["rows"].push_back(G["cols"].size());
-    G["pinning"].push_back(p.graph.g(i));
-    const concord::AgentGains& g = p.gains.robots.at(i);
-    flat(g.P, K["P"]);
-    flat(g.K, K["K"]);
-    flat(g.Gamma, K["Gamma"]);
-    for (const char* k : {"r", "phi", "c0", "beta0"}) W[k].push_back(PerRobot(law, k, i));
-  }
-  std::ofstream(path) << d.dump();
-}
 
 // Total ISE of v_x over the robots, from metrics.json or the per-robot CSV beside it.
 double TotalIse(const fs::path& out) {
@@ -302,7 +243,7 @@ int main(int argc, char** argv) try {
       const fs::path gains = dir / fmt::format("concord_{:.0e}", 1e-12) / "gains.yaml";
       const concord::Scenario s =
           concord::LoadScenario(o.scenario, load_sets, fs::exists(gains) ? gains.string() : "");
-      WriteNetwork(s, dir / "network.json");
+      concord::bench::WriteNetworkJson(s, (dir / "network.json").string());
       const Side p = Ladder([&](double rtol) { return RunPeer(dir / "network.json", rtol, dir); }, N, ref.ise);
       if (c.ok && p.ok)
         std::printf("  concord is %.1fx faster (whole process) with %.2fx the peer's peak memory\n",
