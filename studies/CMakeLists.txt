@@ -6,6 +6,10 @@ if(MPI_CXX_FOUND)
   target_link_libraries(concord_studies PUBLIC MPI::MPI_CXX)
 endif()
 target_link_libraries(concord_studies PUBLIC concord::synthesis nlohmann_json::nlohmann_json fmt::fmt)
+# HDF5's C API writes trajectory.h5 (studies/common/trajectory_hdf5.cpp; no header of ours includes
+# it). The CXX component: the C one needs the C language enabled, here and in every consumer.
+find_package(HDF5 REQUIRED COMPONENTS CXX)
+target_link_libraries(concord_studies PRIVATE HDF5::HDF5)
 # Only common.cpp sees the version, the source path and where data/ is installed relative to the
 # executable (so the other objects do not depend on where the tree is checked out).
 file(RELATIVE_PATH CONCORD_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/concord)

@@ -1,4 +1,3 @@
-#include "lib/network/state_layout.h"
 #include "lib/network/simulation.h"
 
 #include <algorithm>
@@ -11,6 +10,9 @@
 #include <fmt/format.h>
 
 #include "lib/network/network.h"
+#include "lib/network/simulation_metrics.h"
+#include "lib/network/state_layout.h"
+#include "solvers/common/errors.h"
 #include "solvers/ode/driver.h"
 
 namespace concord {
@@ -71,15 +73,16 @@ std::string EdgeText(const TopologyEdit::Edge& e, bool weighted) {
   return fmt::format("[{}, {}]", e.i, e.j);
 }
 
-// Appends each output sample to the trajectory, with the controls of the current observer (a
-// PlatoonSystem of its own, so it never disturbs the integrator's; controls do not depend on the
-// faults, so it needs no segment).
-class TrajectorySink final : public ode::OutputSink {
+// Keeps every sample in r.trajectory (the in-memory path: the paper study, sweeps, verify).
+class TrajectoryRecorder final : public SampleSink {
  public:
-  explicit TrajectorySink(Trajectory& tr) : tr_(tr) {}
-  void Observe(PlatoonSystem& observer) { observer_ = &observer; }
-  void Sample(double t, const double* y, const double* q) override {
-    const double* u = observer_->Controls(t, y);
+  TrajectoryRecorder(Trajectory& tr, std::size_t expected) : tr_(tr) {
+    tr.t.reserve(expected);
+    tr.y.reserve(expected * tr.state_size);
+    tr.u.reserve(expected * tr.inputs);
+    tr.q.reserve(expected * tr.quadratures);
+  }
+  void Sample(double t, const double* y, const double* u, const double* q) override {
     tr_.t.push_back(t);
     tr_.y.insert(tr_.y.end(), y, y + tr_.state_size);
     tr_.q.insert(tr_.q.end(), q, q + tr_.quadratures);
@@ -88,6 +91,22 @@ class TrajectorySink final : public ode::OutputSink {
 
  private:
   Trajectory& tr_;
+};
+
+// Gives each output sample, with the controls of the current observer (a PlatoonSystem of its
+// own, so it never disturbs the integrator's; controls do not depend on the faults, so it needs
+// no segment), to every sink in order.
+class TrajectorySink final : public ode::OutputSink {
+ public:
+  explicit TrajectorySink(std::vector<SampleSink*> sinks) : sinks_(std::move(sinks)) {}
+  void Observe(PlatoonSystem& observer) { observer_ = &observer; }
+  void Sample(double t, const double* y, const double* q) override {
+    const double* u = observer_->Controls(t, y);
+    for (SampleSink* s : sinks_) s->Sample(t, y, u, q);
+  }
+
+ private:
+  std::vector<SampleSink*> sinks_;
   PlatoonSystem* observer_ = nullptr;
 };
 
@@ -108,6 +127,8 @@ class PiecewiseRun final : public ode::EventHandler {
   void Run(std::vector<double> y0, TrajectorySink& sink, std::vector<double>& q_total,
            std::vector<double>& peak_u);
   ode::EventAction OnEvent(const ode::Event& event, ode::EventContext& context) override;
+  // Where the steady state would start if isolation were armed now: the last band entry of all.
+  std::optional<double> SteadyCandidate() const { return all_in_since_; }
 
  private:
   enum Source { kEdits = 0, kArming = 1 };  // time-event sources, in the order they are added
@@ -406,49 +427,37 @@ void PiecewiseRun::ApplyEdits(double t) {
   }
 }
 
-// The first time every follower has been inside the band for dwell seconds, on the samples.
-std::optional<double> SampledConvergence(const Trajectory& tr, const Platoon& p, double band, double dwell) {
-  const int N = static_cast<int>(p.followers.size());
-  std::optional<double> since;
-  for (std::size_t k = 0; k < tr.size(); ++k) {
-    bool all = true;
-    for (int i = 1; i <= N && all; ++i) {
-      const int vx = p.followers[i - 1].vx_index;
-      all = std::abs(tr.Y(k, p.leader.n() * i + vx) - tr.Y(k, vx)) <= band;
-    }
-    if (!all) {
-      since.reset();
-    } else {
-      if (!since) since = tr.t[k];
-      if (tr.t[k] - *since >= dwell) return since;
-    }
-  }
-  return std::nullopt;
-}
-
-// Integrates the closed loop over the horizon into r (trajectory, integration result, piece
-// records); the run's quadratures (piecewise runs) and the peaks of ||u_i|| come back too.
+// Integrates the closed loop over the horizon into r (integration result, piece records), the
+// samples going to sinks (the in-memory trajectory among them when kept) and to metrics; the
+// run's quadratures (piecewise runs) and the peaks of ||u_i|| come back too.
 void RunClosedLoop(const Scenario& s, Platoon& platoon, ControlLaw& law, SimulationResult& r,
-                   std::vector<double>& q_total, std::vector<double>& peak_u) {
-  const int N = static_cast<int>(platoon.followers.size());
-  std::vector<double> y0;
+                   const SimulationOptions& options, OnlineMetrics& metrics, std::vector<double>& q_total,
+                   std::vector<double>& peak_u) {
   Trajectory& tr = r.trajectory;
+  std::vector<double> y0;
   {
     PlatoonSystem probe(platoon, law);
     y0 = probe.InitialState();
-    tr.state_size = probe.StateSize();
+    CONCORD_THROW_UNLESS(probe.StateSize() == tr.state_size, "the state layout disagrees with the system's size");
   }
-  tr.inputs = N * r.m;
-  tr.quadratures = kMetricCount * N;
-  const std::size_t expected = static_cast<std::size_t>(s.horizon / s.integrator.output_dt) + 2;
-  tr.t.reserve(expected);
-  tr.y.reserve(expected * tr.state_size);
-  tr.u.reserve(expected * tr.inputs);
-  tr.q.reserve(expected * tr.quadratures);
-  TrajectorySink sink(tr);
+  std::optional<TrajectoryRecorder> recorder;
+  std::vector<SampleSink*> sinks;
+  if (options.keep_trajectory) {
+    recorder.emplace(tr, static_cast<std::size_t>(s.horizon / s.integrator.output_dt) + 2);
+    sinks.push_back(&*recorder);
+  }
+  sinks.push_back(&metrics);
+  for (SampleSink* sink : options.sinks) {
+    sink->Begin(r);
+    sinks.push_back(sink);
+  }
+  TrajectorySink sink(sinks);
   if (r.events.piecewise) {
     PiecewiseRun run(s, platoon, law, r);
+    if (s.isolation.enabled) metrics.SetCandidateSource([&run] { return run.SteadyCandidate(); });
     run.Run(y0, sink, q_total, peak_u);
+    metrics.Finish();  // while the run's candidate can still be asked
+    metrics.SetCandidateSource({});
     return;
   }
   PlatoonSystem system(platoon, law);
@@ -456,6 +465,7 @@ void RunClosedLoop(const Scenario& s, Platoon& platoon, ControlLaw& law, Simulat
   sink.Observe(observer);
   ode::Driver driver(s.integrator);
   r.integration = driver.Run(system, 0.0, s.horizon, y0, sink);
+  metrics.Finish();
   peak_u = system.peak_u();
 }
 
@@ -483,105 +493,9 @@ Phases FaultPhases(const Platoon& platoon, double horizon, double t_end) {
   return ph;
 }
 
-double NormU(const Trajectory& tr, std::size_t k, int i, int m) {
-  double uu = 0.0;
-  for (int j = 0; j < m; ++j) uu += tr.U(k, (i - 1) * m + j) * tr.U(k, (i - 1) * m + j);
-  return std::sqrt(uu);
-}
-
-// Section II.C: the fault windows as written, and the steady-state criterion on the run. e holds
-// robot i's error v_xi - v_x0 on the samples; t_last ends its participation.
-FaultClass ClassifyFault(int i, const Scenario& s, const Platoon& platoon, const SimulationResult& r,
-                         const std::vector<double>& e, double t_last, bool isolated,
-                         const std::optional<double>& steady_from) {
-  const Trajectory& tr = r.trajectory;
-  const int vx = platoon.followers[i - 1].vx_index;
-  FaultClass fc;
-  for (const auto& sig : platoon.faults.signals()) {
-    if (sig.robot != i || sig.severity == 0.0) continue;
-    if (std::isinf(sig.t_off)) fc.windows = "permanent";
-    else if (fc.windows == "none") fc.windows = "intermittent";
-  }
-  fc.from = steady_from;
-  if (!steady_from) return fc;
-  const double thr = s.isolation.threshold.at(i);
-  for (std::size_t k = 0; k < tr.size(); ++k) {
-    if (tr.t[k] < *steady_from || tr.t[k] > t_last) continue;
-    const double sig = s.isolation.signal == IsolationSignal::kU ? NormU(tr, k, i, r.m) : std::abs(tr.Y(k, StateLayoutOf(r).Robot(i, vx)));
-    fc.peak_signal = std::max(fc.peak_signal, sig);
-    fc.peak_error = std::max(fc.peak_error, std::abs(e[k]));
-  }
-  for (const auto& rec : r.events.isolations)
-    if (rec.robot == i) fc.peak_signal = std::max(fc.peak_signal, rec.signal);
-  if (isolated || fc.peak_signal >= thr) {
-    fc.steady_state = "permanent";
-  } else if (fc.peak_error > s.metrics.band) {
-    fc.steady_state = "intermittent";
-  } else {
-    fc.steady_state = "none";
-  }
-  return fc;
-}
-
-// Robot i's metrics: the integrals (up to its withdrawal, if it withdrew), the peak of ||u_i||,
-// the convergence per phase and the class of its fault.
-RobotMetrics MetricsOf(int i, const Scenario& s, const Platoon& platoon, const SimulationResult& r,
-                       const std::vector<double>& q_total, double peak_u, const Phases& ph,
-                       const std::optional<double>& steady_from) {
-  const Trajectory& tr = r.trajectory;
-  const std::size_t K = tr.size();
-  const int vx = platoon.followers[i - 1].vx_index;
-  RobotMetrics rm;
-  rm.id = i;
-  const double* q = nullptr;
-  if (r.events.piecewise && r.ok()) {
-    q = q_total.data() + kMetricCount * (i - 1);
-  } else if (K > 0) {
-    q = tr.q.data() + (K - 1) * tr.quadratures + kMetricCount * (i - 1);
-  }
-  if (q) {
-    rm.ise_horizon = q[kIseV];
-    rm.iae_horizon = q[kIaeV];
-  }
-  for (const auto& rec : r.events.isolations) {
-    if (rec.robot != i) continue;
-    rm.isolated_at = rec.t;
-    q = rec.metrics.data();  // a withdrawn robot's metrics stop at its withdrawal
-  }
-  if (q) {
-    rm.ise = q[kIseV];
-    rm.iae = q[kIaeV];
-    rm.ise_p = q[kIseP];
-    rm.iae_p = q[kIaeP];
-    rm.energy = q[kEnergy];
-  }
-  const double t_last = rm.isolated_at.value_or(s.horizon);
-  rm.peak_u = peak_u;
-  std::vector<double> e(K), ti, ei;  // ti, ei: the samples while the robot takes part
-  for (std::size_t k = 0; k < K; ++k) {
-    rm.peak_u = std::max(rm.peak_u, NormU(tr, k, i, r.m));  // the output grid counts as steps too
-    e[k] = tr.Y(k, StateLayoutOf(r).Robot(i, vx)) - tr.Y(k, vx);
-    if (tr.t[k] <= t_last) {
-      ti.push_back(tr.t[k]);
-      ei.push_back(e[k]);
-    }
-  }
-  // A withdrawn robot has no phase that starts after its withdrawal.
-  std::vector<double> starts_i, ends_i;
-  for (std::size_t p = 0; p < ph.starts.size(); ++p)
-    if (ph.starts[p] < t_last || !rm.isolated_at) {
-      starts_i.push_back(ph.starts[p]);
-      ends_i.push_back(std::min(ph.ends[p], t_last));
-    }
-  rm.convergence = ConvergenceTimes(rm.isolated_at ? ti : tr.t, rm.isolated_at ? ei : e, s.metrics.band,
-                                    starts_i, ends_i);
-  rm.fault = ClassifyFault(i, s, platoon, r, e, t_last, rm.isolated_at.has_value(), steady_from);
-  return rm;
-}
-
 }  // namespace
 
-SimulationResult Simulate(const Scenario& s) {
+SimulationResult Simulate(const Scenario& s, const SimulationOptions& options) {
   Platoon platoon = BuildPlatoon(s);
   const int n = platoon.leader.n(), m = platoon.leader.m();
   auto law = MakeLaw(s.law, n, m);
@@ -595,17 +509,22 @@ SimulationResult Simulate(const Scenario& s) {
   r.readings = law->Readings();
   r.events.options = s.isolation;
   r.events.piecewise = s.isolation.enabled || !s.topology_edits.empty();
+  Trajectory& tr = r.trajectory;
+  tr.state_size = StateLayout(n, N, static_cast<int>(r.adaptive_names.size())).size();
+  tr.inputs = N * m;
+  tr.quadratures = kMetricCount * N;
+  // Phases from the windows as written (the faults of the platoon as built).
+  const Phases ph = FaultPhases(platoon, s.horizon, s.horizon);
+  OnlineMetrics metrics(s, platoon, m, StateLayoutOf(r), ph.starts, ph.ends, r.events);
   std::vector<double> peak_u(N, 0.0), q_total;
-  RunClosedLoop(s, platoon, *law, r, q_total, peak_u);
+  RunClosedLoop(s, platoon, *law, r, options, metrics, q_total, peak_u);
   r.events.graph_end = platoon.graph;
 
-  const Trajectory& tr = r.trajectory;
-  const Phases ph = FaultPhases(platoon, s.horizon, tr.t.empty() ? 0.0 : tr.t.back());
+  const double t_end = metrics.samples() ? metrics.last_t() : 0.0;
   const std::optional<double> steady_from =
-      s.isolation.enabled ? r.events.converged_at
-                          : SampledConvergence(tr, platoon, s.metrics.band, s.isolation.dwell);
+      s.isolation.enabled ? r.events.converged_at : metrics.SampledSteadyFrom();
   for (int i = 1; i <= N; ++i)
-    r.robots.push_back(MetricsOf(i, s, platoon, r, q_total, peak_u[i - 1], ph, steady_from));
+    r.robots.push_back(metrics.Robot(i, r, q_total, peak_u[i - 1], steady_from, t_end));
   return r;
 }
 

@@ -109,7 +109,26 @@ struct SimulationResult {
   bool ok() const { return integration.ok(); }
 };
 
-SimulationResult Simulate(const Scenario& scenario);
+// Receives every output sample of a run while it integrates (streaming writers, plots, the
+// in-memory trajectory): memory independent of the horizon unless a sink keeps the samples.
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  // Once, before the first sample: r's sizes (n, m, followers, adaptive_names, the trajectory's
+  // state_size, inputs and quadratures) are set.
+  virtual void Begin(const SimulationResult& r) {}
+  // y: the state (Trajectory's layout), u: the N * m controls, q: the metric quadratures so far.
+  virtual void Sample(double t, const double* y, const double* u, const double* q) = 0;
+};
+
+struct SimulationOptions {
+  bool keep_trajectory = true;    // false: r.trajectory holds the sizes only (streaming runs)
+  std::vector<SampleSink*> sinks;  // called in order, after the trajectory is recorded
+};
+
+// The metrics (convergence, fault class, peaks) are computed from the samples as they come, so
+// they are the same whichever sinks run and whether the trajectory is kept.
+SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options = {});
 
 // Phase convergence of a sampled error signal (linear interpolation between samples).
 std::vector<PhaseConvergence> ConvergenceTimes(const std::vector<double>& t,

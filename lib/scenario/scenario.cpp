@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
@@ -339,10 +340,82 @@ void SerializeIntegrator(Archive& a, Scenario& s) {
                          " only; " + o.name + " ignores it");
 }
 
+// Whether to visit an output key: always, except writing its default (a scenario that does not
+// use the key keeps the resolved YAML and the JSON it had before the key existed).
+bool VisitOutputKey(Archive& a, bool is_default) {
+  return a.reading() || !is_default ||
+         (dynamic_cast<YamlWriteArchive*>(&a) == nullptr && dynamic_cast<JsonWriteArchive*>(&a) == nullptr);
+}
+
+// "1-100, 250": ascending ids, runs of consecutive ids as a range.
+std::string RobotRangesText(const std::vector<int>& ids) {
+  std::string out;
+  for (std::size_t k = 0; k < ids.size();) {
+    std::size_t e = k;
+    while (e + 1 < ids.size() && ids[e + 1] == ids[e] + 1) ++e;
+    out += (out.empty() ? "" : ", ") + (e == k ? std::to_string(ids[k]) : fmt::format("{}-{}", ids[k], ids[e]));
+    k = e + 1;
+  }
+  return out;
+}
+
+// output.robots: all | a list of ids and ranges ([1, 5, 10-20]) | the same as one text ("1-100, 250").
+std::vector<int> ReadRobotRanges(Archive& a, const YAML::Node& node) {
+  const int N = a.followers();
+  const char* expected = "expected all, or robot ids and ranges of them: [1, 5, 10-20] or \"1-100, 250\"";
+  std::vector<std::string> items;
+  if (node.IsSequence()) {
+    for (const auto& e : node) {
+      if (!e.IsScalar()) a.Fail("robots", expected);
+      items.push_back(e.Scalar());
+    }
+  } else if (node.IsScalar()) {
+    if (node.Scalar() == "all") return {};
+    std::string text = node.Scalar();
+    for (std::size_t at = 0; at <= text.size();) {
+      const std::size_t comma = std::min(text.find(',', at), text.size());
+      items.push_back(text.substr(at, comma - at));
+      at = comma + 1;
+    }
+  } else {
+    a.Fail("robots", expected);
+  }
+  std::vector<int> ids;
+  for (std::string item : items) {
+    item.erase(0, item.find_first_not_of(" "));
+    item.erase(item.find_last_not_of(" ") + 1);
+    int lo = 0, hi = 0;
+    char dash = 0, extra = 0;
+    const int got = std::sscanf(item.c_str(), "%d %c %d %c", &lo, &dash, &hi, &extra);
+    if (got == 1 && item.find_first_not_of("0123456789") == std::string::npos) hi = lo;
+    else if (!(got == 3 && dash == '-')) a.Fail("robots", fmt::format("{}, found \"{}\"", expected, item));
+    if (lo < 1 || hi > N || lo > hi)
+      a.Fail("robots", fmt::format("expected robot ids 1..{} (ascending ranges), found \"{}\"", N, item));
+    for (int i = lo; i <= hi; ++i) ids.push_back(i);
+  }
+  if (ids.empty()) a.Fail("robots", std::string(expected) + ", found an empty list");
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  if (static_cast<int>(ids.size()) == N) ids.clear();  // every robot
+  return ids;
+}
+
 void SerializeOutput(Archive& a, Scenario& s) {
+  OutputOptions& o = s.output;
   a.Number("dt", s.integrator.output_dt, Positive());
   if (a.reading() && s.integrator.output_dt > s.horizon)
     a.Fail("dt", fmt::format("the output step {} is longer than the horizon {}", s.integrator.output_dt, s.horizon));
+  if (a.reading()) {
+    if (a.Has("robots")) o.robots = ReadRobotRanges(a, a.reader()->Node("robots"));
+  } else if (VisitOutputKey(a, o.robots.empty())) {
+    std::string text = o.robots.empty() ? "all" : RobotRangesText(o.robots);
+    a.Text("robots", text);
+  }
+  if (VisitOutputKey(a, o.decimate == 1))
+    a.Integer("decimate", o.decimate, IntegerAtLeast(1, "expected an integer >= 1 (every k-th output point)"));
+  if (VisitOutputKey(a, o.format == TrajectoryFormat::kAuto))
+    a.Enum("format", o.format,
+           {{TrajectoryFormat::kAuto, "auto"}, {TrajectoryFormat::kCsv, "csv"}, {TrajectoryFormat::kHdf5, "hdf5"}});
 }
 
 void SerializeEdit(Archive& a, TopologyEdit& e, double horizon) {

@@ -17,6 +17,7 @@
 #include "lib/laws/registry.h"
 #include "lib/network/network.h"
 #include "lib/model/per_robot.h"
+#include "lib/scenario/output_options.h"
 #include "lib/scenario/schema.h"
 #include "solvers/ode/integrator.h"
 
@@ -106,6 +107,7 @@ struct Scenario {
   IsolationOptions isolation;
   std::vector<TopologyEdit> topology_edits;  // sorted by t (file order within one t)
   ode::IntegratorOptions integrator;
+  OutputOptions output;   // what the trajectory file records (output.dt: integrator.output_dt)
   std::vector<std::string> warnings;  // e.g. an uncontrollable robot, an allowed graph without tree
 
   int followers() const { return static_cast<int>(robots.size()); }

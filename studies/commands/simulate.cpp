@@ -8,6 +8,7 @@
 #include "studies/commands/commands.h"
 #include "studies/common/common.h"
 #include "studies/common/output_dir.h"
+#include "studies/common/progress.h"
 #include "studies/report/plots.h"
 #include "studies/common/simulate_outputs.h"
 
@@ -60,8 +61,14 @@ int RunSimulate(const SimulateOptions& o) {
     throw InputError("--plots", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox); pass --no-plots to skip plots");
   OutputDir out(o.out, o.force);
   for (const auto& w : s.warnings) std::cerr << "concord: warning: " << w << "\n";
-  const SimulationResult r = Simulate(s);
-  WriteSimulationOutputs(out.path(), s, r, o.plots);
+  // The trajectory file is written while the run integrates; the rest once it is done.
+  StreamedOutputs files(out.path(), s, o.plots);
+  SimulationOptions options = files.Options();
+  RunProgress progress("simulate", s.horizon);
+  options.sinks.push_back(&progress);
+  const SimulationResult r = Simulate(s, options);
+  progress.Finish();
+  files.Finish(r);
   out.Commit();
   if (!o.quiet) {
     PrintMetrics(s, r);

@@ -1,10 +1,14 @@
 #include "studies/common/common.h"
 
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "solvers/versions.h"
 
@@ -136,9 +140,91 @@ nlohmann::json EventsJson(const Scenario& s, const SimulationResult& r) {
 
 }  // namespace
 
-nlohmann::json MetricsJson(const Scenario& s, const SimulationResult& r) {
+namespace {
+
+// min, max, mean and the robot of the max of one per-robot metric.
+nlohmann::json Spread(const SimulationResult& r, double RobotMetrics::*field) {
+  if (r.robots.empty()) return nullptr;
+  double lo = r.robots[0].*field, hi = lo, sum = 0.0;
+  int at = r.robots[0].id;
+  for (const auto& m : r.robots) {
+    const double v = m.*field;
+    lo = std::min(lo, v);
+    if (v > hi) {
+      hi = v;
+      at = m.id;
+    }
+    sum += v;
+  }
+  return {{"min", lo}, {"max", hi}, {"mean", sum / static_cast<double>(r.robots.size())}, {"max_robot", at}};
+}
+
+// The robots' aggregates, for metrics.json when the table itself is in file.
+nlohmann::json RobotAggregates(const SimulationResult& r, const std::string& file) {
+  std::map<std::string, int> windows, steady;
+  int isolated = 0, converged = 0;
+  std::optional<double> slowest;
+  for (const auto& m : r.robots) {
+    ++windows[m.fault.windows];
+    ++steady[m.fault.steady_state];
+    isolated += m.isolated_at.has_value();
+    if (!m.convergence.empty() && m.convergence[0].time) {
+      ++converged;
+      slowest = std::max(slowest.value_or(*m.convergence[0].time), *m.convergence[0].time);
+    }
+  }
+  return {{"file", file},
+          {"count", r.robots.size()},
+          {"ise", Spread(r, &RobotMetrics::ise)},
+          {"iae", Spread(r, &RobotMetrics::iae)},
+          {"ise_position", Spread(r, &RobotMetrics::ise_p)},
+          {"iae_position", Spread(r, &RobotMetrics::iae_p)},
+          {"control_energy", Spread(r, &RobotMetrics::energy)},
+          {"peak_u", Spread(r, &RobotMetrics::peak_u)},
+          {"ise_to_horizon", Spread(r, &RobotMetrics::ise_horizon)},
+          {"isolated", isolated},
+          {"converged_first_phase", converged},
+          {"slowest_first_phase_convergence", Optional(slowest)},
+          {"fault_class_windows", windows},
+          {"fault_class_steady_state", steady}};
+}
+
+std::string Cell(double v) { return fmt::format("{}", v); }
+std::string Cell(const std::optional<double>& v) { return v ? fmt::format("{}", *v) : ""; }
+
+}  // namespace
+
+std::string MetricsRobotsCsv(const SimulationResult& r) {
+  std::size_t phases = 0;
+  for (const auto& m : r.robots) phases = std::max(phases, m.convergence.size());
+  std::string out =
+      "id,ise,iae,ise_position,iae_position,control_energy,peak_u,ise_to_horizon,iae_to_horizon,isolated,"
+      "isolated_at,fault_windows,fault_steady_state,fault_steady_state_from,fault_peak_signal,fault_peak_error";
+  for (std::size_t p = 1; p <= phases; ++p)
+    out += fmt::format(",phase_{0}_start,phase_{0}_end,phase_{0}_convergence", p);
+  out += "\n";
+  for (const auto& m : r.robots) {
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", m.id, m.ise, m.iae, m.ise_p, m.iae_p,
+                       m.energy, m.peak_u, m.ise_horizon, m.iae_horizon, m.isolated_at ? "true" : "false",
+                       Cell(m.isolated_at), m.fault.windows, m.fault.steady_state, Cell(m.fault.from),
+                       m.fault.peak_signal, m.fault.peak_error);
+    for (std::size_t p = 0; p < phases; ++p) {
+      if (p < m.convergence.size()) {
+        const auto& c = m.convergence[p];
+        out += fmt::format(",{},{},{}", c.start, c.end, Cell(c.time));
+      } else {
+        out += ",,,";
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+nlohmann::json MetricsJson(const Scenario& s, const SimulationResult& r, const std::string& robots_file) {
   nlohmann::json robots = nlohmann::json::array();
   for (const auto& m : r.robots) {
+    if (!robots_file.empty()) break;
     nlohmann::json conv = nlohmann::json::array();
     for (const auto& c : m.convergence)
       conv.push_back({{"phase_start", c.start}, {"phase_end", c.end},
@@ -183,7 +269,7 @@ nlohmann::json MetricsJson(const Scenario& s, const SimulationResult& r) {
                             "permanent if the monitored signal reached the threshold, "
                             "intermittent if the error left the band below it, none)"},
             {"band", s.metrics.band}}},
-          {"robots", robots},
+          {"robots", robots_file.empty() ? robots : RobotAggregates(r, robots_file)},
           {"isolation", EventsJson(s, r)},
           {"warnings", warnings},
           {"scenario", ToJson(s)},

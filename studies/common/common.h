@@ -19,6 +19,10 @@ std::string SourceDir();
 nlohmann::json VersionsJson();
 nlohmann::json YamlToJson(const YAML::Node& node);
 nlohmann::json IntegrationJson(const ode::IntegrationResult& r);
-nlohmann::json MetricsJson(const Scenario& s, const SimulationResult& r);
+// metrics.json; robots_file set: the per-robot table is in that file (MetricsRobotsCsv) and
+// "robots" holds aggregates over the robots instead.
+nlohmann::json MetricsJson(const Scenario& s, const SimulationResult& r, const std::string& robots_file = "");
+// One row per robot: metrics.json's per-robot fields, the convergence as phase_k_* columns.
+std::string MetricsRobotsCsv(const SimulationResult& r);
 
 }  // namespace concord

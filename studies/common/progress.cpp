@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -65,6 +66,35 @@ void Progress::Draw(bool final) {
   }
   std::fflush(stream_);
   last_draw_ = now;
+}
+
+RunProgress::RunProgress(std::string what, double horizon, std::FILE* stream)
+    : what_(std::move(what)), horizon_(horizon), stream_(stream) {
+  const bool tty = isatty(fileno(stream)) != 0;
+  every_ = tty ? 5.0 : 10.0;
+  first_ = tty ? 5.0 : 60.0;
+  start_ = std::chrono::steady_clock::now();
+}
+
+void RunProgress::Sample(double t, const double*, const double*, const double*) {
+  t_ = t;
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (elapsed < first_ || (last_ >= 0.0 && elapsed - last_ < every_)) return;
+  Line(t, elapsed);
+}
+
+void RunProgress::Finish() {
+  if (last_ < 0.0) return;
+  Line(t_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+}
+
+void RunProgress::Line(double t, double elapsed) {
+  const double done = horizon_ > 0 ? std::clamp(t / horizon_, 0.0, 1.0) : 1.0;
+  const double left = done > 0 ? elapsed * (1.0 - done) / done : NAN;
+  std::fprintf(stream_, "%s: t = %.4g s of %.4g s (%.0f %%), %s elapsed, about %s left\n", what_.c_str(), t,
+               horizon_, 100.0 * done, Clock(elapsed).c_str(), Clock(left).c_str());
+  std::fflush(stream_);
+  last_ = elapsed;
 }
 
 }  // namespace concord

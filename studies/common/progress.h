@@ -7,6 +7,7 @@
 #include <mutex>
 #include <string>
 
+#include "lib/network/simulation.h"
 #include "studies/sweep/status.h"
 
 namespace concord {
@@ -29,6 +30,26 @@ class Progress {
   bool tty_;
   std::chrono::steady_clock::time_point start_, last_draw_;
   std::size_t last_line_done_ = 0;
+};
+
+// Progress of one long run on stderr, from its output samples: on a terminal a line every 5 s of
+// wall time once the run has lasted 5 s; otherwise (a log) every 10 s once it has lasted 60 s, so
+// that the runs of the test suite and of compare_outputs print nothing. Never in an output file.
+class RunProgress final : public SampleSink {
+ public:
+  RunProgress(std::string what, double horizon, std::FILE* stream = stderr);
+  void Sample(double t, const double* y, const double* u, const double* q) override;
+  void Finish();  // a closing line, when any was printed
+
+ private:
+  void Line(double t, double elapsed);
+  std::string what_;
+  double horizon_;
+  std::FILE* stream_;
+  double every_, first_;
+  std::chrono::steady_clock::time_point start_;
+  double last_ = -1.0;  // elapsed at the last line (< 0: none yet)
+  double t_ = 0.0;
 };
 
 }  // namespace concord
