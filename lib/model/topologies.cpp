@@ -1,17 +1,68 @@
 #include "lib/model/topologies.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include "lib/model/generators.h"
+
 namespace concord {
 
+namespace {
+
+// The grid's default width: the smallest w with w * w >= N.
+int SquareWidth(int followers) {
+  int w = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(followers))));
+  while (w * w < followers) ++w;
+  return w;
+}
+
+int KOr(const TopologyParams& p, int fallback) { return p.k > 0 ? p.k : fallback; }
+
+}  // namespace
+
 void RegisterBuiltinTopologies(Registry<TopologyPlugin>& t) {
-  t.Add({"chain", "leader -> 1 -> 2 -> ... -> N", 0, false, [](int N, std::uint64_t) { return ChainTopology(N); }});
-  t.Add({"ring", "the chain closed: robot 1 also hears robot N", 0, false,
-         [](int N, std::uint64_t) { return RingTopology(N); }});
-  t.Add({"random", "seeded (random:SEED): a spanning tree from the leader plus each ordered pair with p = 1/4", 0,
-         true, [](int N, std::uint64_t seed) { return RandomTopology(N, seed); }});
-  t.Add({"fig3", "the paper's Fig. 3, read as the chain of five followers", 5, false,
-         [](int, std::uint64_t) { return Fig3Topology(); }});
-  t.Add({"fig14", "the paper's Fig. 14: Fig. 3 plus robot 3 hearing robot 1", 5, false,
-         [](int, std::uint64_t) { return Fig14Topology(); }});
+  t.Add({.name = "chain",
+         .summary = "leader -> 1 -> 2 -> ... -> N",
+         .make = [](int N, std::uint64_t) { return ChainTopology(N); },
+         .generate = [](int N, const TopologyParams&) { return ChainTopology(N); }});
+  t.Add({.name = "ring",
+         .summary = "the chain closed: robot 1 also hears robot N",
+         .make = [](int N, std::uint64_t) { return RingTopology(N); },
+         .generate = [](int N, const TopologyParams&) { return RingTopology(N); }});
+  t.Add({.name = "random",
+         .summary = "seeded (random:SEED): a spanning tree from the leader plus each ordered pair with p = 1/4; "
+                    "as a generator: the tree plus k (default 3) seeded in-neighbours per robot",
+         .seeded = true,
+         .make = [](int N, std::uint64_t seed) { return RandomTopology(N, seed); },
+         .generate = [](int N, const TopologyParams& p) { return SparseRandomTopology(N, KOr(p, 3), p.seed); },
+         .takes_k = true,
+         .default_k = 3,
+         .uses_seed = true});
+  t.Add({.name = "knearest",
+         .summary = "robot i hears its k (default 3) nearest predecessors i-1..i-k (0: the leader)",
+         .make = [](int N, std::uint64_t) { return KNearestTopology(N, 3); },
+         .generate = [](int N, const TopologyParams& p) { return KNearestTopology(N, KOr(p, 3)); },
+         .takes_k = true,
+         .default_k = 3});
+  t.Add({.name = "tree",
+         .summary = "a k-ary tree (default k = 2) rooted at the leader: robot i hears robot (i - 1) / k",
+         .make = [](int N, std::uint64_t) { return TreeTopology(N, 2); },
+         .generate = [](int N, const TopologyParams& p) { return TreeTopology(N, KOr(p, 2)); },
+         .takes_k = true,
+         .default_k = 2});
+  t.Add({.name = "grid",
+         .summary = "rows of k robots (default: a square), each hearing its left and upper neighbours; robot 1 pinned",
+         .make = [](int N, std::uint64_t) { return GridTopology(N, SquareWidth(N)); },
+         .generate = [](int N, const TopologyParams& p) { return GridTopology(N, KOr(p, SquareWidth(N))); },
+         .takes_k = true});
+  t.Add({.name = "fig3",
+         .summary = "the paper's Fig. 3, read as the chain of five followers",
+         .followers = 5,
+         .make = [](int, std::uint64_t) { return Fig3Topology(); }});
+  t.Add({.name = "fig14",
+         .summary = "the paper's Fig. 14: Fig. 3 plus robot 3 hearing robot 1",
+         .followers = 5,
+         .make = [](int, std::uint64_t) { return Fig14Topology(); }});
 }
 
 Registry<TopologyPlugin>& Topologies() {

@@ -1,6 +1,8 @@
-// The topology registry: a named graph generator for any number of followers (chain, ring, random)
-// or a fixed graph of the paper (fig3, fig14). `topology: NAME` in a scenario, `random:SEED` for a
-// seeded one. Built-ins are registered when Topologies() is first used.
+// The topology registry: a named graph generator for any number of followers (chain, ring,
+// random, knearest, tree, grid) or a fixed graph of the paper (fig3, fig14). `topology: NAME` in
+// a scenario (`random:SEED` for the seeded dense one), or the generator form
+// `topology: {generator: NAME, k, seed, weights}` (docs/generated.md). Built-ins are registered
+// when Topologies() is first used.
 #pragma once
 
 #include <cstdint>
@@ -12,12 +14,23 @@
 
 namespace concord {
 
+// The generator form's parameters (weights are drawn afterwards, lib/model/generators.h).
+struct TopologyParams {
+  int k = 0;               // 0: the generator's default_k
+  std::uint64_t seed = 1;
+};
+
 struct TopologyPlugin {
   std::string name;
   std::string summary;
   int followers = 0;    // > 0: a fixed graph of that many followers; 0: any number
   bool seeded = false;  // takes NAME:SEED
-  std::function<Graph(int followers, std::uint64_t seed)> make;
+  std::function<Graph(int followers, std::uint64_t seed)> make;  // `topology: NAME[:SEED]`
+  // `topology: {generator: NAME, ...}`; empty: not a generator. O(N + edges).
+  std::function<Graph(int followers, const TopologyParams& params)> generate = {};
+  bool takes_k = false;    // the generator form takes k
+  int default_k = 0;       // k when none is given (0: it depends on N)
+  bool uses_seed = false;  // the generator form draws from seed
 };
 
 Registry<TopologyPlugin>& Topologies();
