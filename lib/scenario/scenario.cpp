@@ -7,21 +7,25 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "lib/model/topologies.h"
+#include "lib/scenario/sections.h"
 #include "lib/scenario/yaml_reader.h"
 #include "solvers/ode/backend.h"
 #include "solvers/common/errors.h"
 
 namespace concord {
 
-static void SerializeScenario(Archive& a, Scenario& s, const std::string& gains_override);
+static void SerializeScenario(Archive& a, Scenario& s, const LoadOptions& options);
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
 
 int ComponentIndex(Archive& a, const std::string& key, const std::string& value, int n) {
   static const std::vector<std::string> names = {"px", "py", "vx", "vy"};
@@ -37,6 +41,8 @@ int ComponentIndex(Archive& a, const std::string& key, const std::string& value,
                    fmt::format("'{}' is not a state component: expected px, py, vx, vy or an index 0..{}", value, n - 1));
 }
 
+namespace {
+
 // An optional number: visited when set (writing) or given (reading).
 void OptionalNumber(Archive& a, const std::string& key, std::optional<double>& v) {
   if (a.reading() ? !a.Has(key) : !v) return;
@@ -45,8 +51,8 @@ void OptionalNumber(Archive& a, const std::string& key, std::optional<double>& v
   v = x;
 }
 
-// mass (equation (3)) or the matrices A and B.
-void SerializeDynamics(Archive& a, Agent& agent, bool is_leader) {
+// mass (equation (3)) or the matrices A and B. drawn: a generated robot's mass, the default.
+void SerializeDynamics(Archive& a, Agent& agent, bool is_leader, std::optional<double> drawn = {}) {
   const int n = a.states(), m = a.inputs();
   if (!a.reading()) {
     if (agent.mass > 0) {
@@ -67,9 +73,9 @@ void SerializeDynamics(Archive& a, Agent& agent, bool is_leader) {
     agent.mass = 0.0;
     return;
   }
-  double mass = is_leader ? 0.1 : 1.0;
+  double mass = drawn.value_or(is_leader ? 0.1 : 1.0);
   a.Number("mass", mass, Positive());
-  if (!has_mass && !is_leader) a.Fail("mass", "required: the robot's mass (or its A and B)");
+  if (!has_mass && !is_leader && !drawn) a.Fail("mass", "required: the robot's mass (or its A and B)");
   const Agent d = DoubleIntegratorAgent(agent.id, mass);
   agent.mass = mass;
   agent.A = d.A;
@@ -102,24 +108,67 @@ void SerializeLayout(Archive& a, Agent& leader) {
     a.Fail("vx_index", fmt::format("expected an index 0..{} of the {} states, other than px_index", n - 1, n));
 }
 
-void SerializeRobot(Archive& a, Scenario& s, int i) {
+// Robot i before its keys are read: in formation, 20 m behind robot i - 1.
+void DefaultRobot(Agent& r, const Scenario& s, int i, int n) {
+  r.id = i;
+  r.px_index = s.leader.px_index;
+  r.vx_index = s.leader.vx_index;
+  r.offset = Eigen::VectorXd::Zero(n);
+  r.offset(0) = -20.0 * i;
+}
+
+void SerializeRobot(Archive& a, Scenario& s, int i, std::optional<double> drawn) {
   Agent& r = s.robots[i];
   const int n = a.states();
   const bool x0_given = !a.reading() || a.Has("x0");
-  if (a.reading()) {
-    r.id = i;
-    r.px_index = s.leader.px_index;
-    r.vx_index = s.leader.vx_index;
-    r.offset = Eigen::VectorXd::Zero(n);
-    r.offset(0) = -20.0 * i;  // robot i stands 20 m behind robot i - 1
-  }
-  SerializeDynamics(a, r, false);
+  if (a.reading()) DefaultRobot(r, s, i, n);
+  SerializeDynamics(a, r, false, drawn);
   a.Vector("x0", r.x0, n);
   a.Vector("offset", r.offset, n);
   if (!a.reading()) return;
   if (!x0_given) r.x0 = r.offset;  // at rest, in formation
   if (ControllabilityRank(r.A, r.B) < n)
     s.warnings.push_back(fmt::format("robot {}: (A, B) is not controllable (Assumption 2)", i));
+}
+
+// A generated robot the robots map does not name: its drawn mass, at rest in formation.
+void GeneratedRobot(Scenario& s, int i, double mass, int n, int m) {
+  Agent& r = s.robots[i];
+  DefaultRobot(r, s, i, n);
+  const Agent d = DoubleIntegratorAgent(i, mass);
+  r.mass = mass;
+  r.A = d.A;
+  r.B = d.B;
+  r.x0 = r.offset;
+  CONCORD_THROW_UNLESS(r.A.rows() == n && r.B.cols() == m, "generated robots have 4 states and 2 inputs");
+}
+
+// robots: every robot of 1..N (explicit), or with agents the robots named as overrides of the
+// generated ones; written back the same way (the generator, and the robots the file named).
+void SerializeRobots(Archive& a, Scenario& s) {
+  if (!s.agents) {
+    a.Section("robots", [&](Archive& rs) {
+      for (int i = 1; i <= a.followers(); ++i)
+        rs.Section(std::to_string(i), [&](Archive& r) { SerializeRobot(r, s, i, {}); });
+    });
+    return;
+  }
+  std::vector<double> masses;
+  if (a.reading()) {
+    masses = DrawMasses(s.agents->n, s.agents->seed, s.agents->mass);
+    s.robots_given.clear();
+    if (a.Has("robots"))
+      for (const auto& key : a.reader()->Map("robots").Keys()) s.robots_given.insert(std::stoi(key));
+    for (int i = 1; i <= a.followers(); ++i)
+      if (!s.robots_given.count(i)) GeneratedRobot(s, i, masses[i - 1], a.states(), a.inputs());
+  }
+  if (!a.reading() && s.robots_given.empty()) return;
+  a.Section("robots", [&](Archive& rs) {
+    for (int i : s.robots_given)
+      rs.Section(std::to_string(i), [&](Archive& r) {
+        SerializeRobot(r, s, i, a.reading() ? std::optional<double>(masses[i - 1]) : std::nullopt);
+      });
+  });
 }
 
 // topology: a registered name (random:SEED for a seeded one), or inline {pinning, edges}.
@@ -176,6 +225,18 @@ void SerializeInlineTopology(Archive& a, Scenario& s, bool& allow) {
 }
 
 void SerializeTopology(Archive& a, Scenario& s) {
+  // A map with a generator key is the generator form; any other map is an inline graph.
+  const YAML::Node node = a.reading() && a.Has("topology") ? a.reader()->Node("topology") : YAML::Node();
+  const bool generated = node.IsMap() && std::as_const(node)["generator"].IsDefined();
+  if (a.reading() ? generated : s.topology_generator.has_value()) {
+    if (a.reading()) s.topology_generator.emplace();
+    a.Section("topology", [&](Archive& t) { SerializeTopologyGenerator(t, *s.topology_generator); });
+    if (!a.reading()) return;
+    s.topology = s.topology_generator->generator;
+    s.graph = BuildGeneratedTopology(*s.topology_generator, a.followers());
+    CheckSpanningTree(a, s.graph, false, s.warnings);
+    return;
+  }
   const bool inline_graph = a.reading() ? a.Has("topology") && !a.reader()->Node("topology").IsScalar()
                                         : s.topology == "inline";
   if (inline_graph) {
@@ -192,14 +253,27 @@ void SerializeTopology(Archive& a, Scenario& s) {
 }
 
 // gains: a file, relative to the scenario file; written back as an absolute path so that the
-// resolved scenario loads from anywhere.
-void SerializeGainsFile(Archive& a, Scenario& s, const std::string& gains_override) {
+// resolved scenario loads from anywhere. Or {synthesise: {...}}: designed when loaded.
+void SerializeGainsFile(Archive& a, Scenario& s, const LoadOptions& options) {
   namespace fs = std::filesystem;
+  const std::string& gains_override = options.gains_override;
+  const bool synthesise = a.reading() ? gains_override.empty() && a.Has("gains") && a.reader()->Node("gains").IsMap()
+                                      : s.gains_synthesis.has_value();
+  if (synthesise) {
+    if (a.reading()) s.gains_synthesis.emplace();
+    a.Section("gains", [&](Archive& g) {
+      if (g.reading() && !g.Has("synthesise")) g.Fail("synthesise", "expected a gains file, or {synthesise: {form, objective, qmin, backend}}");
+      g.Section("synthesise", [&](Archive& sy) { SerializeGainsSynthesis(sy, *s.gains_synthesis); });
+    });
+    return;
+  }
   if (!a.reading()) {
+    if (s.gains_file.empty()) return;  // none (a scenario loaded for synth)
     std::string g = fs::absolute(s.gains_file).lexically_normal().string();
     a.Text("gains", g);
     return;
   }
+  if (options.gains_optional && gains_override.empty() && !a.Has("gains")) return;
   if (!gains_override.empty()) {
     s.gains_file = gains_override;
     a.Has("gains");
@@ -213,29 +287,38 @@ void SerializeGainsFile(Archive& a, Scenario& s, const std::string& gains_overri
   }
   if (!fs::exists(s.gains_file)) {
     if (!gains_override.empty()) throw InputError("--gains " + gains_override, "", "no such file");
+    if (options.gains_optional) {
+      s.warnings.push_back("gains: " + s.gains_file + " does not exist yet; every robot's gains are to be designed");
+      s.gains_file.clear();
+      return;
+    }
     a.Fail("gains", "no such file: " + s.gains_file + " (relative paths are relative to the scenario file)");
   }
 }
 
-void SerializeWindow(Archive& a, FaultSpec& f) {
+}  // namespace
+
+void SerializeWindow(Archive& a, double& t_on, double& t_off) {
   if (!a.reading()) {
     Eigen::VectorXd w(2);
-    w << f.t_on, f.t_off;
+    w << t_on, t_off;
     a.Vector("window", w, 2);
     return;
   }
   if (!a.Has("window")) a.Fail("window", "required: [t_on, t_off] (t_off may be .inf: permanent)");
   const YAML::Node wn = a.reader()->Node("window");
   if (!wn.IsSequence() || wn.size() != 2) a.Fail("window", "expected [t_on, t_off]");
-  f.t_on = AsNumber(wn[0], a.Where("window"), a.Field("window") + "[1]");
+  t_on = AsNumber(wn[0], a.Where("window"), a.Field("window") + "[1]");
   try {
-    f.t_off = wn[1].as<double>();
+    t_off = wn[1].as<double>();
   } catch (const YAML::Exception&) {
     a.Fail("window", "t_off is not a number (use .inf for a permanent fault)");
   }
-  if (std::isnan(f.t_off) || f.t_off == -kInf || f.t_off < f.t_on)
-    a.Fail("window", fmt::format("expected t_on <= t_off, found [{}, {}]", f.t_on, f.t_off));
+  if (std::isnan(t_off) || t_off == -kInf || t_off < t_on)
+    a.Fail("window", fmt::format("expected t_on <= t_off, found [{}, {}]", t_on, t_off));
 }
+
+namespace {
 
 // noise: true, or {sigma, mean, stream}; written with every value resolved.
 void SerializeNoise(Archive& a, FaultSpec& f, const FaultOptions& faults) {
@@ -266,7 +349,7 @@ void SerializeFaultSpec(Archive& a, FaultSpec& f, const FaultOptions& faults) {
   if (a.reading() && !a.Has("robot")) a.Fail("robot", fmt::format("expected a robot id 1..{}", N));
   a.Text("component", f.component);
   if (a.reading()) f.component_index = ComponentIndex(a, "component", f.component, a.states());
-  SerializeWindow(a, f);
+  SerializeWindow(a, f.t_on, f.t_off);
   OptionalNumber(a, "constant", f.constant);
   if (a.reading() ? a.Has("ramp") : f.ramp.has_value()) {
     Eigen::VectorXd ab(2);
@@ -289,23 +372,41 @@ void SerializeFaults(Archive& a, Scenario& s) {
   a.Number("noise_sigma", f.noise_sigma, AtLeast(0, "a standard deviation is >= 0"));
   a.Unsigned("seed", f.seed);
   a.Number("sample_period", f.sample_period, Positive());
-  std::size_t count = f.signals.size();
+  std::vector<std::size_t> own;  // the file's signals (writing: the placed ones are not written back)
+  for (std::size_t k = 0; k < f.signals.size(); ++k)
+    if (f.signals[k].placement == 0) own.push_back(k);
+  std::size_t count = own.size();
   a.List(
       "signals", count,
       [&](Archive& item, std::size_t k) {
         if (item.reading()) f.signals.resize(count);
-        SerializeFaultSpec(item, f.signals[k], f);
+        SerializeFaultSpec(item, f.signals[item.reading() ? k : own[k]], f);
       },
       Style::kFlow, "fault signals");
+  if (a.reading() ? a.Has("placement") : !f.placement.empty()) {
+    std::size_t groups = f.placement.size();
+    a.List(
+        "placement", groups,
+        [&](Archive& item, std::size_t k) {
+          if (item.reading()) f.placement.resize(groups);
+          SerializePlacement(item, f.placement[k]);
+        },
+        Style::kFlow, "fault placements {robots: [...] | count: K, seed, type, window}");
+  }
   if (!a.reading()) return;
+  for (std::size_t k = 0; k < f.placement.size(); ++k)
+    for (auto& sig : PlacedSignals(f.placement[k], static_cast<int>(k) + 1, a.states())) f.signals.push_back(sig);
   for (std::size_t k = 0; k < f.signals.size(); ++k) {
     const FaultSpec& sig = f.signals[k];
     if (!sig.noise) continue;
     const double span = std::min(sig.t_off, s.horizon) - std::max(sig.t_on, 0.0);
     const double samples = span / f.sample_period;
     if (samples > 1e8)
-      a.Fail("sample_period", fmt::format("noise of faults.signals[{}] would be sampled {:.3g} times over the "
-                                          "horizon (a restart each); at most 1e8", k + 1, samples));
+      a.Fail("sample_period",
+             sig.placement ? fmt::format("noise of faults.placement[{}] would be sampled {:.3g} times over the "
+                                         "horizon (a restart each); at most 1e8", sig.placement, samples)
+                           : fmt::format("noise of faults.signals[{}] would be sampled {:.3g} times over the "
+                                         "horizon (a restart each); at most 1e8", k + 1, samples));
   }
 }
 
@@ -376,11 +477,13 @@ void SerializeEdits(Archive& a, Scenario& s) {
 // The followers' ids (1..N, contiguous) and the leader's sizes fix every per-robot key and every
 // vector; they are read first.
 void ReadShape(YamlReader& top, Archive& a) {
-  if (!top.Has("robots")) top.Fail("robots", "required: a map of robot id -> {mass: ...}");
+  const bool generated = top.Has("agents");
+  if (!top.Has("robots") && !generated)
+    top.Fail("robots", "required: a map of robot id -> {mass: ...}, or agents: {generator, n, seed, mass}");
   YamlReader robots = top.Map("robots");
   const auto ids = robots.Keys();
-  if (ids.empty()) top.Fail("robots", "at least one follower is required");
-  const int N = static_cast<int>(ids.size());
+  if (ids.empty() && !generated) top.Fail("robots", "at least one follower is required");
+  const int N = generated ? GeneratedFollowers(top) : static_cast<int>(ids.size());
   for (const auto& k : ids) RobotId(robots, k, N);
   int n = 4, m = 2;
   YamlReader leader = top.Map("leader");
@@ -396,7 +499,7 @@ void ReadShape(YamlReader& top, Archive& a) {
 
 // Applies the overrides to root in place (YAML::Clone would lose the line numbers).
 Scenario ParseInPlace(YAML::Node root, const std::string& file, const std::vector<std::string>& overrides,
-                      const std::string& gains_override) {
+                      const LoadOptions& options) {
   auto src = std::make_shared<YamlSource>();
   src->file = file;
   for (const auto& o : overrides) ApplyOverride(root, o, *src);
@@ -408,8 +511,9 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file, const std::vecto
   Scenario s;
   s.file = file;
   s.overrides = overrides;
-  SerializeScenario(a, s, gains_override);
+  SerializeScenario(a, s, options);
   a.Finish();
+  if (s.gains_file.empty()) return s;  // designed later (synthesise), or by synth
   s.gains = LoadGains(s.gains_file);
   CompleteGains(s.gains, s.robots, s.law.gains_from);
   return s;
@@ -436,8 +540,8 @@ void IsolationOptions::Serialize(Archive& a) {
   });
 }
 
-// The description; gains_override (reading only) replaces the file's gains key.
-static void SerializeScenario(Archive& a, Scenario& s, const std::string& gains_override) {
+// The description; options.gains_override (reading only) replaces the file's gains key.
+static void SerializeScenario(Archive& a, Scenario& s, const LoadOptions& options) {
   if (!a.reading()) {
     a.set_followers(s.followers());
     a.set_shape(s.leader.n(), s.leader.m());
@@ -445,11 +549,13 @@ static void SerializeScenario(Archive& a, Scenario& s, const std::string& gains_
   a.Number("horizon", s.horizon, Positive());
   a.Section("leader", [&](Archive& l) { SerializeLeader(l, s); });
   a.Section("state", [&](Archive& st) { SerializeLayout(st, s.leader); });
-  a.Section("robots", [&](Archive& rs) {
-    for (int i = 1; i <= a.followers(); ++i) rs.Section(std::to_string(i), [&](Archive& r) { SerializeRobot(r, s, i); });
-  });
+  if (a.reading() ? a.Has("agents") : s.agents.has_value()) {
+    if (a.reading()) s.agents.emplace();
+    a.Section("agents", [&](Archive& g) { SerializeAgentsGenerator(g, *s.agents); });
+  }
+  SerializeRobots(a, s);
   SerializeTopology(a, s);
-  SerializeGainsFile(a, s, gains_override);
+  SerializeGainsFile(a, s, options);
   a.Section("law", s.law);
   if (a.reading())
     if (const auto& warn = Laws().Get(s.law.name).warn) warn(s.law, s.followers(), s.warnings);
@@ -466,7 +572,7 @@ static void SerializeScenario(Archive& a, Scenario& s, const std::string& gains_
   }
 }
 
-void Scenario::Serialize(Archive& a) { SerializeScenario(a, *this, ""); }
+void Scenario::Serialize(Archive& a) { SerializeScenario(a, *this, LoadOptions{}); }
 
 const char* ToString(IsolationSignal s) { return s == IsolationSignal::kU ? "u" : "vx"; }
 const char* ToString(IsolationReading r) { return r == IsolationReading::kCut ? "cut" : "stopped_broadcast"; }
@@ -482,12 +588,22 @@ double DefaultIsolationThreshold(IsolationSignal signal) {
 
 Scenario ParseScenario(const YAML::Node& root, const std::string& file, const std::vector<std::string>& overrides,
                        const std::string& gains_override) {
-  return ParseInPlace(overrides.empty() ? root : YAML::Clone(root), file, overrides, gains_override);
+  return ParseScenario(root, file, overrides, LoadOptions{gains_override});
+}
+
+Scenario ParseScenario(const YAML::Node& root, const std::string& file, const std::vector<std::string>& overrides,
+                       const LoadOptions& options) {
+  return ParseInPlace(overrides.empty() ? root : YAML::Clone(root), file, overrides, options);
 }
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides,
                       const std::string& gains_override) {
-  return ParseInPlace(LoadYamlFile(path), path, overrides, gains_override);
+  return LoadScenario(path, overrides, LoadOptions{gains_override});
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides,
+                      const LoadOptions& options) {
+  return ParseInPlace(LoadYamlFile(path), path, overrides, options);
 }
 
 FaultModel BuildFaults(const Scenario& s) {
@@ -520,6 +636,13 @@ FaultModel BuildFaults(const Scenario& s) {
 }
 
 Platoon BuildPlatoon(const Scenario& s) {
+  if (s.gains_synthesis && !s.gains_synthesis->resolved)
+    throw InputError(s.file, "gains.synthesise",
+                     "the gains are to be designed when the scenario is loaded: load it with the studies layer's "
+                     "LoadCommandScenario (studies/common/load_scenario.h), or give a gains file");
+  if (s.gains.robots.empty())
+    throw InputError(s.file, "gains", "required: a gains file (e.g. data/paper/published_gains.yaml) or "
+                                      "{synthesise: {...}}");
   Platoon p;
   p.leader = s.leader;
   p.leader_u = s.leader_u;

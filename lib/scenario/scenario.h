@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "lib/model/agent.h"
 #include "lib/model/faults.h"
 #include "lib/model/gains.h"
+#include "lib/model/generators.h"
 #include "lib/model/graph.h"
 #include "lib/laws/registry.h"
 #include "lib/network/network.h"
@@ -35,6 +37,24 @@ struct FaultSpec {
   std::optional<double> noise_sigma;  // default: faults.noise_sigma
   double noise_mean = 0.0;
   std::optional<std::uint64_t> stream;  // default: one stream per (robot, component)
+  int placement = 0;  // 0: written in signals; k: expanded from faults.placement[k] (not written back)
+};
+
+// faults.placement (docs/generated.md): one of the paper's fault types on chosen robots (robots)
+// or on count robots drawn from seed, as the paper's mirrored pair f_x = +v(t), f_y = -v(t).
+enum class FaultType { kConstant, kRamp, kNoisy };  // constant | ramp | noisy
+const char* ToString(FaultType t);
+// The paper's values (Section IV): constant a = 2, ramp 0.1 t - 2b with b = 1.5, noisy d = 1.5.
+double DefaultFaultMagnitude(FaultType t);
+
+struct FaultPlacement {
+  std::vector<int> robots;  // given, increasing; or drawn (count, seed) when the file gives count
+  int count = 0;            // > 0: robots drawn with ChooseRobots(n, count, seed)
+  std::uint64_t seed = 1;
+  FaultType type = FaultType::kConstant;
+  double t_on = 0.0, t_off = 0.0;
+  double magnitude = 2.0;  // constant: a; ramp: the offset 2b (v = slope t - magnitude); noisy: d
+  double slope = 0.1;      // ramp only
 };
 
 struct FaultOptions {
@@ -44,7 +64,39 @@ struct FaultOptions {
   double noise_sigma = 0.1;
   std::uint64_t seed = 1;
   double sample_period = 1e-3;         // the paper's T
-  std::vector<FaultSpec> signals;
+  std::vector<FaultSpec> signals;        // the file's signals, then the placed ones
+  std::vector<FaultPlacement> placement;
+};
+
+// agents: {generator, n, seed, mass} (docs/generated.md): n followers of one agent model whose
+// masses are drawn from seed (DrawMasses), in place of an explicit robots map.
+struct AgentsGenerator {
+  std::string generator = "double_integrator";  // equation (3) with a drawn mass
+  int n = 1;
+  std::uint64_t seed = 1;
+  Distribution mass;  // a number (every robot) or {distribution, min, max}
+};
+
+// topology: {generator, k, seed, weights}: a registered generator (lib/model/topologies.h).
+struct TopologyGenerator {
+  std::string generator;
+  int k = 0;               // 0: the generator's default (the grid's depends on N: not written)
+  std::uint64_t seed = 1;  // the random generator's draws and drawn weights
+  Distribution weights;    // every edge and pinning; a number, or {distribution, min, max}
+};
+
+// gains: {synthesise: {...}}: the gains are designed when the scenario is loaded. lib cannot
+// call synthesis: the studies layer resolves the request (studies/common/load_scenario.h).
+struct GainsSynthesis {
+  std::string form = "proof";
+  std::string objective = "min-trace";
+  double qmin = 1.0;
+  double epsilon = 1e-6;
+  std::string backend = "ipopt";
+  std::string algorithm = "slsqp";
+  std::string where;  // file:line:column of the section, for the refusals
+  std::map<std::string, std::string> where_by_key;  // file:line:column (or --set) of each key
+  bool resolved = false;  // the gains have been designed (gains holds them)
 };
 
 struct LyapunovOptions {
@@ -95,10 +147,14 @@ struct Scenario {
   Agent leader;
   Eigen::VectorXd leader_u;
   std::map<int, Agent> robots;  // 1..N
-  std::string topology = "fig3";  // fig3 | fig14 | inline
+  std::optional<AgentsGenerator> agents;  // set: robots generated; robots: then overrides some
+  std::set<int> robots_given;             // with agents: the robots the file's robots map names
+  std::string topology = "fig3";  // a registered name, NAME:SEED, inline, or a generator's name
+  std::optional<TopologyGenerator> topology_generator;
   Graph graph;
-  std::string gains_file;         // resolved path
-  GainSet gains;                  // completed for the scenario's robots
+  std::string gains_file;         // resolved path; "" when gains are synthesised or absent
+  std::optional<GainsSynthesis> gains_synthesis;
+  GainSet gains;                  // completed for the scenario's robots (empty until resolved)
   LawOptions law;
   FaultOptions faults;
   LyapunovOptions lyapunov;
@@ -113,13 +169,25 @@ struct Scenario {
   void Serialize(Archive& a);
 };
 
+struct LoadOptions {
+  std::string gains_override;  // replaces the scenario's gains file when not empty
+  // No gains key, or a gains file that does not exist yet, is fine (synth designs them).
+  bool gains_optional = false;
+};
+
 // Loads and validates; overrides ("KEY=VALUE") are applied to the YAML before validation, and
 // gains_override (if not empty) replaces the scenario's gains file. Throws InputError.
+// `gains: {synthesise: ...}` is recorded, not resolved: the gains stay empty until the studies
+// layer designs them (studies/common/load_scenario.h), and BuildPlatoon refuses them until then.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {},
                       const std::string& gains_override = "");
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides,
+                      const LoadOptions& options);
 Scenario ParseScenario(const YAML::Node& root, const std::string& file,
                        const std::vector<std::string>& overrides = {},
                        const std::string& gains_override = "");
+Scenario ParseScenario(const YAML::Node& root, const std::string& file, const std::vector<std::string>& overrides,
+                       const LoadOptions& options);
 
 // The effective scenario, every default written out (scenario.resolved.yaml), and the same as
 // JSON (the "scenario" of every output), from the one description.

@@ -69,10 +69,11 @@ void ListNlpSolvers(std::ostream& out) {
 }
 
 void ListTopologies(std::ostream& out) {
-  out << "topologies (topology; or inline {pinning, edges}):\n";
+  out << "topologies (topology: NAME, {generator: NAME, k, seed, weights}, or inline {pinning, edges}):\n";
   for (const auto& t : Topologies().Entries()) {
     std::string note;
     if (t.seeded) note = fmt::format(" ({0} or {0}:SEED)", t.name);
+    if (t.generate) note += t.takes_k ? " (generator, with k)" : " (generator)";
     if (t.followers > 0) note += fmt::format(" ({} followers)", t.followers);
     Line(out, t.name, t.summary + note);
   }

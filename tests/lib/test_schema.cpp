@@ -52,6 +52,12 @@ std::vector<Scenario> Variants() {
                             "faults.signals=[{robot: 2, component: vy, window: [10, .inf], ramp: [0.1, -1], noise: {sigma: 0.2, stream: 7}}]",
                             "integrator.name=cvode-bdf", "integrator.linear_solver=klu", "leader.x0=[1, 2, 0, 0]"}),
       LoadScenario(kThree),
+      // Generated networks (docs/generated.md): written back as their specification.
+      LoadScenario(kPaper, {"agents={n: 5, seed: 3, mass: {distribution: loguniform, min: 0.2, max: 10}}",
+                            "robots={2: {mass: 4}}",
+                            "topology={generator: random, k: 2, seed: 3, weights: {distribution: uniform, min: 0.5, max: 2}}",
+                            "faults.placement=[{count: 2, seed: 4, type: ramp, window: [30, 50], slope: 0.2}, "
+                            "{robots: [5], type: noisy, window: [40, .inf]}]"}),
   };
 }
 
