@@ -8,6 +8,7 @@
 #include "solvers/common/errors.h"
 #include "studies/commands/commands.h"
 #include "studies/common/common.h"
+#include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
 #include "studies/common/simulate_outputs.h"
 #include "studies/paper/claims.h"
@@ -82,7 +83,7 @@ std::optional<VerificationSummary> WriteVerify(const Study& st, const ReproduceO
   if (!st.verify) return std::nullopt;
   std::cerr << "reproduce: verifying Theorem 1's conditions on the base scenario ...\n";
   fs::create_directories(out.path() / "verify");
-  return WriteVerification(out.path() / "verify", LoadScenario(st.base, o.sets), {{"by", "reproduce all"}}, nullptr);
+  return WriteVerification(out.path() / "verify", LoadCommandScenario(st.base, o.sets), {{"by", "reproduce all"}}, nullptr);
 }
 
 nlohmann::json ReproduceJson(const ReproduceOptions& o, const ReproduceIndex& x) {

@@ -7,6 +7,7 @@
 #include "solvers/versions.h"
 #include "studies/commands/commands.h"
 #include "studies/common/common.h"
+#include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
 #include "studies/report/plots.h"
 #include "studies/common/simulate_outputs.h"
@@ -55,7 +56,7 @@ void PrintEvents(const EventLog& ev) {
 
 int RunSimulate(const SimulateOptions& o) {
   // Validate everything the user gave before any output exists.
-  const Scenario s = LoadScenario(o.scenario, o.sets, o.gains);
+  const Scenario s = LoadCommandScenario(o.scenario, o.sets, o.gains);
   if (o.plots && !GnuplotAvailable())
     throw InputError("--plots", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox); pass --no-plots to skip plots");
   OutputDir out(o.out, o.force);

@@ -15,6 +15,7 @@
 #include "solvers/common/errors.h"
 #include "solvers/common/names.h"
 #include "studies/commands/commands.h"
+#include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
 #include "studies/common/progress.h"
 #include "studies/report/plots.h"
@@ -66,7 +67,7 @@ SweepPlan PlanSweep(const SweepOptions& o) {
   plan.points = ExpandPoints(plan.spec);
   if (plan.points.empty()) throw InputError(o.spec, "axes", "the spec has no points");
   plan.base_root = LoadYamlFile(plan.spec.base);
-  plan.base = ParseScenario(plan.base_root, plan.spec.base, plan.spec.sets);
+  plan.base = ParseCommandScenario(plan.base_root, plan.spec.base, plan.spec.sets);
   plan.columns = SweepColumns(plan.spec, plan.base.followers());
   CheckHeatmapColumns(plan, o.spec);
   plan.plots = o.plots && !plan.spec.heatmaps.empty();

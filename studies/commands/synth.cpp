@@ -9,6 +9,7 @@
 #include "solvers/linalg/certificates.h"
 #include "studies/commands/commands.h"
 #include "studies/common/common.h"
+#include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
 #include "synthesis/network_r.h"
 #include "synthesis/request.h"
@@ -175,7 +176,8 @@ struct GainsOut {
 }  // namespace
 
 int RunSynth(const SynthCommandOptions& o) {
-  const Scenario s = LoadScenario(o.scenario, o.sets);
+  // No gains are needed: synth designs them (robots it does not design keep the scenario's).
+  const Scenario s = LoadCommandScenario(o.scenario, o.sets, "", /*gains_optional=*/true);
   // Validate the request before any output exists.
   const synthesis::ResolvedRequest request = synthesis::ResolveRequest(
       {o.form, o.objective, o.qmin, o.epsilon, o.normalise, o.backend, o.algorithm, o.gain_convention}, {});

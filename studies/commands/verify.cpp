@@ -9,6 +9,7 @@
 #include "lib/scenario/scenario.h"
 #include "studies/commands/commands.h"
 #include "studies/common/common.h"
+#include "studies/common/load_scenario.h"
 #include "studies/verify/conditions.h"
 #include "studies/common/output_dir.h"
 #include "studies/report/plots.h"
@@ -79,7 +80,7 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
 }
 
 int RunVerify(const VerifyOptions& o) {
-  const Scenario s = LoadScenario(o.scenario, o.sets, o.gains);
+  const Scenario s = LoadCommandScenario(o.scenario, o.sets, o.gains);
   if (!GnuplotAvailable())
     throw InputError("verify", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox): the report needs it");
   OutputDir out(o.out, o.force);

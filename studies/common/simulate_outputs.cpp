@@ -7,6 +7,7 @@
 
 #include "lib/network/state_layout.h"
 #include "studies/common/common.h"
+#include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
 #include "studies/report/plots.h"
 
@@ -106,6 +107,7 @@ void WriteSimulationOutputs(const std::filesystem::path& dir, const Scenario& s,
   WriteText(dir / "trajectory.csv", TrajectoryCsv(r));
   WriteText(dir / "scenario.resolved.yaml",
             "# The effective scenario of this run: every default written out.\n" + ToYamlString(s));
+  WriteDesignedGains(dir, s);  // gains.synthesise: the gains designed when loaded
   if (plots && !r.trajectory.t.empty()) WritePlots(dir / "plots", s, r);
 }
 

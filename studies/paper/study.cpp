@@ -7,6 +7,7 @@
 #include "solvers/common/errors.h"
 #include "lib/scenario/yaml_reader.h"
 #include "studies/common/common.h"
+#include "studies/common/load_scenario.h"
 
 namespace concord {
 
@@ -64,7 +65,7 @@ void AddRun(Study& st, const std::vector<std::string>& user_sets, StudyRun r) {
   if (st.Find(r.id)) return;
   std::vector<std::string> all = user_sets;
   all.insert(all.end(), r.sets.begin(), r.sets.end());
-  r.scenario = LoadScenario(st.base, all);
+  r.scenario = LoadCommandScenario(st.base, all);
   st.runs.push_back(std::move(r));
 }
 

@@ -9,6 +9,7 @@
 #include "lib/scenario/scenario.h"
 #include "lib/theorem1/eq09_lyapunov.h"
 #include "lib/theorem1/eq20_bound.h"
+#include "studies/common/load_scenario.h"
 #include "studies/verify/checks/r_lg.h"
 #include "synthesis/network_r.h"
 #include "synthesis/request.h"
@@ -154,7 +155,7 @@ PointOutcome EvaluatePoint(SweepContext& ctx, const SweepPoint& p) {
   PointOutcome o;
   o.point = &p;
   try {
-    Scenario s = ParseScenario(ctx.base_root, spec.base, p.sets);
+    Scenario s = ParseCommandScenario(ctx.base_root, spec.base, p.sets);
     if (spec.gains == GainsPolicy::kResynthesise) Resynthesise(spec, s);
     const SimulationResult sim = Simulate(s);
     FindDivergence(spec, sim, o);

@@ -1,0 +1,145 @@
+#include "studies/common/load_scenario.h"
+
+#include <cstring>
+#include <map>
+#include <mutex>
+
+#include <fmt/format.h>
+
+#include "solvers/common/errors.h"
+#include "studies/common/common.h"
+#include "studies/common/output_dir.h"
+#include "synthesis/request.h"
+#include "synthesis/synthesis.h"
+
+namespace concord {
+
+namespace {
+
+struct Cache {
+  std::mutex mutex;
+  std::map<std::string, synthesis::AgentResult> answers;
+  SynthesisCacheStats stats;
+};
+
+Cache& TheCache() {
+  static Cache* cache = new Cache;  // never destroyed: outlives static teardown
+  return *cache;
+}
+
+void AppendBytes(std::string& key, const Eigen::MatrixXd& M) {
+  const long rows = M.rows(), cols = M.cols();
+  key.append(reinterpret_cast<const char*>(&rows), sizeof rows);
+  key.append(reinterpret_cast<const char*>(&cols), sizeof cols);
+  key.append(reinterpret_cast<const char*>(M.data()), sizeof(double) * M.size());
+}
+
+// The request and the agent's matrices, bit for bit: equal keys give equal answers.
+std::string CacheKey(const GainsSynthesis& g, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  std::string key = fmt::format("{}|{}|{:a}|{:a}|{}|{}|", g.form, g.objective, g.qmin, g.epsilon,
+                                g.backend, g.algorithm);
+  AppendBytes(key, A);
+  AppendBytes(key, B);
+  return key;
+}
+
+synthesis::AgentResult Solve(const std::string& key, int id, const Agent& a, const synthesis::SynthOptions& so) {
+  Cache& c = TheCache();
+  {
+    std::lock_guard<std::mutex> lock(c.mutex);
+    auto it = c.answers.find(key);
+    if (it != c.answers.end()) {
+      ++c.stats.hits;
+      return it->second;
+    }
+  }
+  // Solved outside the lock: another thread may solve the same agent meanwhile, with the same answer.
+  synthesis::AgentResult r = synthesis::SynthesizeAgent(id, a.A, a.B, so);
+  std::lock_guard<std::mutex> lock(c.mutex);
+  ++c.stats.solves;
+  c.answers.emplace(key, r);
+  return r;
+}
+
+// The request checked once; a refusal names the key as the file (or --set) wrote it.
+synthesis::SynthOptions Resolve(const GainsSynthesis& g) {
+  const std::string section = "gains.synthesise";
+  try {
+    return synthesis::ResolveRequest({g.form, g.objective, g.qmin, g.epsilon, false, g.backend, g.algorithm, "paper"},
+                                     {"@", section})
+        .options;
+  } catch (const InputError& e) {
+    const std::string field = e.field();
+    const std::string key = field.rfind(section + ".", 0) == 0 ? field.substr(section.size() + 1) : field;
+    const std::string prefix = "@: " + field + ": ";
+    std::string what = e.what();
+    if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+    // The flags' messages name the value in their source ("--backend nope"); a file's must say it.
+    const std::map<std::string, std::string> values = {{"form", g.form}, {"objective", g.objective},
+                                                       {"backend", g.backend}, {"algorithm", g.algorithm},
+                                                       {"qmin", fmt::format("{}", g.qmin)},
+                                                       {"epsilon", fmt::format("{}", g.epsilon)}};
+    auto value = values.find(key);
+    if (value != values.end() && what.find(value->second) == std::string::npos)
+      what = fmt::format("'{}': {}", value->second, what);
+    auto it = g.where_by_key.find(key);
+    throw InputError(it == g.where_by_key.end() ? g.where : it->second, field, what);
+  }
+}
+
+}  // namespace
+
+void SynthesiseScenarioGains(Scenario& s) {
+  if (!s.gains_synthesis || s.gains_synthesis->resolved) return;
+  const GainsSynthesis& g = *s.gains_synthesis;
+  const synthesis::SynthOptions so = Resolve(g);
+  GainSet gains;
+  gains.source = "";
+  gains.convention = "paper";
+  for (const auto& [id, a] : s.robots) {
+    const synthesis::AgentResult r = Solve(CacheKey(g, a.A, a.B), id, a, so);
+    if (!synthesis::Usable(r))
+      throw InputError(g.where, "gains.synthesise",
+                       fmt::format("robot {}: synthesis {} {} by {}: {}{}", id, g.form, g.objective, r.backend,
+                                   r.status, r.message.empty() ? "" : " (" + r.message + ")"));
+    AgentGains& out = gains.robots[id];
+    out.P = r.P;
+    out.K_file = r.K;
+    out.Gamma_file = r.Gamma;
+    out.Q = r.Q;
+  }
+  CompleteGains(gains, s.robots, s.law.gains_from);
+  s.gains = std::move(gains);
+  s.gains_synthesis->resolved = true;
+}
+
+Scenario LoadCommandScenario(const std::string& path, const std::vector<std::string>& sets,
+                             const std::string& gains_override, bool gains_optional) {
+  Scenario s = LoadScenario(path, sets, LoadOptions{gains_override, gains_optional});
+  if (!gains_optional) SynthesiseScenarioGains(s);
+  return s;
+}
+
+Scenario ParseCommandScenario(const YAML::Node& root, const std::string& file, const std::vector<std::string>& sets) {
+  Scenario s = ParseScenario(root, file, sets);
+  SynthesiseScenarioGains(s);
+  return s;
+}
+
+void WriteDesignedGains(const std::filesystem::path& dir, const Scenario& s) {
+  if (!s.gains_synthesis || !s.gains_synthesis->resolved) return;
+  const GainsSynthesis& g = *s.gains_synthesis;
+  WriteText(dir / "gains.yaml",
+            GainsToYaml(s.gains, fmt::format("Gains designed when the scenario was loaded (gains.synthesise), concord {}:\n"
+                                             "form {}, objective {}, qmin {}, backend {}; identical agents share one "
+                                             "solve.\nK = -B^T P and Gamma = P B B^T P under convention 'paper'.",
+                                             ConcordVersion(), g.form, g.objective, g.qmin, g.backend)));
+}
+
+SynthesisCacheStats GainsCacheStats() {
+  Cache& c = TheCache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  return c.stats;
+}
+
+}  // namespace concord
