@@ -11,7 +11,9 @@ where a rule below lists its cause:
   CHANGED  texts changed on purpose (a help text that gained an option): may differ, the
            difference is printed;
   REWORDED error messages reworded on purpose: the exit code must be equal and every
-           file:line:column the old message named must still be named.
+           file:line:column the old message named must still be named;
+  NEW      cases of a new feature (a new data file): the new binary must succeed, and what it
+           writes is new, not a difference.
 Exit 0 when every difference is covered, 1 otherwise.
 """
 import fnmatch
@@ -37,6 +39,12 @@ CHANGED = [
 
 # (case name, cause): the stderr of this error case may be reworded.
 REWORDED = []
+
+# (glob on the case name, cause): cases of a feature the old binary does not have. The new
+# binary must succeed (exit 0); everything the case writes is new, not a difference.
+NEW = [
+    ("*_scn_platoon", "data/scenarios/platoon.yaml: generated networks (issue 10)"),
+]
 
 NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 LOCATION = re.compile(r"[\w./-]+\.yaml:\d+:\d+")
@@ -95,11 +103,31 @@ def first_difference(a, b):
     return f"lengths differ: {len(la)} against {len(lb)} lines"
 
 
+def new_cases(work):
+    """The cases listed in NEW: {name: cause}; a problem when the new binary did not succeed."""
+    out, problems = {}, []
+    meta = os.path.join(work, "new.meta")
+    for case in sorted(os.listdir(meta)) if os.path.isdir(meta) else []:
+        cause = next((c for g, c in NEW if fnmatch.fnmatch(case, g)), None)
+        if cause is None:
+            continue
+        code = read(os.path.join(meta, case, "exit_code")).decode().strip()
+        if code != "0":
+            problems.append(f"new.meta/{case}: a new case, but the new binary exits {code}")
+        out[case] = cause
+    return out, problems
+
+
 def main(work):
     problems, covered, masked_causes = [], [], set()
+    fresh, problems = new_cases(work)
+    for case, cause in fresh.items():
+        covered.append(f"{case}: a new case ({cause})")
     for side_old, side_new in (("old", "new"), ("old.meta", "new.meta")):
         top_old, top_new = os.path.join(work, side_old), os.path.join(work, side_new)
         fo, fn = files_under(top_old), files_under(top_new)
+        fo = {r for r in fo if r.split(os.sep)[0] not in fresh}
+        fn = {r for r in fn if r.split(os.sep)[0] not in fresh}
         for rel in sorted(fo - fn):
             problems.append(f"{side_old}/{rel}: written by the old binary only")
         for rel in sorted(fn - fo):

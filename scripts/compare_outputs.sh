@@ -88,6 +88,15 @@ reproduce_table2|reproduce table2 --scenario $p --out \$OUT --set horizon=60 --n
 reproduce_table3|reproduce table3 --scenario $p --out \$OUT --no-plots
 reproduce_figures|reproduce figures --scenario $p --out \$OUT --set horizon=60
 EOF
+  # Every other scenario of data/scenarios/ (three_robots has its cases above; *_gains.yaml are
+  # gains files): simulated, synthesised and verified.
+  for sc in data/scenarios/*.yaml; do
+    local n; n="$(basename "$sc" .yaml)"
+    case "$n" in three_robots|*_gains) continue ;; esac
+    echo "sim_scn_$n|simulate $sc --out \$OUT --no-plots"
+    echo "synth_scn_$n|synth $sc --out \$OUT --backend care --objective min-trace --qmin 1"
+    echo "verify_scn_$n|verify $sc --out \$OUT"
+  done
   for spec in data/studies/*.yaml; do
     local s; s="$(basename "$spec" .yaml)"
     echo "sweep_$s|sweep $spec --out \$OUT --jobs 2 --quiet"
