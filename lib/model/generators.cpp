@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 
 #include "solvers/common/errors.h"
 
@@ -91,9 +92,14 @@ Graph SparseRandomTopology(int followers, int k, std::uint64_t seed) {
     const int m = followers - 1 - (two ? 1 : 0);
     const int take = std::min(k, m);
     std::vector<int> picked;  // candidate indices 0..m-1, Floyd's sampling
+    std::unordered_set<int> seen;  // large k only: for a few, a linear search is cheaper
+    auto taken = [&](int t) {
+      return take > 32 ? seen.count(t) > 0 : std::find(picked.begin(), picked.end(), t) != picked.end();
+    };
     for (int j = m - take; j < m; ++j) {
       const int t = UniformIndex(seed, i, 1 + j, j + 1);
-      picked.push_back(std::find(picked.begin(), picked.end(), t) == picked.end() ? t : j);
+      picked.push_back(taken(t) ? j : t);
+      if (take > 32) seen.insert(picked.back());
     }
     for (int t : picked) {
       int r = t + 1;

@@ -141,6 +141,9 @@ BOOST_AUTO_TEST_CASE(edge_counts) {
     }
     BOOST_TEST(g.EdgeCount() == expected);
   }
+  // A large k (the hashed membership test): still k distinct in-neighbours per robot.
+  const Graph wide = Generate("random", 300, 40, 3);
+  for (int i = 1; i <= 300; ++i) BOOST_TEST(wide.InNeighbours(i).size() == (wide.g(i) > 0 ? 40u : 41u));
   // Fewer candidates than k: every other follower.
   const Graph small = Generate("random", 3, 5, 1);
   for (int i = 1; i <= 3; ++i) BOOST_TEST(small.InNeighbours(i).size() == 2u);
