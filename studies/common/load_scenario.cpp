@@ -74,14 +74,15 @@ synthesis::SynthOptions Resolve(const GainsSynthesis& g) {
     const std::string prefix = "@: " + field + ": ";
     std::string what = e.what();
     if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
-    // The flags' messages name the value in their source ("--backend nope"); a file's must say it.
-    const std::map<std::string, std::string> values = {{"form", g.form}, {"objective", g.objective},
-                                                       {"backend", g.backend}, {"algorithm", g.algorithm},
-                                                       {"qmin", fmt::format("{}", g.qmin)},
-                                                       {"epsilon", fmt::format("{}", g.epsilon)}};
-    auto value = values.find(key);
-    if (value != values.end() && what.find(value->second) == std::string::npos)
-      what = fmt::format("'{}': {}", value->second, what);
+    // The flags' messages name the value in their source ("--backend nope"); a file's must say it
+    // (a name always: 'min-trac' is inside "min-trace"; a number when the message lacks it).
+    const std::map<std::string, std::string> names = {
+        {"form", g.form}, {"objective", g.objective}, {"backend", g.backend}, {"algorithm", g.algorithm}};
+    const std::map<std::string, std::string> numbers = {{"qmin", fmt::format("{}", g.qmin)},
+                                                        {"epsilon", fmt::format("{}", g.epsilon)}};
+    if (auto n = names.find(key); n != names.end()) what = fmt::format("'{}': {}", n->second, what);
+    if (auto n = numbers.find(key); n != numbers.end() && what.find(n->second) == std::string::npos)
+      what = fmt::format("'{}': {}", n->second, what);
     auto it = g.where_by_key.find(key);
     throw InputError(it == g.where_by_key.end() ? g.where : it->second, field, what);
   }

@@ -75,6 +75,8 @@ BOOST_AUTO_TEST_CASE(a_bad_request_names_its_key) {
   ExpectError([&] { LoadCommandScenario(p); }, {p + ":3:", "gains.synthesise.backend", "nope"});
   ExpectError([&] { LoadCommandScenario(p, {"gains.synthesise.backend=care", "gains.synthesise.form=form9"}); },
               {"--set gains.synthesise.form", "form8"});
+  ExpectError([&] { LoadCommandScenario(p, {"gains.synthesise.backend=care", "gains.synthesise.objective=min-trac"}); },
+              {"--set gains.synthesise.objective", "'min-trac'", "min-trace"});
   ExpectError([&] { LoadCommandScenario(p, {"gains.synthesise.bakend=care"}); },
               {"gains.synthesise.bakend", "did you mean 'gains.synthesise.backend'"});
 }
