@@ -8,6 +8,7 @@
 
 #include "lib/network/state_layout.h"
 #include "studies/common/common.h"
+#include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
 #include "studies/common/trajectory_writer.h"
 #include "studies/report/plots.h"
@@ -116,6 +117,7 @@ void WriteSummary(const std::filesystem::path& dir, const Scenario& s, const Sim
   }
   WriteText(dir / "scenario.resolved.yaml",
             "# The effective scenario of this run: every default written out.\n" + ToYamlString(s));
+  WriteDesignedGains(dir, s);  // gains.synthesise: the gains designed when loaded
   if (plots && !plots->empty()) plots->Write(dir / "plots", s, r);
 }
 
