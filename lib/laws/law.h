@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,53 @@ struct AdaptiveState {
   AdaptiveRole role = AdaptiveRole::kOther;
 };
 
+// The network a law's kernel serves, fixed for the kernel's life (the network owns the arrays and
+// outlives its kernel): robot i's agent, gains and in-neighbours, the graph in compressed sparse
+// row form, and the robots that compute a control.
+struct NetworkStructure {
+  int followers = 0, n = 0, m = 0, na = 0;
+  const Agent* leader = nullptr;
+  const double* u0 = nullptr;                // leader input (m)
+  std::span<const Agent* const> agents;      // [i - 1]: robot i
+  std::span<const AgentGains* const> gains;  // [i - 1]: robot i
+  const Graph* graph = nullptr;
+  // Robot i hears robots in_j[k] + 1 with weights in_w[k], k in [in_ptr[i - 1], in_ptr[i]), in
+  // increasing j (Graph::InNeighbours' order); g[i - 1] = g_i.
+  std::span<const int> in_ptr, in_j;
+  std::span<const double> in_w, g;
+  std::span<const int> active;  // robots (1..N, increasing) that compute u_i and zdot_i
+};
+
+// One evaluation's signals, robot-major and contiguous: robot i's entries at (i - 1) * n (x, xi,
+// eta), (i - 1) * m (u) and (i - 1) * na (z, zdot).
+struct NetworkSignals {
+  const double* x = nullptr;    // x_1 .. x_N
+  const double* xi = nullptr;   // xi_i = x_i - x_0 - d_i
+  const double* eta = nullptr;  // eta_i = sum_j a_ij (xi_i - xi_j) + g_i xi_i
+  const double* z = nullptr;    // adaptive states
+  const double* x0 = nullptr;   // leader state
+  double* u = nullptr;
+  double* zdot = nullptr;
+};
+
+// A law's evaluation over the whole network at once, prepared for one network (per-robot data
+// packed, fixed-size matrices where the sizes allow): the fast path of the right-hand side.
+class LawKernel {
+ public:
+  virtual ~LawKernel() = default;
+  // u_i and zdot_i of every active robot, as ControlLaw::Evaluate gives them (to rounding); the
+  // other robots' entries are left alone. Must not allocate.
+  virtual void Evaluate(const NetworkSignals& s) = 0;
+};
+
+// Eigen's dynamic-size matrix-vector products start their sums from +0, its fixed-size ones from
+// the first term, so an exactly zero result can come out as -0 from a fixed-size kernel where the
+// per-robot path gives +0. Adding +0 turns -0 into +0 and leaves every other value unchanged:
+// kernels apply it to their outputs so that both paths agree to the bit (printed u included).
+inline void PositiveZeros(double* v, int n) {
+  for (int k = 0; k < n; ++k) v[k] += 0.0;
+}
+
 class ControlLaw {
  public:
   virtual ~ControlLaw() = default;
@@ -79,6 +127,9 @@ class ControlLaw {
   virtual void InitialAdaptive(int i, double* z) const = 0;
   // u (m entries) and zdot (AdaptiveNames().size() entries). Must not allocate.
   virtual void Evaluate(const RobotContext& ctx, const double* z, double* u, double* zdot) = 0;
+  // Optional fast path: a kernel for one network, made once when the network is built. nullptr
+  // (the default): the network calls Evaluate robot by robot.
+  virtual std::unique_ptr<LawKernel> MakeKernel(const NetworkStructure& net) const { return nullptr; }
   // Analytic partial derivatives (for implicit integrators with sparse linear solvers). Optional:
   // a law without them leaves the network without an analytic Jacobian.
   virtual bool HasJacobian() const { return false; }

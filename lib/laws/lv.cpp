@@ -1,4 +1,7 @@
 // Lv, Li, Duan and Feng (2017), as far as the paper identifies it: one adaptive gain c_i.
+#include <memory>
+#include <vector>
+
 #include <fmt/format.h>
 
 #include "lib/laws/registry.h"
@@ -19,9 +22,55 @@ struct LvOptions {
   }
 };
 
+// Robot i's u = c K eta and c' = -phi (c - 1) + eta^T Gamma eta, for any Eigen sizes: the per-robot
+// Evaluate and the kernel run this one code (tn, tm: n- and m-vectors of scratch).
+// K eta goes through tm before the scaling: Eigen folds c * (K * eta) into (c K) eta at fixed sizes.
+template <class Vec, class MatK, class MatG, class VecN, class VecM>
+void LvCore(double phi, const MatK& K, const MatG& Gamma, const Vec& eta, const double* z, double* u_out,
+            double* zdot, VecN& tn, VecM& tm) {
+  const double c = z[0];
+  Eigen::Map<VecM> u(u_out, tm.size());
+  tm.noalias() = K * eta;
+  u = c * tm;
+  tn.noalias() = Gamma * eta;
+  zdot[0] = -phi * (c - 1.0) + eta.dot(tn);
+}
+
+// The law over a whole network: each active robot's K, Gamma and phi packed in evaluation order.
+template <int Nn, int Mm>
+class LvKernel final : public LawKernel {
+ public:
+  LvKernel(const LvOptions& o, const NetworkStructure& net) : n_(net.n), m_(net.m) {
+    tn_.resize(n_);
+    tm_.resize(m_);
+    for (int i : net.active) robots_.push_back({net.gains[i - 1]->K, net.gains[i - 1]->Gamma, o.phi.at(i), i});
+  }
+  void Evaluate(const NetworkSignals& s) override {
+    using Vec = Eigen::Map<const Eigen::Matrix<double, Nn, 1>>;
+    for (const Robot& rb : robots_) {
+      const int k = rb.i - 1;
+      LvCore(rb.phi, rb.K, rb.Gamma, Vec(s.eta + k * n_, n_), s.z + k, s.u + k * m_, s.zdot + k, tn_, tm_);
+      PositiveZeros(s.u + k * m_, m_);
+    }
+  }
+
+ private:
+  struct Robot {
+    Eigen::Matrix<double, Mm, Nn> K;
+    Eigen::Matrix<double, Nn, Nn> Gamma;
+    double phi;
+    int i;
+  };
+  int n_, m_;
+  Eigen::Matrix<double, Nn, 1> tn_;
+  Eigen::Matrix<double, Mm, 1> tm_;
+  std::vector<Robot> robots_;
+};
+
 class LvLaw final : public ControlLaw {
  public:
-  LvLaw(const LvOptions& o, const LawOptions& all, int n, int m) : o_(o), gains_from_(all.gains_from), tn_(n) {}
+  LvLaw(const LvOptions& o, const LawOptions& all, int n, int m)
+      : o_(o), gains_from_(all.gains_from), tn_(n), tm_(m) {}
 
   std::string name() const override { return "lv"; }
   std::vector<AdaptiveState> AdaptiveStates() const override {
@@ -30,13 +79,13 @@ class LvLaw final : public ControlLaw {
   void InitialAdaptive(int i, double* z) const override { z[0] = o_.c0.at(i); }
 
   void Evaluate(const RobotContext& ctx, const double* z, double* u_out, double* zdot) override {
-    const int n = ctx.agent->n(), m = ctx.agent->m();
-    Eigen::Map<const Eigen::VectorXd> eta(ctx.eta, n);
-    Eigen::Map<Eigen::VectorXd> u(u_out, m);
-    const double c = z[0];
-    u.noalias() = c * (ctx.gains->K * eta);
-    tn_.noalias() = ctx.gains->Gamma * eta;
-    zdot[0] = -o_.phi.at(ctx.i) * (c - 1.0) + eta.dot(tn_);
+    Eigen::Map<const Eigen::VectorXd> eta(ctx.eta, ctx.agent->n());
+    LvCore(o_.phi.at(ctx.i), ctx.gains->K, ctx.gains->Gamma, eta, z, u_out, zdot, tn_, tm_);
+  }
+
+  std::unique_ptr<LawKernel> MakeKernel(const NetworkStructure& net) const override {
+    if (net.n == 4 && net.m == 2) return std::make_unique<LvKernel<4, 2>>(o_, net);
+    return std::make_unique<LvKernel<Eigen::Dynamic, Eigen::Dynamic>>(o_, net);
   }
 
   // du/deta = c K, du/dc = K eta; dcdot/deta = eta^T (Gamma + Gamma^T) (Gamma is not symmetric
@@ -73,7 +122,7 @@ class LvLaw final : public ControlLaw {
  private:
   LvOptions o_;
   std::string gains_from_;
-  Eigen::VectorXd tn_;
+  Eigen::VectorXd tn_, tm_;
 };
 
 }  // namespace

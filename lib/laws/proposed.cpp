@@ -1,4 +1,8 @@
 // The paper's law (4): two adaptive gains c_i and beta_i.
+#include <memory>
+#include <type_traits>
+#include <vector>
+
 #include <fmt/format.h>
 
 #include "lib/laws/registry.h"
@@ -43,10 +47,108 @@ struct ProposedOptions {
 };
 
 
+// What one evaluation of (4) needs besides the inputs (members or stack: no allocation).
+template <int Nn, int Mm>
+struct ProposedScratch {
+  ProposedScratch(int n, int m) {
+    tn.resize(n);
+    sn.resize(n);
+    bx.resize(m);
+    ke.resize(m);
+    ks.resize(m);
+  }
+  Eigen::Matrix<double, Nn, 1> tn, sn;
+  Eigen::Matrix<double, Mm, 1> bx, ke, ks;
+};
+
+// Robot i's u and zdot by (4), for any Eigen sizes: the per-robot Evaluate (dynamic sizes) and the
+// kernel (fixed sizes where they allow) run this one code. each(f) calls f(xi_j, a_ij) for every
+// in-neighbour j in the graph's order.
+template <class Vec, class MatP, class MatK, class MatB, class Scratch, class Each>
+void ProposedCore(const ProposedOptions& o, double r, double phi, double g, int followers, const MatP& P,
+                  const MatK& K, const MatP& Gamma, const MatB& B, const Vec& x, const Vec& xi, const Vec& eta,
+                  const double* z, double* u_out, double* zdot, Scratch& s, Each&& each) {
+  const double c = z[0], beta = z[1];
+  // w_i = xi_i^T P_i xi_i as printed (needs the leader's state), or from eta_i (local only).
+  double w;
+  if (o.w_source == ProposedOptions::WSource::kEta) {
+    s.tn.noalias() = P * eta;
+    w = eta.dot(s.tn);
+  } else {
+    s.tn.noalias() = P * xi;
+    w = xi.dot(s.tn);
+  }
+  s.bx.noalias() = B.transpose() * x;
+  s.ke.noalias() = K * eta;
+  Eigen::Map<std::remove_reference_t<decltype(s.bx)>> u(u_out, s.bx.size());
+  u = beta * s.bx + (c + w) * s.ke;
+
+  const double leak = o.leakage == ProposedOptions::Leakage::kLinear ? -phi * (c - 1.0) : -phi * (c - 1.0) * (c - 1.0);
+  double quad = 0.0, bdot = 0.0;
+  if (o.sum_form == ProposedOptions::SumForm::kPrinted) {
+    // (4) as printed: sums over j = 1..N, j != i, with g_i xi_i inside every term.
+    each([&](const Vec& xj, double a) {
+      s.sn = (xi - xj) + g * xi;
+      s.tn.noalias() = Gamma * s.sn;
+      quad += a * s.sn.dot(s.tn);
+    });
+    s.sn = eta + (followers - 2) * g * xi;  // eta holds one g_i xi_i; the sum has N - 1
+    s.ks.noalias() = K * s.sn;
+    bdot = r * s.bx.dot(s.ks);
+  } else {
+    s.tn.noalias() = Gamma * eta;
+    quad = eta.dot(s.tn);
+    bdot = r * s.bx.dot(s.ke);
+  }
+  zdot[0] = leak + quad;
+  zdot[1] = bdot;
+}
+
+// The law over a whole network: each active robot's P, K, Gamma, B, r, phi and g packed in the
+// order the robots are evaluated, with sizes fixed at compile time when they are (Nn, Mm).
+template <int Nn, int Mm>
+class ProposedKernel final : public LawKernel {
+ public:
+  ProposedKernel(const ProposedOptions& o, const NetworkStructure& net) : o_(o), net_(net), s_(net.n, net.m) {
+    robots_.reserve(net.active.size());
+    for (int i : net.active) {
+      const AgentGains& gains = *net.gains[i - 1];
+      robots_.push_back({gains.P, gains.Gamma, gains.K, net.agents[i - 1]->B, o.r.at(i), o.phi.at(i), net.g[i - 1], i});
+    }
+  }
+
+  void Evaluate(const NetworkSignals& s) override {
+    using Vec = Eigen::Map<const Eigen::Matrix<double, Nn, 1>>;
+    const int n = net_.n, m = net_.m;
+    for (const Robot& rb : robots_) {
+      const int k = rb.i - 1;
+      auto each = [&](auto&& f) {
+        for (int e = net_.in_ptr[k]; e < net_.in_ptr[k + 1]; ++e) f(Vec(s.xi + net_.in_j[e] * n, n), net_.in_w[e]);
+      };
+      ProposedCore(o_, rb.r, rb.phi, rb.g, net_.followers, rb.P, rb.K, rb.Gamma, rb.B, Vec(s.x + k * n, n),
+                   Vec(s.xi + k * n, n), Vec(s.eta + k * n, n), s.z + k * 2, s.u + k * m, s.zdot + k * 2, s_, each);
+      PositiveZeros(s.u + k * m, m);
+    }
+  }
+
+ private:
+  struct Robot {
+    Eigen::Matrix<double, Nn, Nn> P, Gamma;
+    Eigen::Matrix<double, Mm, Nn> K;
+    Eigen::Matrix<double, Nn, Mm> B;
+    double r, phi, g;
+    int i;
+  };
+  ProposedOptions o_;
+  NetworkStructure net_;
+  ProposedScratch<Nn, Mm> s_;
+  std::vector<Robot> robots_;
+};
+
 class ProposedLaw final : public ControlLaw {
  public:
   ProposedLaw(const ProposedOptions& o, const LawOptions& all, int n, int m)
-      : o_(o), gains_from_(all.gains_from), tn_(n), sn_(n), gn_(n), bx_(m), ke_(m), ks_(m) {}
+      : o_(o), gains_from_(all.gains_from), s_(n, m), tn_(n), sn_(n), gn_(n), bx_(m), ke_(m), ks_(m) {}
 
   std::string name() const override { return "proposed"; }
   std::vector<AdaptiveState> AdaptiveStates() const override {
@@ -58,50 +160,19 @@ class ProposedLaw final : public ControlLaw {
   }
 
   void Evaluate(const RobotContext& ctx, const double* z, double* u_out, double* zdot) override {
-    const int n = ctx.agent->n(), m = ctx.agent->m();
-    const int i = ctx.i;
-    Eigen::Map<const Eigen::VectorXd> x(ctx.x, n), eta(ctx.eta, n);
-    Eigen::Map<const Eigen::VectorXd> xi(ctx.xi_all + (i - 1) * n, n);
-    Eigen::Map<Eigen::VectorXd> u(u_out, m);
-    const Eigen::MatrixXd& P = ctx.gains->P;
-    const Eigen::MatrixXd& K = ctx.gains->K;
-    const Eigen::MatrixXd& Gamma = ctx.gains->Gamma;
-    const double c = z[0], beta = z[1];
+    using Vec = Eigen::Map<const Eigen::VectorXd>;
+    const int n = ctx.agent->n(), i = ctx.i;
+    auto each = [&](auto&& f) {
+      for (const auto& nb : ctx.graph->InNeighbours(i)) f(Vec(ctx.xi_all + (nb.j - 1) * n, n), nb.w);
+    };
+    ProposedCore(o_, o_.r.at(i), o_.phi.at(i), ctx.graph->g(i), ctx.followers, ctx.gains->P, ctx.gains->K,
+                 ctx.gains->Gamma, ctx.agent->B, Vec(ctx.x, n), Vec(ctx.xi_all + (i - 1) * n, n), Vec(ctx.eta, n), z,
+                 u_out, zdot, s_, each);
+  }
 
-    // w_i = xi_i^T P_i xi_i as printed (needs the leader's state), or from eta_i (local only).
-    if (o_.w_source == ProposedOptions::WSource::kEta) {
-      tn_.noalias() = P * eta;
-      w_ = eta.dot(tn_);
-    } else {
-      tn_.noalias() = P * xi;
-      w_ = xi.dot(tn_);
-    }
-    bx_.noalias() = ctx.agent->B.transpose() * x;
-    ke_.noalias() = K * eta;
-    u = beta * bx_ + (c + w_) * ke_;
-
-    const double phi = o_.phi.at(i);
-    const double leak = o_.leakage == ProposedOptions::Leakage::kLinear ? -phi * (c - 1.0) : -phi * (c - 1.0) * (c - 1.0);
-    double quad = 0.0, bdot = 0.0;
-    if (o_.sum_form == ProposedOptions::SumForm::kPrinted) {
-      // (4) as printed: sums over j = 1..N, j != i, with g_i xi_i inside every term.
-      const double g = ctx.graph->g(i);
-      for (const auto& nb : ctx.graph->InNeighbours(i)) {
-        Eigen::Map<const Eigen::VectorXd> xj(ctx.xi_all + (nb.j - 1) * n, n);
-        sn_ = (xi - xj) + g * xi;
-        tn_.noalias() = Gamma * sn_;
-        quad += nb.w * sn_.dot(tn_);
-      }
-      sn_ = eta + (ctx.followers - 2) * g * xi;  // eta holds one g_i xi_i; the sum has N - 1
-      ks_.noalias() = K * sn_;
-      bdot = o_.r.at(i) * bx_.dot(ks_);
-    } else {
-      tn_.noalias() = Gamma * eta;
-      quad = eta.dot(tn_);
-      bdot = o_.r.at(i) * bx_.dot(ke_);
-    }
-    zdot[0] = leak + quad;
-    zdot[1] = bdot;
+  std::unique_ptr<LawKernel> MakeKernel(const NetworkStructure& net) const override {
+    if (net.n == 4 && net.m == 2) return std::make_unique<ProposedKernel<4, 2>>(o_, net);
+    return std::make_unique<ProposedKernel<Eigen::Dynamic, Eigen::Dynamic>>(o_, net);
   }
 
   // The partials of Evaluate's forms, with w = v^T P v (v = xi or eta), dw/dv = v^T (P + P^T) and
@@ -219,8 +290,8 @@ class ProposedLaw final : public ControlLaw {
   ProposedOptions o_;
   std::string gains_from_;
   static constexpr int kC = 0, kBeta = 1;  // z = [c, beta]
-  Eigen::VectorXd tn_, sn_, gn_, bx_, ke_, ks_;
-  double w_ = 0.0;
+  ProposedScratch<Eigen::Dynamic, Eigen::Dynamic> s_;  // Evaluate's
+  Eigen::VectorXd tn_, sn_, gn_, bx_, ke_, ks_;            // Jacobian's
 };
 
 }  // namespace

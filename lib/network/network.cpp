@@ -42,7 +42,15 @@ void CheckPlatoon(const Platoon& p) {
     const std::string who = "robot " + std::to_string(i);
     CheckAgent(a, who, n, m);
     if (a.offset.size() != n) throw DimensionError(kSource, who, "offset", a.offset.size(), 1, n, 1);
-    if (!p.gains.robots.count(i)) throw InputError(kSource, "gains", "has no gains for " + who);
+    const auto g = p.gains.robots.find(i);
+    if (g == p.gains.robots.end()) throw InputError(kSource, "gains", "has no gains for " + who);
+    // The laws' kernels take these sizes for granted (CompleteGains checks them for loaded gains).
+    const AgentGains& k = g->second;
+    if (k.K.rows() != m || k.K.cols() != n) throw DimensionError(kSource, who, "K", k.K.rows(), k.K.cols(), m, n);
+    if (k.Gamma.rows() != n || k.Gamma.cols() != n)
+      throw DimensionError(kSource, who, "Gamma", k.Gamma.rows(), k.Gamma.cols(), n, n);
+    if (k.P.size() != 0 && (k.P.rows() != n || k.P.cols() != n))
+      throw DimensionError(kSource, who, "P", k.P.rows(), k.P.cols(), n, n);
   }
 }
 
@@ -69,7 +77,49 @@ PlatoonSystem::PlatoonSystem(const Platoon& platoon, ControlLaw& law)
   for (int i = 1; i <= N_; ++i) mode_[i - 1] = p_.mode(i);
   zero_a_ = Eigen::MatrixXd::Zero(n_, n_);
   law_.Prepare(p_.followers, p_.leader);
+  BuildStructure();
   BuildJacobian();
+}
+
+void PlatoonSystem::BuildStructure() {
+  in_ptr_.assign(1, 0);
+  g_.resize(N_);
+  offset_.resize(N_ * n_);
+  drift_a_.resize(N_ * n_ * n_);
+  drift_b_.resize(N_ * n_ * m_);
+  agents_.resize(N_);
+  gains_.resize(N_);
+  for (int i = 1; i <= N_; ++i) {
+    for (const auto& nb : p_.graph.InNeighbours(i)) {
+      in_j_.push_back(nb.j - 1);
+      in_w_.push_back(nb.w);
+    }
+    in_ptr_.push_back(static_cast<int>(in_j_.size()));
+    g_[i - 1] = p_.graph.g(i);
+    const Agent& a = p_.followers[i - 1];
+    agents_[i - 1] = &a;
+    gains_[i - 1] = &p_.gains.robots.at(i);
+    Eigen::Map<Eigen::VectorXd>(offset_.data() + (i - 1) * n_, n_) = a.offset;
+    Eigen::Map<Eigen::MatrixXd>(drift_a_.data() + (i - 1) * n_ * n_, n_, n_) = a.A;
+    Eigen::Map<Eigen::MatrixXd>(drift_b_.data() + (i - 1) * n_ * m_, n_, m_) = a.B;
+    if (mode_[i - 1] == Participation::kActive) active_.push_back(i);
+  }
+  NetworkStructure net;
+  net.followers = N_;
+  net.n = n_;
+  net.m = m_;
+  net.na = na_;
+  net.leader = &p_.leader;
+  net.u0 = p_.leader_u.data();
+  net.agents = agents_;
+  net.gains = gains_;
+  net.graph = &p_.graph;
+  net.in_ptr = in_ptr_;
+  net.in_j = in_j_;
+  net.in_w = in_w_;
+  net.g = g_;
+  net.active = active_;
+  kernel_ = law_.MakeKernel(net);
 }
 
 std::vector<double> PlatoonSystem::InitialState() const {
@@ -92,35 +142,48 @@ void PlatoonSystem::BeginSegment(double ta, double tb) {
   cached_ = false;
 }
 
+// xi_i = x_i - x_0 - d_i, then eta_i = g_i xi_i + sum_j a_ij (xi_i - xi_j), summed in the
+// graph's order. Nn: n at compile time (Eigen::Dynamic: n_).
+template <int Nn>
+void PlatoonSystem::Errors(const double* y) {
+  using Vec = Eigen::Matrix<double, Nn, 1>;
+  const int n = n_;
+  Eigen::Map<const Vec> x0(y, n);
+  const double* x = y + RobotOffset(1);
+  for (int i = 0; i < N_; ++i) {
+    Eigen::Map<Vec> e(xi_.data() + i * n, n);
+    e = Eigen::Map<const Vec>(x + i * n, n) - x0 - Eigen::Map<const Vec>(offset_.data() + i * n, n);
+  }
+  for (int i = 0; i < N_; ++i) {
+    Eigen::Map<const Vec> ei(xi_.data() + i * n, n);
+    Eigen::Map<Vec> h(eta_.data() + i * n, n);
+    h = g_[i] * ei;
+    for (int e = in_ptr_[i]; e < in_ptr_[i + 1]; ++e)
+      h += in_w_[e] * (ei - Eigen::Map<const Vec>(xi_.data() + in_j_[e] * n, n));
+  }
+}
+
 void PlatoonSystem::Evaluate(double t, const double* y) {
   if (cached_ && t == last_t_ && std::memcmp(y, last_y_.data(), sizeof(double) * size_) == 0) return;
-  const double* x0 = y;
-  for (int i = 1; i <= N_; ++i) {
-    const double* xi = y + RobotOffset(i);
-    const Eigen::VectorXd& d = p_.followers[i - 1].offset;
-    double* e = xi_.data() + (i - 1) * n_;
-    for (int k = 0; k < n_; ++k) e[k] = xi[k] - x0[k] - d(k);
+  if (n_ == 4) {
+    Errors<4>(y);
+  } else {
+    Errors<Eigen::Dynamic>(y);
   }
-  // eta_i = sum_j a_ij (xi_i - xi_j) + g_i xi_i
-  for (int i = 1; i <= N_; ++i) {
-    const double* ei = xi_.data() + (i - 1) * n_;
-    double* h = eta_.data() + (i - 1) * n_;
-    const double g = p_.graph.g(i);
-    for (int k = 0; k < n_; ++k) h[k] = g * ei[k];
-    for (const auto& nb : p_.graph.InNeighbours(i)) {
-      const double* ej = xi_.data() + (nb.j - 1) * n_;
-      for (int k = 0; k < n_; ++k) h[k] += nb.w * (ei[k] - ej[k]);
-    }
-  }
-  for (int i = 1; i <= N_; ++i) {
-    if (mode_[i - 1] != Participation::kActive) {
-      // Withdrawn: no control, adaptation frozen.
-      std::fill(u_.begin() + (i - 1) * m_, u_.begin() + i * m_, 0.0);
-      std::fill(zdot_.begin() + (i - 1) * na_, zdot_.begin() + i * na_, 0.0);
-      continue;
-    }
-    law_.Evaluate(Context(i, y), y + AdaptiveOffset(i), u_.data() + (i - 1) * m_,
-                  zdot_.data() + (i - 1) * na_);
+  // Withdrawn robots: no control, adaptation frozen (u_ and zdot_ stay zero from construction).
+  if (kernel_) {
+    NetworkSignals s;
+    s.x = y + RobotOffset(1);
+    s.xi = xi_.data();
+    s.eta = eta_.data();
+    s.z = y + AdaptiveOffset(1);
+    s.x0 = y;
+    s.u = u_.data();
+    s.zdot = zdot_.data();
+    kernel_->Evaluate(s);
+  } else {
+    for (int i : active_)
+      law_.Evaluate(Context(i, y), y + AdaptiveOffset(i), u_.data() + (i - 1) * m_, zdot_.data() + (i - 1) * na_);
   }
   std::memcpy(last_y_.data(), y, sizeof(double) * size_);
   last_t_ = t;
@@ -131,8 +194,8 @@ RobotContext PlatoonSystem::Context(int i, const double* y) const {
   RobotContext ctx;
   ctx.i = i;
   ctx.followers = N_;
-  ctx.agent = &p_.followers[i - 1];
-  ctx.gains = &p_.gains.robots.at(i);
+  ctx.agent = agents_[i - 1];
+  ctx.gains = gains_[i - 1];
   ctx.graph = &p_.graph;
   ctx.leader = &p_.leader;
   ctx.u0 = p_.leader_u.data();
@@ -145,29 +208,51 @@ RobotContext PlatoonSystem::Context(int i, const double* y) const {
   return ctx;
 }
 
+// x_i' = A_i x_i + B_i u_i + faults; a stopped robot stays put. Nn, Mm: n and m at compile time.
+template <int Nn, int Mm>
+bool PlatoonSystem::Drift(double t, const double* y, double* ydot) const {
+  using MatA = Eigen::Matrix<double, Nn, Nn>;
+  using MatB = Eigen::Matrix<double, Nn, Mm>;
+  using VecN = Eigen::Matrix<double, Nn, 1>;
+  using VecM = Eigen::Matrix<double, Mm, 1>;
+  bool finite = true;
+  for (int i = 1; i <= N_; ++i) {
+    Eigen::Map<VecN> xdot(ydot + RobotOffset(i), n_);
+    if (mode_[i - 1] == Participation::kStopped) {
+      xdot.setZero();
+      continue;
+    }
+    Eigen::Map<const MatA> A(drift_a_.data() + (i - 1) * n_ * n_, n_, n_);
+    Eigen::Map<const MatB> B(drift_b_.data() + (i - 1) * n_ * m_, n_, m_);
+    Eigen::Map<const VecN> x(y + RobotOffset(i), n_);
+    Eigen::Map<const VecM> u(u_.data() + (i - 1) * m_, m_);
+    xdot.noalias() = A * x;
+    xdot.noalias() += B * u;
+    faults_.AddTo(i, t, ydot + RobotOffset(i));
+    finite = finite && xdot.allFinite();
+  }
+  return finite;
+}
+
 bool PlatoonSystem::Rhs(double t, const double* y, double* ydot) {
   Evaluate(t, y);
   Eigen::Map<const Eigen::VectorXd> x0(y, n_);
   Eigen::Map<Eigen::VectorXd> x0dot(ydot, n_);
   x0dot.noalias() = p_.leader.A * x0;
   x0dot += leader_drift_;
-  for (int i = 1; i <= N_; ++i) {
-    const Agent& a = p_.followers[i - 1];
-    Eigen::Map<const Eigen::VectorXd> x(y + RobotOffset(i), n_);
-    Eigen::Map<const Eigen::VectorXd> u(u_.data() + (i - 1) * m_, m_);
-    Eigen::Map<Eigen::VectorXd> xdot(ydot + RobotOffset(i), n_);
-    if (mode_[i - 1] == Participation::kStopped) {
-      xdot.setZero();  // braked to rest: it stays put
-      continue;
-    }
-    xdot.noalias() = a.A * x;
-    xdot.noalias() += a.B * u;
-    faults_.AddTo(i, t, ydot + RobotOffset(i));
+  // Finiteness is checked where each piece is written, while it is in cache.
+  bool finite = x0dot.allFinite();
+  if (n_ == 4 && m_ == 2) {
+    finite = Drift<4, 2>(t, y, ydot) && finite;
+  } else {
+    finite = Drift<Eigen::Dynamic, Eigen::Dynamic>(t, y, ydot) && finite;
   }
-  if (na_ > 0) std::memcpy(ydot + AdaptiveOffset(1), zdot_.data(), sizeof(double) * N_ * na_);
-  for (int k = 0; k < size_; ++k)
-    if (!std::isfinite(ydot[k])) return false;
-  return true;
+  if (na_ > 0) {
+    Eigen::Map<Eigen::VectorXd> zdot(ydot + AdaptiveOffset(1), N_ * na_);
+    zdot = Eigen::Map<const Eigen::VectorXd>(zdot_.data(), N_ * na_);
+    finite = finite && zdot.allFinite();
+  }
+  return finite;
 }
 
 bool PlatoonSystem::QuadratureRhs(double t, const double* y, double* qdot) {
@@ -241,38 +326,56 @@ int PlatoonSystem::StripWidth(int i) const {
   return n_ * (2 + static_cast<int>(p_.graph.InNeighbours(i).size())) + na_;
 }
 
-void PlatoonSystem::AssembleStrip(int i, const LawJacobian& J, const Eigen::MatrixXd& A,
-                                  const Eigen::MatrixXd& B, double minus, double* out) {
-  const auto& nbs = p_.graph.InNeighbours(i);
-  const int width = StripWidth(i);
+template <int Nn, int Mm>
+void PlatoonSystem::AssembleStrip(int i, const LawJacobian& J, const Eigen::MatrixXd& A_dyn,
+                                  const Eigen::MatrixXd& B_dyn, double minus, double* out) {
+  using MatMN = Eigen::Matrix<double, Mm, Nn>;
+  using MatZN = Eigen::Matrix<double, Eigen::Dynamic, Nn>;
+  const int k0 = in_ptr_[i - 1], degree = in_ptr_[i] - k0;
+  const int width = n_ * (2 + degree) + na_;
   Eigen::Map<Eigen::MatrixXd> S(out, n_ + na_, width);
-  const double g = p_.graph.g(i);
+  Eigen::Map<const Eigen::Matrix<double, Nn, Nn>> A(A_dyn.data(), n_, n_);
+  Eigen::Map<const Eigen::Matrix<double, Nn, Mm>> B(B_dyn.data(), n_, m_);
+  auto du = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const MatMN>(M.data(), m_, n_); };
+  auto dz = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const MatZN>(M.data(), na_, n_); };
+  Eigen::Map<MatMN> tu(tu_.data(), m_, n_);
+  Eigen::Map<MatZN> tz(tz_.data(), na_, n_);
+  const double g = g_[i - 1];
   double s = g;  // d eta_i / d x_i = (sum_j a_ij + g_i) I
-  for (const auto& nb : nbs) s += nb.w;
-  // Column group at col: rows x_i get B_i (du_i/d.), rows z_i get dzdot_i/d. (tu_, tz_).
+  for (int k = 0; k < degree; ++k) s += in_w_[k0 + k];
+  // Column group at col: rows x_i get B_i (du_i/d.), rows z_i get dzdot_i/d. (tu, tz).
   auto put = [&](int col) {
-    S.block(0, col, n_, n_).noalias() = B * tu_;
-    S.block(n_, col, na_, n_) = tz_;
+    S.template block<Nn, Nn>(0, col, n_, n_).noalias() = B * tu;
+    S.template block<Eigen::Dynamic, Nn>(n_, col, na_, n_) = tz;
   };
   // x_0: d xi_i/d x_0 = -I, d eta_i/d x_0 = -g_i I (rel_ij = xi_i - xi_j does not involve x_0).
-  tu_ = minus * (J.du_dxi + g * J.du_deta);
-  tz_ = minus * (J.dzdot_dxi + g * J.dzdot_deta);
+  tu = minus * (du(J.du_dxi) + g * du(J.du_deta));
+  tz = minus * (dz(J.dzdot_dxi) + g * dz(J.dzdot_deta));
   put(0);
   // x_i: d xi_i/d x_i = I, d eta_i/d x_i = s I, d rel_ij/d x_i = I; plus the drift A_i.
-  tu_ = J.du_dx + J.du_dxi + s * J.du_deta;
-  tz_ = J.dzdot_dx + J.dzdot_dxi + s * J.dzdot_deta;
-  for (const auto& M : J.dzdot_drel) tz_ += M;
+  tu = du(J.du_dx) + du(J.du_dxi) + s * du(J.du_deta);
+  tz = dz(J.dzdot_dx) + dz(J.dzdot_dxi) + s * dz(J.dzdot_deta);
+  for (const auto& M : J.dzdot_drel) tz += dz(M);
   put(n_);
-  S.block(0, n_, n_, n_) += A;
+  S.template block<Nn, Nn>(0, n_, n_, n_) += A;
   // x_j, j an in-neighbour: d eta_i/d x_j = -a_ij I, d rel_ij/d x_j = -I.
-  for (std::size_t k = 0; k < nbs.size(); ++k) {
-    tu_ = (minus * nbs[k].w) * J.du_deta;
-    tz_ = (minus * nbs[k].w) * J.dzdot_deta + minus * J.dzdot_drel[k];
-    put(n_ * (2 + static_cast<int>(k)));
+  for (int k = 0; k < degree; ++k) {
+    tu = (minus * in_w_[k0 + k]) * du(J.du_deta);
+    tz = (minus * in_w_[k0 + k]) * dz(J.dzdot_deta) + minus * dz(J.dzdot_drel[k]);
+    put(n_ * (2 + k));
   }
   // z_i
   S.block(0, width - na_, n_, na_).noalias() = B * J.du_dz;
   S.block(n_, width - na_, na_, na_) = J.dzdot_dz;
+}
+
+void PlatoonSystem::AssembleStrip(int i, const LawJacobian& J, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                  double minus, double* out) {
+  if (n_ == 4 && m_ == 2) {
+    AssembleStrip<4, 2>(i, J, A, B, minus, out);
+  } else {
+    AssembleStrip<Eigen::Dynamic, Eigen::Dynamic>(i, J, A, B, minus, out);
+  }
 }
 
 void PlatoonSystem::BuildJacobian() {

@@ -1,6 +1,7 @@
 // The closed loop of a platoon as one ODE: leader, followers, adaptive states, metric quadratures.
 #pragma once
 
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -49,7 +50,9 @@ enum Metric : int { kIseV = 0, kIaeV, kIseP, kIaeP, kEnergy, kMetricCount };
 
 // y = [x_0, x_1, ..., x_N, z_1, ..., z_N]; q = [metrics of robot 1, ..., robot N].
 // Work per evaluation (right-hand side or Jacobian) is O(N + edges) and allocation-free. The
-// platoon, its graph included, must not change while the system refers to it.
+// platoon, its graph included, must not change while the system refers to it: the structure
+// (in-neighbours in compressed sparse rows, pinning, offsets, the agents' matrices packed, the
+// law's kernel) is built once, at construction.
 class PlatoonSystem final : public ode::OdeSystem {
  public:
   PlatoonSystem(const Platoon& platoon, ControlLaw& law);
@@ -94,11 +97,19 @@ class PlatoonSystem final : public ode::OdeSystem {
 
  private:
   void Evaluate(double t, const double* y);
+  template <int Nn>
+  void Errors(const double* y);  // xi_ and eta_
+  template <int Nn, int Mm>
+  bool Drift(double t, const double* y, double* ydot) const;  // x_i' of the followers; finite?
+  void BuildStructure();
   RobotContext Context(int i, const double* y) const;
   // Robot i's strip of df/dy: rows [x_i; z_i], column groups [x_0 | x_i | in-neighbours x_j | z_i],
   // column-major at out, by the chain rule through xi and eta. minus is the sign of the chain
   // rule's negative terms: -1 for values; +1 with the law's mask, |A_i| and |B_i| gives the
   // structure (a sum of nonnegative terms is > 0 exactly where some term can be nonzero).
+  void AssembleStrip(int i, const LawJacobian& J, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                     double minus, double* out);
+  template <int Nn, int Mm>  // n and m at compile time (or Eigen::Dynamic)
   void AssembleStrip(int i, const LawJacobian& J, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                      double minus, double* out);
   int StripWidth(int i) const;
@@ -114,6 +125,17 @@ class PlatoonSystem final : public ode::OdeSystem {
   std::vector<double> peak_u_;
   std::vector<Participation> mode_;  // per follower, fixed at construction
   std::vector<RootMonitor> monitors_;
+
+  // The structure, built once: robot i hears in_j_[k] + 1 (weight in_w_[k]) for k in
+  // [in_ptr_[i - 1], in_ptr_[i]); g_, offset_ (n each) and the agents' A (n x n) and B (n x m),
+  // column-major, per robot; the robots that compute a control; the law's kernel (or none: the
+  // law is evaluated robot by robot).
+  std::vector<int> in_ptr_, in_j_;
+  std::vector<double> in_w_, g_, offset_, drift_a_, drift_b_;
+  std::vector<const Agent*> agents_;
+  std::vector<const AgentGains*> gains_;
+  std::vector<int> active_;
+  std::unique_ptr<LawKernel> kernel_;
   Eigen::MatrixXd zero_a_;           // the drift of a stopped robot (Jacobian)
 
   // Jacobian: per-robot law partials, the strips (leader's d x_0'/d x_0 = A_0 first, written
