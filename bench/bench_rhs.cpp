@@ -3,7 +3,7 @@
 // [0.2, 10], CARE gains, the proposed law at its defaults) on the k = 3 nearest-predecessor graph
 // and on a spanning tree plus 3 seeded in-neighbours. Prints, per N: ns per robot of one
 // right-hand side (Rhs), of Rhs plus the metric quadratures, of one analytic Jacobian, and the
-// wall time per step of short integrations (dopri5; cvode-bdf with KLU and with SPGMR), then the
+// time per step of short integrations (dopri5; cvode-bdf with KLU and with SPGMR, at most 60 steps), then the
 // log-log slopes from N = 1,000 to N = 10,000. Times are this thread's CPU time (the machine is
 // shared). Prints figures; asserts nothing about speed.
 //
@@ -60,12 +60,16 @@ double PerStep(PlatoonSystem& sys, const std::vector<double>& y0, const std::str
   o.rtol = 1e-6;
   o.atol = 1e-8;
   o.output_dt = 0.1;
+  // A bounded number of steps: KLU's factorisation on the random graph fills in badly, and the
+  // per-step time is what is wanted.
+  o.max_steps = 60;
   const auto integrator = ode::MakeIntegrator(o);
   const double t0 = CpuSeconds();
   const auto r = integrator->Integrate(sys, 0.0, horizon, y0, [](double, const double*, const double*) {});
   const double cpu = CpuSeconds() - t0;
   steps = r.stats.steps;
-  if (!r.ok()) std::printf("    (%s %s stopped: %s)\n", name.c_str(), ls.c_str(), r.message.c_str());
+  if (!r.ok() && r.status != ode::IntegratorStatus::kTooMuchWork)
+    std::printf("    (%s %s stopped: %s)\n", name.c_str(), ls.c_str(), r.message.c_str());
   return steps > 0 ? cpu / static_cast<double>(steps) : NAN;
 }
 
@@ -99,7 +103,9 @@ Figures Measure(int N, testing::GeneratedGraph kind, bool quick) {
   const double horizon = N >= 10000 ? 2.0 : 5.0;
   f.step_dopri = PerStep(sys, y0, "dopri5", "dense", horizon, f.steps_dopri);
   if (!quick && N > 5) {
-    f.step_klu = PerStep(sys, y0, "cvode-bdf", "klu", horizon, f.steps_klu);
+    // KLU's LU of the random graph fills in (139 ms per step at N = 1,000): not run at 10,000.
+    if (kind == testing::GeneratedGraph::kNearest || N <= 1000)
+      f.step_klu = PerStep(sys, y0, "cvode-bdf", "klu", horizon, f.steps_klu);
     f.step_spgmr = PerStep(sys, y0, "cvode-bdf", "spgmr", horizon, f.steps_spgmr);
   }
   std::printf("  %6d %10.1f %12.1f %12.1f   %10.2f %8ld   %10.2f %6ld   %10.2f %6ld\n", N, f.rhs, f.rhs_q, f.jac,
