@@ -97,26 +97,33 @@ struct Side {
   bool ok = false;
 };
 
-// Total ISE of v_x over the robots, from metrics.json or the per-robot CSV beside it.
+// Total ISE of v_x over the robots, from metrics.json or, above 100 robots, the per-robot CSV
+// beside it (column "ise").
 double TotalIse(const fs::path& out) {
-  std::ifstream in(out / "metrics.json");
-  const json m = json::parse(in);
-  if (m.contains("robots") && m["robots"].is_array()) {
+  if (fs::exists(out / "metrics_robots.csv")) {
+    std::ifstream in(out / "metrics_robots.csv");
+    std::string line;
+    std::getline(in, line);
     double total = 0.0;
-    for (const auto& r : m["robots"]) total += r.at("ise").get<double>();
+    while (std::getline(in, line)) total += std::stod(line.substr(line.find(',') + 1));
     return total;
   }
-  if (m.contains("aggregate") && m["aggregate"].contains("ise_total")) return m["aggregate"]["ise_total"];
-  return NAN;
+  std::ifstream in(out / "metrics.json");
+  const json m = json::parse(in);
+  double total = 0.0;
+  for (const auto& r : m.at("robots")) total += r.at("ise").get<double>();
+  return total;
 }
 
-Side RunConcord(const Options& o, const std::vector<std::string>& sets, double rtol, const fs::path& dir) {
+Side RunConcord(const Options& o, const std::vector<std::string>& sets, double rtol, const fs::path& dir,
+                std::optional<double> atol = std::nullopt) {
   Side side;
   side.who = "concord", side.rtol = rtol;
   const fs::path out = dir / fmt::format("concord_{:.0e}", rtol);
   std::vector<std::string> argv = {o.concord, "simulate", o.scenario, "--out", out.string(), "--force", "--no-plots"};
   for (const auto& s : sets) argv.insert(argv.end(), {"--set", s});
   argv.insert(argv.end(), {"--set", fmt::format("integrator.rtol={}", rtol)});
+  if (atol) argv.insert(argv.end(), {"--set", fmt::format("integrator.atol={}", *atol)});
   side.proc = Run(argv, dir / "concord.log");
   if (side.proc.exit_code != 0) return side;
   std::ifstream in(out / "metrics.json");
@@ -212,13 +219,14 @@ int main(int argc, char** argv) try {
   const fs::path root = o.keep.empty() ? fs::temp_directory_path() / fmt::format("bench_scale_{}", getpid())
                                        : fs::path(o.keep);
   fs::create_directories(root);
-  std::printf("bench_scale: %s, the proposed law, dopri5 (concord) and DOP853 (scipy), atol 1e-10, output.dt "
-              "0.1, every robot's trajectory written, noise off\n",
+  std::printf("bench_scale: %s, the proposed law, dopri5 (concord) and DOP853 (scipy), the scenario's atol, output.dt "
+              "0.1, every robot's trajectory written, faults off\n",
               o.scenario.c_str());
   std::map<std::string, std::vector<std::pair<int, double>>> per_step;  // topology -> (N, s per step)
   for (const auto& topo : o.topologies) {
     for (int N : o.sizes) {
-      std::vector<std::string> sets = {"faults.noise_sigma=0", "output.dt=0.1"};
+      // No faults: the peer integrates the fault-free loop.
+      std::vector<std::string> sets = {"faults.enabled=false", "output.dt=0.1"};
       if (!o.plain) sets.insert(sets.end(), {fmt::format("agents.n={}", N), "topology.generator=" + topo});
       if (o.horizon) sets.push_back(fmt::format("horizon={}", *o.horizon));
       sets.insert(sets.end(), o.sets.begin(), o.sets.end());
@@ -226,8 +234,8 @@ int main(int argc, char** argv) try {
       const fs::path dir = root / fmt::format("{}_{}", topo, N);
       fs::create_directories(dir);
       std::printf("\n%s, N = %d\n", topo.c_str(), N);
-      const Side ref = RunConcord(o, sets, 1e-12, dir);
-      std::printf("  reference: concord rtol 1e-12, %.1f s, ISE %.10g%s\n", ref.proc.wall_s, ref.ise,
+      const Side ref = RunConcord(o, sets, 1e-12, dir, 1e-14);
+      std::printf("  reference: concord rtol 1e-12 atol 1e-14, %.1f s, ISE %.10g%s\n", ref.proc.wall_s, ref.ise,
                   ref.ok ? "" : " (failed)");
       if (!ref.ok) {
         std::printf("%s\n", ref.proc.stdout_text.c_str());

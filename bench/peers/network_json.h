@@ -29,6 +29,7 @@ inline void WriteNetworkJson(const Scenario& s, const std::string& path) {
   nlohmann::json d;
   d["horizon"] = s.horizon;
   d["output_dt"] = s.integrator.output_dt;
+  d["atol"] = s.integrator.atol;
   d["n"] = p.leader.n();
   d["m"] = p.leader.m();
   nlohmann::json& L = d["leader"];

@@ -26,6 +26,7 @@ def load(path):
     net = {}
     net["horizon"] = float(d["horizon"])
     net["output_dt"] = float(d["output_dt"])
+    net["atol"] = float(d["atol"])
     n, m = int(d["n"]), int(d["m"])
     net["n"], net["m"] = n, m
     L = d["leader"]
@@ -95,13 +96,15 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("network", help="network.json written by bench_scale")
     ap.add_argument("--rtol", type=float, default=1e-6)
-    ap.add_argument("--atol", type=float, default=1e-10)
+    ap.add_argument("--atol", type=float, help="default: the scenario's (network.json)")
     ap.add_argument("--method", default="DOP853")
     ap.add_argument("--out", help="write the trajectory on the output grid here (.npy)")
     args = ap.parse_args()
 
     start = time.perf_counter()
     net = load(args.network)
+    if args.atol is None:
+        args.atol = net["atol"]
     n, N = net["n"], net["N"]
     y0 = np.concatenate((net["x00"], net["x0"].ravel(), net["c0"], net["beta0"], np.zeros(N)))
     rhs = make_rhs(net)
