@@ -1,0 +1,52 @@
+// Extreme eigenvalues and spectral norms of large sparse matrices without forming a dense one:
+// Lanczos / Arnoldi (Spectra) on products, shift-invert on a sparse factorisation where the
+// spectrum is clustered, and each answer certified after the fact (docs/theorem1.md, "At scale").
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+namespace concord::linalg {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;  // column-major, int indices
+
+enum class SpectralMethod { kDense, kDiagonal, kLanczos, kShiftInvert };
+std::string ToString(SpectralMethod m);  // dense | diagonal | lanczos | shift-invert
+
+// An eigenvalue (or norm) with the numbers that certify it.
+//   residual: |A v - value v| / |v| of the vector found (for a norm: of M^T M and value^2);
+//   lower, upper: a bracket of the exact value where one is known (Collatz–Wielandt for a
+//     Z-matrix with a positive vector; -inf / +inf otherwise);
+//   certified: residual <= kSpectralTolerance * scale (scale: a bound on |A|), and for a Z-matrix
+//     the vector has one sign, which makes the eigenvalue the Perron one (the smallest) and not
+//     another converged one.
+struct SpectralEstimate {
+  double value = 0.0;
+  double residual = 0.0;
+  double lower = -INFINITY, upper = INFINITY;
+  double scale = 0.0;
+  SpectralMethod method = SpectralMethod::kDense;
+  long products = 0;  // operator applications (products or solves)
+  bool certified = false;
+};
+
+// The documented tolerance of `certified`, relative to the scale of the matrix.
+inline constexpr double kSpectralTolerance = 1e-9;
+
+// tau(A) = min Re lambda(A) of an irreducible square Z-matrix (off-diagonal entries <= 0). By
+// Perron–Frobenius (A = sI - B, B >= 0) it is a real, simple eigenvalue with a positive vector,
+// so it is found as the eigenvalue of A nearest a shift below it, and bracketed by
+// min_i (Av)_i / v_i <= tau <= max_i (Av)_i / v_i. Symmetric A uses Lanczos, otherwise Arnoldi.
+SpectralEstimate ZMatrixMinEigenvalue(const SparseMatrix& a, bool symmetric);
+
+// The largest singular value of M (rows x cols), given y = M x and y = M^T x: Lanczos on M^T M.
+// start (cols entries, or empty) seeds the iteration, e.g. with the vector of a previous call;
+// on return it holds the right singular vector found.
+using Product = std::function<void(const double* x, double* y)>;
+SpectralEstimate SpectralNormOf(int rows, int cols, const Product& m, const Product& mt, Eigen::VectorXd* start = nullptr);
+SpectralEstimate SpectralNormOf(const SparseMatrix& m, Eigen::VectorXd* start = nullptr);
+
+}  // namespace concord::linalg
