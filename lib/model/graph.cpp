@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "lib/model/graph_matrices.h"
 #include "solvers/common/errors.h"
 #include "solvers/common/names.h"
 
@@ -148,54 +149,6 @@ Eigen::MatrixXd Graph::H() const { return Laplacian() + Pinning(); }
 
 namespace {
 
-// Strongly connected components of "v depends on j when a_vj > 0" (Tarjan's algorithm,
-// iterative so that large generated graphs cannot overflow the stack): comp[v] for each vertex
-// (0-based), numbered in the order the components complete.
-int StronglyConnectedComponents(const std::vector<std::vector<Graph::Neighbour>>& in, std::vector<int>& comp) {
-  const int n = static_cast<int>(in.size());
-  std::vector<int> index(n, -1), low(n, 0);
-  comp.assign(n, -1);
-  std::vector<char> on_stack(n, 0);
-  std::vector<int> stack;
-  std::vector<std::pair<int, std::size_t>> call;  // (vertex, next in-neighbour to look at)
-  int counter = 0, ncomp = 0;
-  auto visit = [&](int v) {
-    index[v] = low[v] = counter++;
-    stack.push_back(v);
-    on_stack[v] = 1;
-    call.emplace_back(v, 0);
-  };
-  for (int root = 0; root < n; ++root) {
-    if (index[root] >= 0) continue;
-    visit(root);
-    while (!call.empty()) {
-      auto& [v, next] = call.back();
-      if (next < in[v].size()) {
-        const int w = in[v][next++].j - 1;
-        if (index[w] < 0) {
-          visit(w);  // invalidates v and next: the loop re-reads call.back()
-        } else if (on_stack[w]) {
-          low[v] = std::min(low[v], index[w]);
-        }
-        continue;
-      }
-      const int done = v;
-      call.pop_back();
-      if (!call.empty()) low[call.back().first] = std::min(low[call.back().first], low[done]);
-      if (low[done] != index[done]) continue;
-      int w;
-      do {
-        w = stack.back();
-        stack.pop_back();
-        on_stack[w] = 0;
-        comp[w] = ncomp;
-      } while (w != done);
-      ++ncomp;
-    }
-  }
-  return ncomp;
-}
-
 // Eigenvalues of H's diagonal block on the vertices m (increasing), appended to eig.
 void BlockEigenvalues(const std::vector<std::vector<Graph::Neighbour>>& in, const Eigen::VectorXd& diag,
                       const std::vector<int>& comp, const std::vector<int>& m,
@@ -229,13 +182,16 @@ Eigen::VectorXcd Graph::HEigenvalues() const {
   // would scatter by ~eps^(1/N)) and smaller problems otherwise.
   // Never forms the dense H: a large generated acyclic graph needs only its diagonal.
   const Eigen::VectorXd diag = InDegree() + Eigen::Map<const Eigen::VectorXd>(g_.data(), n_);
-  std::vector<int> comp;
-  const int ncomp = StronglyConnectedComponents(in_, comp);
-  std::vector<std::vector<int>> members(ncomp);
-  for (int v = 0; v < n_; ++v) members[comp[v]].push_back(v);
+  const Components c = StronglyConnected(*this);
+  const std::vector<int>& comp = c.of;
+  std::vector<int> m;
   std::vector<std::complex<double>> eig;
   eig.reserve(n_);
-  for (const auto& m : members) BlockEigenvalues(in_, diag, comp, m, eig);
+  for (const auto& robots : c.members) {
+    m.assign(robots.begin(), robots.end());
+    for (int& v : m) --v;  // 0-based, as in_ is indexed
+    BlockEigenvalues(in_, diag, comp, m, eig);
+  }
   // A deterministic order (real part, then imaginary part) makes outputs comparable.
   std::sort(eig.begin(), eig.end(), [](const auto& x, const auto& y) {
     return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag();
