@@ -5,10 +5,19 @@
 
 #include <Eigen/Dense>
 
+#include "lib/model/graph_matrices.h"
+#include "solvers/linalg/sparse_spectra.h"
+
 namespace concord {
 
 // c_plus_w(i) = c_i + w_i, c_minus_gamma1(i) = c_i - gamma_i1; H = L + G.
 double Step14Norm(const Eigen::VectorXd& c_plus_w, const Eigen::VectorXd& c_minus_gamma1, const Eigen::MatrixXd& H);
+
+// The same norm at scale, from products with the sparse H and Ht = H^T only (Lanczos on M^T M).
+// warm (N entries, or empty) seeds the iteration and returns the vector found: consecutive
+// samples of a run then converge in a few products.
+linalg::SpectralEstimate Step14NormSparse(const Eigen::VectorXd& c_plus_w, const Eigen::VectorXd& c_minus_gamma1,
+                                          const SparseMatrix& H, const SparseMatrix& Ht, Eigen::VectorXd* warm);
 
 // Where (14) asks the norm to be: inside (0, 1).
 inline bool Step14Inside(double norm) { return norm > 0 && norm < 1; }

@@ -17,11 +17,18 @@
 
 namespace concord {
 
+// Up to this many followers the nN x nN matrices of (20) are formed densely (the paper's numbers,
+// bit for bit; each sample costs O((nN)^3)); above, the norms come from products with per robot
+// blocks and the sparse L + G (Lanczos, warm-started from the previous sample).
+inline constexpr int kDenseBoundUpTo = 50;
+
 // qbar_min is lambda_min(Qbar) (a reading: the caller says where Q comes from). On the samples
-// before the network first changes (FixedNetworkUntil).
+// before the network first changes (FixedNetworkUntil). dense_up_to: the threshold (tests lower it
+// to compare both paths).
 struct BoundSeries {
   std::vector<double> t, xi_norm2, q_term, phi_term, R, F, Pi0, margin, step14;
 };
-BoundSeries BoundAlong(const Scenario& s, const SimulationResult& r, double qbar_min);
+BoundSeries BoundAlong(const Scenario& s, const SimulationResult& r, double qbar_min,
+                       int dense_up_to = kDenseBoundUpTo);
 
 }  // namespace concord
