@@ -1,6 +1,7 @@
 #include "synthesis/synthesis.h"
 
 #include <chrono>
+#include <mutex>
 
 #include <fmt/format.h>
 
@@ -41,10 +42,18 @@ AgentResult FromAnalytic(const AnalyticAnswer& a) {
   return r;
 }
 
+// Ipopt 3.11 with MUMPS keeps global state: one solve at a time, whichever thread asks.
+std::mutex& IpoptMutex() {
+  static std::mutex m;
+  return m;
+}
+
 }  // namespace
 
 AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const SynthOptions& o) {
   const SynthBackend& backend = Check(robot, A, B, o);
+  std::unique_lock<std::mutex> serial(IpoptMutex(), std::defer_lock);
+  if (backend.family == "ipopt") serial.lock();
   const auto t0 = std::chrono::steady_clock::now();
   const int n = static_cast<int>(A.rows());
   const Eigen::MatrixXd Q = o.Q ? *o.Q : Eigen::MatrixXd(o.qmin * Eigen::MatrixXd::Identity(n, n));
