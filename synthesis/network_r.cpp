@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include "solvers/common/errors.h"
-#include "solvers/linalg/certificates.h"
 
 namespace concord::synthesis {
 
@@ -11,13 +10,13 @@ RequiredR MinimalR(const Graph& g, const std::string& reading) {
   RequiredR out;
   out.reading = reading;
   if (reading == "eigenvalues") {
-    const Eigen::VectorXcd ev = g.HEigenvalues();
-    out.lambda = ev.size() ? ev.real().minCoeff() : 0.0;
+    out.how = EigenvalueReading(g);
   } else if (reading == "symmetric_part") {
-    out.lambda = linalg::MinEigSym(g.H());
+    out.how = SymmetricPartReading(g);
   } else {
     throw InputError("MinimalR", "reading", "expected eigenvalues or symmetric_part, found '" + reading + "'");
   }
+  out.lambda = out.how.lambda;
   if (out.lambda > 0) {
     out.r = 1.0 / out.lambda;
     out.detail = fmt::format("r >= 1 / {:.9g} = {:.9g}", out.lambda, *out.r);

@@ -1,5 +1,6 @@
 #include "studies/verify/report_html.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -14,6 +15,37 @@
 namespace concord {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// Above this many robots a curve per robot is unreadable and slow to draw (gnuplot spent most of
+// a 1,000-robot verify on them): the figure shows the minimum, mean and maximum over the robots
+// and the first and last robot instead.
+constexpr int kPlotEachRobotUpTo = 50;
+
+void SummariseRobots(std::vector<std::string>& names, std::vector<std::vector<double>>& curves) {
+  const std::size_t robots = curves.size();
+  if (robots <= static_cast<std::size_t>(kPlotEachRobotUpTo)) return;
+  const std::size_t samples = curves.front().size();
+  std::vector<std::vector<double>> out(3, std::vector<double>(samples));
+  for (std::size_t k = 0; k < samples; ++k) {
+    double lo = INFINITY, hi = -INFINITY, sum = 0.0;
+    for (const auto& c : curves) {
+      lo = std::min(lo, c[k]);
+      hi = std::max(hi, c[k]);
+      sum += c[k];
+    }
+    out[0][k] = lo;
+    out[1][k] = sum / static_cast<double>(robots);
+    out[2][k] = hi;
+  }
+  out.push_back(std::move(curves.front()));
+  out.push_back(std::move(curves.back()));
+  names = {fmt::format("min over {} robots", robots), "mean", "max", names.front(), names.back()};
+  curves = std::move(out);
+}
+
+}  // namespace
 
 void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationResult& r,
                      const std::vector<ConditionCheck>& checks, const LyapunovSeries& L, const BoundSeries& B) {
@@ -66,13 +98,17 @@ void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationRes
       xin[i - 1][k] = std::sqrt(sq);
     }
   }
-  plot("xi", "Consensus error |xi_i|", "|xi_i|", robots, xin, false);
+  std::vector<std::string> xi_names = robots;
+  SummariseRobots(xi_names, xin);
+  plot("xi", "Consensus error |xi_i|", "|xi_i|", xi_names, xin, false);
   const int na = static_cast<int>(r.adaptive_names.size());
   for (int a = 0; a < na; ++a) {
     std::vector<std::vector<double>> g(r.followers, std::vector<double>(tr.size()));
     for (int i = 1; i <= r.followers; ++i)
       for (std::size_t k = 0; k < tr.size(); ++k) g[i - 1][k] = tr.Y(k, StateLayoutOf(r).Adaptive(i, a));
-    plot("gain_" + r.adaptive_names[a], "Adaptive gain " + r.adaptive_names[a], r.adaptive_names[a], robots, g, false);
+    std::vector<std::string> names = robots;
+    SummariseRobots(names, g);
+    plot("gain_" + r.adaptive_names[a], "Adaptive gain " + r.adaptive_names[a], r.adaptive_names[a], names, g, false);
   }
 
   int failing = 0;

@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <map>
+#include <mutex>
+
+#include "synthesis/batch.h"
 #include "synthesis/synthesis.h"
 
 namespace concord {
@@ -36,14 +40,30 @@ void Lmi(const CheckContext& c, LmiForm only, std::vector<ConditionCheck>& out) 
 
 // Over every P: for form8 concord synth's max-qmin (an Ipopt solve) and the bound from the null
 // space of A^T; the proof form's Riccati equation reaches any Q.
+// Identical agents (bit-for-bit equal A, B) share one solve: the text depends on (A, B) only.
+std::string Form8Supremum(const Agent& a, int robot);
+
 std::string Supremum(const CheckContext& c) {
   if (FormOf(c) == LmiForm::kProof) return "supremum over every P: unbounded (the Riccati equation reaches any Q)";
+  static std::mutex mutex;
+  static std::map<std::string, std::string> known;
   const Agent& a = c.scenario.robots.at(c.robot);
+  const std::string key = synthesis::ProblemKey(a.A, a.B);
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = known.find(key); it != known.end()) return it->second;
+  }
+  std::string text = Form8Supremum(a, c.robot);
+  const std::lock_guard<std::mutex> lock(mutex);
+  return known.emplace(key, std::move(text)).first->second;
+}
+
+std::string Form8Supremum(const Agent& a, int robot) {
   const auto bound = synthesis::Form8NullSpaceBound(a.A, a.B);
   synthesis::SynthOptions o;
   o.form = synthesis::Form::kForm8;
   o.objective = synthesis::Objective::kMaxQmin;
-  const auto best = synthesis::SynthesizeAgent(c.robot, a.A, a.B, o);
+  const auto best = synthesis::SynthesizeAgent(robot, a.A, a.B, o);
   return fmt::format("supremum over every P: {}{}",
                      best.supremum ? fmt::format("{:.9g} (concord synth max-qmin, {})", *best.supremum, best.status)
                                    : std::string("not found"),

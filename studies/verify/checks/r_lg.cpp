@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/theorem1/r_lg.h"
 #include "solvers/linalg/certificates.h"
 #include "synthesis/network_r.h"
 
@@ -10,16 +11,32 @@ namespace concord {
 ConditionCheck RLgCheck(const Graph& graph, double r, const std::string& reading) {
   const auto rr = synthesis::MinimalR(graph, reading);
   const double margin = r * rr.lambda - 1.0;
+  std::string how;
+  if (rr.how.iterative_blocks) {
+    const linalg::SpectralEstimate& e = rr.how.at_min;
+    how = fmt::format(" ({} blocks, the largest {} robots; at the minimum {}, residual {:.3g}, {})", rr.how.blocks,
+                      rr.how.largest_block, linalg::ToString(e.method), e.residual,
+                      rr.how.certified ? "certified" : "NOT certified");
+  }
   return NetworkCheck(CheckId::kRLgGeI, margin >= 0, margin,
-                      fmt::format("r = {} gives r * {:.6g} - 1 = {:.6g}; {}", r, rr.lambda, margin, rr.detail), reading);
+                      fmt::format("r = {} gives r * {:.6g} - 1 = {:.6g}; {}{}", r, rr.lambda, margin, rr.detail, how),
+                      reading);
 }
 
 namespace {
 
 void Lemma1(const CheckContext& c, std::vector<ConditionCheck>& out) {
-  const Eigen::MatrixXd H = c.scenario.graph.H();
-  const double hasym = (H - H.transpose()).norm();
-  const double hmin = linalg::MinEigSym(H);
+  const Graph& g = c.scenario.graph;
+  double hasym = 0.0, hmin = 0.0;
+  if (g.size() <= kDenseReadingsUpTo) {
+    const Eigen::MatrixXd H = g.H();
+    hasym = (H - H.transpose()).norm();
+    hmin = linalg::MinEigSym(H);
+  } else {
+    const SparseMatrix H = SparseH(g);
+    hasym = (H - SparseMatrix(H.transpose())).norm();
+    hmin = SymmetricPartReading(g).lambda;
+  }
   out.push_back(NetworkCheck(CheckId::kLemma1LgSymmetricPd, hasym == 0.0 && hmin > 0, hasym == 0.0 ? hmin : -hasym,
                              fmt::format("||(L + G) - (L + G)^T||_F = {:.6g}; lambda_min of the symmetric part {:.6g}{}",
                                          hasym, hmin,
