@@ -43,8 +43,10 @@ AgentResult FromAnalytic(const AnalyticAnswer& a) {
 }
 
 // Ipopt 3.11 with MUMPS keeps global state: one solve at a time, whichever thread asks.
-std::mutex& IpoptMutex() {
-  static std::mutex m;
+// Recursive: an Ipopt solve may first run another one for the same robot (a max-rate or
+// max-qmin request finds its supremum first, backends/nlp.cpp).
+std::recursive_mutex& IpoptMutex() {
+  static std::recursive_mutex m;
   return m;
 }
 
@@ -52,7 +54,7 @@ std::mutex& IpoptMutex() {
 
 AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const SynthOptions& o) {
   const SynthBackend& backend = Check(robot, A, B, o);
-  std::unique_lock<std::mutex> serial(IpoptMutex(), std::defer_lock);
+  std::unique_lock<std::recursive_mutex> serial(IpoptMutex(), std::defer_lock);
   if (backend.family == "ipopt") serial.lock();
   const auto t0 = std::chrono::steady_clock::now();
   const int n = static_cast<int>(A.rows());

@@ -100,6 +100,8 @@ Command AddSynth(CLI::App& app) {
   c->add_option("--algorithm", o->algorithm, "nlopt algorithm: " + Alternatives(syn::NloptAlgorithms()));
   c->add_option("--gain-convention", o->gain_convention, "paper (K = -B^T P) | inverse (K = -B^T P^-1)");
   c->add_option("--robots", o->robots, "Robots to synthesise (default: all), e.g. --robots 1,2")->delimiter(',');
+  c->add_option("--jobs", o->jobs, "Threads for the per-robot solves (Ipopt's stay one at a time); same outputs for any")
+      ->check(CLI::Range(1, 256));
   c->add_option("--set", o->sets, "Override a scenario key: KEY=VALUE");
   c->add_flag("--force", o->force, "Replace an existing output folder");
   return {c, [=] { return concord::RunSynth(*o); }};

@@ -43,6 +43,7 @@ struct SynthCommandOptions {
   std::string gain_convention = "paper";
   std::vector<int> robots;  // empty: all
   bool force = false;
+  int jobs = 1;  // threads for the per-robot solves (outputs do not depend on it)
 };
 int RunSynth(const SynthCommandOptions& o);
 

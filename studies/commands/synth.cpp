@@ -10,6 +10,7 @@
 #include "studies/commands/commands.h"
 #include "studies/common/common.h"
 #include "studies/common/output_dir.h"
+#include "synthesis/batch.h"
 #include "synthesis/network_r.h"
 #include "synthesis/request.h"
 #include "synthesis/synthesis.h"
@@ -125,6 +126,15 @@ std::vector<int> CheckedRobots(const Scenario& s, const SynthCommandOptions& o) 
   return robots;
 }
 
+// How a reading above kDenseReadingsUpTo was computed (docs/theorem1.md, "At scale").
+nlohmann::json ReadingJson(const RLgLambda& h) {
+  const linalg::SpectralEstimate& e = h.at_min;
+  return {{"blocks", h.blocks}, {"largest_block", h.largest_block}, {"iterative_blocks", h.iterative_blocks},
+          {"certified", h.certified}, {"products", h.products}, {"method", linalg::ToString(e.method)},
+          {"residual", e.residual}, {"lower", Num(e.lower)}, {"upper", Num(e.upper)},
+          {"tolerance", linalg::kSpectralTolerance * e.scale}};
+}
+
 // r (L + G) >= I under both readings, printed and for synth.json.
 nlohmann::json NetworkJson(const Scenario& s) {
   nlohmann::json network = nlohmann::json::array();
@@ -132,6 +142,7 @@ nlohmann::json NetworkJson(const Scenario& s) {
     const auto rr = synthesis::MinimalR(s.graph, reading);
     network.push_back({{"reading", reading}, {"r_min", rr.r ? nlohmann::json(*rr.r) : nlohmann::json(nullptr)},
                        {"lambda", rr.lambda}, {"detail", rr.detail}, {"scenario_r", s.law.Robots("r").all}});
+    if (rr.how.iterative_blocks) network.back()["certificate"] = ReadingJson(rr.how);
     std::cout << fmt::format("  network: r (L + G) >= I, {} reading: {}\n", reading, rr.detail);
   }
   return network;
@@ -190,14 +201,12 @@ int RunSynth(const SynthCommandOptions& o) {
   std::cout << fmt::format("synth: form {}, objective {}{}, backend {}\n", o.form, o.objective,
                            request.options.objective == synthesis::Objective::kMaxQmin ? "" : fmt::format(" (qmin {})", o.qmin),
                            o.backend);
-  for (int id : robots) {
-    const Agent& a = s.robots.at(id);
-    std::vector<AgentResult> results;
-    synthesis::SynthOptions so = request.options;
-    for (const auto& b : request.backends) {
-      so.backend = b;
-      results.push_back(synthesis::SynthesizeAgent(id, a.A, a.B, so));
-    }
+  std::vector<synthesis::AgentProblem> problems;
+  for (int id : robots) problems.push_back({id, &s.robots.at(id).A, &s.robots.at(id).B});
+  const auto solved = synthesis::SynthesizeAgents(problems, request.options, request.backends, o.jobs);
+  for (std::size_t k = 0; k < robots.size(); ++k) {
+    const int id = robots[k];
+    const std::vector<AgentResult>& results = solved[k];
     nlohmann::json rj = ResultJson(results.front());
     if (results.size() > 1) rj["backends"] = BackendsJson(results);
     robots_json.push_back(rj);

@@ -53,3 +53,16 @@ BOOST_AUTO_TEST_CASE(identical_agents_are_solved_once_and_threads_change_nothing
     }
   }
 }
+
+BOOST_AUTO_TEST_CASE(an_ipopt_solve_that_runs_another_does_not_deadlock) {
+  // form8 max-rate first finds the supremum of lambda_min(Q) with Ipopt, inside its own solve.
+  const auto a = MassAgent(1.0), b = MassAgent(2.0);
+  const std::vector<AgentProblem> problems = {{1, &a.first, &a.second}, {2, &b.first, &b.second}};
+  SynthOptions o;
+  o.form = Form::kForm8;
+  o.objective = Objective::kMaxRate;
+  o.qmin = 0.01;
+  const auto r = SynthesizeAgents(problems, o, {"ipopt"}, 2);
+  BOOST_REQUIRE(r.size() == 2);
+  for (const auto& one : r) BOOST_TEST(one.front().P.size() == 16);
+}
