@@ -35,7 +35,7 @@ class Graph {
   const std::vector<Neighbour>& InNeighbours(int i) const { return in_.at(i - 1); }
   int EdgeCount() const;  // follower-follower edges
 
-  Eigen::MatrixXd Adjacency() const;  // N x N, row i-1 = what robot i hears
+  Eigen::MatrixXd Adjacency() const;  // N x N, row i-1 = what robot i hears (dense; sparse: graph_matrices.h)
   Eigen::VectorXd InDegree() const;
   Eigen::MatrixXd Laplacian() const;  // D - A
   Eigen::MatrixXd Pinning() const;    // G = diag(g)
