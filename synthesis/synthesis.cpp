@@ -1,6 +1,7 @@
 #include "synthesis/synthesis.h"
 
 #include <chrono>
+#include <mutex>
 
 #include <fmt/format.h>
 
@@ -41,10 +42,20 @@ AgentResult FromAnalytic(const AnalyticAnswer& a) {
   return r;
 }
 
+// Ipopt 3.11 with MUMPS keeps global state: one solve at a time, whichever thread asks.
+// Recursive: an Ipopt solve may first run another one for the same robot (a max-rate or
+// max-qmin request finds its supremum first, backends/nlp.cpp).
+std::recursive_mutex& IpoptMutex() {
+  static std::recursive_mutex m;
+  return m;
+}
+
 }  // namespace
 
 AgentResult SynthesizeAgent(int robot, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const SynthOptions& o) {
   const SynthBackend& backend = Check(robot, A, B, o);
+  std::unique_lock<std::recursive_mutex> serial(IpoptMutex(), std::defer_lock);
+  if (backend.family == "ipopt") serial.lock();
   const auto t0 = std::chrono::steady_clock::now();
   const int n = static_cast<int>(A.rows());
   const Eigen::MatrixXd Q = o.Q ? *o.Q : Eigen::MatrixXd(o.qmin * Eigen::MatrixXd::Identity(n, n));
