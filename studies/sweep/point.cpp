@@ -19,6 +19,21 @@ namespace concord {
 
 namespace {
 
+// The graph as its pinning and weighted in-neighbour lists: what H = L + G is made of, in
+// O(N + edges) (a dense H is 800 MB at N = 10,000).
+void AppendGraph(std::string& key, const Graph& g) {
+  key += fmt::format("[graph {}", g.size());
+  for (int i = 1; i <= g.size(); ++i) {
+    key += fmt::format(";{}:", i);
+    key += ExactNumber(g.g(i));
+    for (const auto& nb : g.InNeighbours(i)) {
+      key += fmt::format(",{}:", nb.j);
+      key += ExactNumber(nb.w);
+    }
+  }
+  key += "]";
+}
+
 void AppendMatrix(std::string& key, const Eigen::MatrixXd& M) {
   key += fmt::format("[{}x{}", M.rows(), M.cols());
   for (int i = 0; i < M.rows(); ++i)
@@ -180,7 +195,7 @@ std::vector<ConditionCheck> StaticConditionCache::Get(const Scenario& s) {
     key += fmt::format("|{}", i);
     for (const Eigen::MatrixXd* M : {&a.A, &a.B, &g.P, &g.K_file, &g.Gamma_file}) AppendMatrix(key, *M);
   }
-  AppendMatrix(key, s.graph.H());
+  AppendGraph(key, s.graph);
   std::shared_ptr<Entry> e;
   {
     std::lock_guard<std::mutex> lock(mutex_);
