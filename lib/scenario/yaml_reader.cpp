@@ -120,6 +120,24 @@ bool YamlReader::Has(const std::string& key) {
   return node_.IsMap() && At(key).IsDefined() && !At(key).IsNull();
 }
 
+YAML::Node YamlReader::At(const std::string& key) const {
+  constexpr std::size_t kIndexFrom = 32;  // below, the linear search is as fast
+  if (!index_ && node_.IsMap() && node_.size() >= kIndexFrom) {
+    auto index = std::make_shared<std::unordered_map<std::string, YAML::Node>>();
+    bool scalar_keys = true;
+    for (const auto& kv : node_) {
+      if (!kv.first.IsScalar()) scalar_keys = false;
+      else index->emplace(kv.first.Scalar(), kv.second);  // the first of duplicates, as yaml-cpp
+    }
+    if (scalar_keys) index_ = std::move(index);
+  }
+  if (!index_) return std::as_const(node_)[key];
+  const auto it = index_->find(key);
+  if (it != index_->end()) return it->second;
+  static const YAML::Node kEmpty(YAML::NodeType::Map);
+  return kEmpty[key];  // the undefined node a miss gives, without the search
+}
+
 YAML::Node YamlReader::Node(const std::string& key) {
   known_.insert(key);
   if (!node_.IsMap()) return YAML::Node();

@@ -6,6 +6,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -61,9 +62,11 @@ class YamlReader {
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const;
 
  private:
-  // Const lookup: a non-const operator[] would add the key to the user's map.
-  YAML::Node At(const std::string& key) const { return std::as_const(node_)[key]; }
+  // Const lookup: a non-const operator[] would add the key to the user's map. yaml-cpp finds a
+  // key by a linear search, so a large map (robots, gains of 10,000 robots) is indexed once.
+  YAML::Node At(const std::string& key) const;
   YAML::Node node_;
+  mutable std::shared_ptr<const std::unordered_map<std::string, YAML::Node>> index_;
   std::shared_ptr<const YamlSource> source_;
   std::string path_;
   std::set<std::string> known_;

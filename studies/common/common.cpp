@@ -189,7 +189,6 @@ nlohmann::json RobotAggregates(const SimulationResult& r, const std::string& fil
           {"fault_class_steady_state", steady}};
 }
 
-std::string Cell(double v) { return fmt::format("{}", v); }
 std::string Cell(const std::optional<double>& v) { return v ? fmt::format("{}", *v) : ""; }
 
 }  // namespace

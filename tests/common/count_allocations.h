@@ -8,6 +8,9 @@
 
 inline std::atomic<long> g_allocations{0};
 
+// GCC pairs the inlined malloc with the replaced delete's free and warns; they match.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* operator new(std::size_t n) {
   ++g_allocations;
   if (void* p = std::malloc(n ? n : 1)) return p;

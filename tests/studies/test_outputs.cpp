@@ -68,12 +68,6 @@ std::vector<std::vector<double>> CsvRows(const fs::path& file, std::vector<std::
   return rows;
 }
 
-std::string Join(const std::vector<std::string>& v) {
-  std::string out;
-  for (const auto& s : v) out += (out.empty() ? "" : ",") + s;
-  return out;
-}
-
 void ExpectSameMetrics(const SimulationResult& a, const SimulationResult& b) {
   BOOST_REQUIRE_EQUAL(a.robots.size(), b.robots.size());
   for (std::size_t i = 0; i < a.robots.size(); ++i) {
