@@ -227,7 +227,9 @@ int main(int argc, char** argv) try {
     for (int N : o.sizes) {
       // No faults: the peer integrates the fault-free loop.
       std::vector<std::string> sets = {"faults.enabled=false", "output.dt=0.1"};
-      if (!o.plain) sets.insert(sets.end(), {fmt::format("agents.n={}", N), "topology.generator=" + topo});
+      // The whole topology section: the chain takes no k, the others the k = 3 of the issue.
+      const std::string k = topo == "chain" || topo == "ring" ? "" : ", k: 3";
+      if (!o.plain) sets.insert(sets.end(), {fmt::format("agents.n={}", N), "topology={generator: " + topo + k + "}"});
       if (o.horizon) sets.push_back(fmt::format("horizon={}", *o.horizon));
       sets.insert(sets.end(), o.sets.begin(), o.sets.end());
       if (o.plain) N = concord::LoadScenario(o.scenario, sets).followers();
