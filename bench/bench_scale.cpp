@@ -5,6 +5,7 @@
 //
 //   bench_scale [--sizes 1000,10000] [--topologies knearest,random,chain] [--no-peer]
 //               [--horizon T] [--scenario FILE] [--set KEY=VALUE ...] [--keep DIR] [--plain]
+//               [--reference RTOL]   (default 1e-12; a looser one only for a quick look)
 // --plain runs the scenario as written (e.g. data/paper/scenario.yaml --set faults.enabled=false):
 // the check that both sides integrate the same closed loop.
 #include <sys/resource.h>
@@ -43,6 +44,7 @@ struct Options {
   std::string concord = CONCORD_BINARY;
   std::string keep;
   std::vector<std::string> sets;  // --set KEY=VALUE, passed on to concord
+  double reference = 1e-12;  // rtol of concord's reference run (atol = rtol / 100)
   bool plain = false;  // the scenario as written (no generator keys): one run, N from the file
 };
 
@@ -197,6 +199,8 @@ Options Parse(int argc, char** argv) {
       o.scenario = next();
     } else if (a == "--concord") {
       o.concord = next();
+    } else if (a == "--reference") {
+      o.reference = std::stod(next());
     } else if (a == "--set") {
       o.sets.push_back(next());
     } else if (a == "--plain") {
@@ -236,9 +240,9 @@ int main(int argc, char** argv) try {
       const fs::path dir = root / fmt::format("{}_{}", topo, N);
       fs::create_directories(dir);
       std::printf("\n%s, N = %d\n", topo.c_str(), N);
-      const Side ref = RunConcord(o, sets, 1e-12, dir, 1e-14);
-      std::printf("  reference: concord rtol 1e-12 atol 1e-14, %.1f s, ISE %.10g%s\n", ref.proc.wall_s, ref.ise,
-                  ref.ok ? "" : " (failed)");
+      const Side ref = RunConcord(o, sets, o.reference, dir, o.reference / 100);
+      std::printf("  reference: concord rtol %.0e atol %.0e, %.1f s, ISE %.10g%s\n", o.reference, o.reference / 100,
+                  ref.proc.wall_s, ref.ise, ref.ok ? "" : " (failed)");
       if (!ref.ok) {
         std::printf("%s\n", ref.proc.stdout_text.c_str());
         continue;
@@ -250,7 +254,7 @@ int main(int argc, char** argv) try {
       if (!o.peer) continue;
       // The same network, expanded, for the peer: gains as concord used them.
       std::vector<std::string> load_sets = sets;
-      const fs::path gains = dir / fmt::format("concord_{:.0e}", 1e-12) / "gains.yaml";
+      const fs::path gains = dir / fmt::format("concord_{:.0e}", o.reference) / "gains.yaml";
       const concord::Scenario s =
           concord::LoadScenario(o.scenario, load_sets, fs::exists(gains) ? gains.string() : "");
       concord::bench::WriteNetworkJson(s, (dir / "network.json").string());
