@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstring>
 #include <exception>
+#include <system_error>
 #include <map>
 #include <string>
 #include <thread>
@@ -53,7 +54,11 @@ std::vector<std::vector<AgentResult>> SynthesizeAgents(const std::vector<AgentPr
   };
   const int threads = static_cast<int>(std::min<std::size_t>(jobs, std::max<std::size_t>(distinct.size(), 1)));
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  try {
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  } catch (const std::system_error&) {
+    // Fewer threads than asked (a thread limit): the ones started and this one share the work.
+  }
   work();
   for (auto& t : pool) t.join();
   for (std::size_t k = 0; k < problems.size(); ++k) {
@@ -62,7 +67,8 @@ std::vector<std::vector<AgentResult>> SynthesizeAgents(const std::vector<AgentPr
     out[k] = out[first[k]];
     for (auto& r : out[k]) r.robot = problems[k].robot;
   }
-  if (statistics) *statistics = {static_cast<int>(problems.size()), static_cast<int>(distinct.size()), threads};
+  if (statistics)
+    *statistics = {static_cast<int>(problems.size()), static_cast<int>(distinct.size()), static_cast<int>(pool.size()) + 1};
   return out;
 }
 

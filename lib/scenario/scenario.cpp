@@ -485,14 +485,20 @@ std::vector<int> ReadRobotRanges(Archive& a, const YAML::Node& node) {
   for (std::string item : items) {
     item.erase(0, item.find_first_not_of(" "));
     item.erase(item.find_last_not_of(" ") + 1);
-    int lo = 0, hi = 0;
-    char dash = 0, extra = 0;
-    const int got = std::sscanf(item.c_str(), "%d %c %d %c", &lo, &dash, &hi, &extra);
-    if (got == 1 && item.find_first_not_of("0123456789") == std::string::npos) hi = lo;
-    else if (!(got == 3 && dash == '-')) a.Fail("robots", fmt::format("{}, found \"{}\"", expected, item));
+    // "I" or "I-J" (spaces around the dash allowed); digits only, so nothing can overflow silently.
+    const std::size_t dash = item.find('-');
+    auto id = [&](std::string t) -> long {
+      t.erase(0, t.find_first_not_of(" "));
+      t.erase(t.find_last_not_of(" ") + 1);
+      if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos)
+        a.Fail("robots", fmt::format("{}, found \"{}\"", expected, item));
+      return std::stol(t);
+    };
+    const long lo = id(item.substr(0, dash));
+    const long hi = dash == std::string::npos ? lo : id(item.substr(dash + 1));
     if (lo < 1 || hi > N || lo > hi)
       a.Fail("robots", fmt::format("expected robot ids 1..{} (ascending ranges), found \"{}\"", N, item));
-    for (int i = lo; i <= hi; ++i) ids.push_back(i);
+    for (long i = lo; i <= hi; ++i) ids.push_back(static_cast<int>(i));
   }
   if (ids.empty()) a.Fail("robots", std::string(expected) + ", found an empty list");
   std::sort(ids.begin(), ids.end());

@@ -1,6 +1,7 @@
 #include "lib/scenario/schema.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -28,7 +29,12 @@ std::string NumberText(double v) {
 
 void Archive::Integer(const std::string& key, int& v, const Check& check) {
   long w = v;
-  Integer(key, w, check);
+  Integer(key, w, [&check](double x) {
+    if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max())
+      return fmt::format("expected an integer in {}..{}, found {}", std::numeric_limits<int>::min(),
+                         std::numeric_limits<int>::max(), x);
+    return check ? check(x) : std::string();
+  });
   v = static_cast<int>(w);
 }
 

@@ -59,6 +59,7 @@ void WriteStrings(hid_t object, const char* name, const std::vector<std::string>
           std::string("create attribute ") + name);
   std::vector<const char*> p;
   for (const auto& s : v) p.push_back(s.c_str());
+  if (p.empty()) return;  // an empty attribute (law none: no adaptive states); H5Awrite refuses a null buffer
   H5Check(H5Awrite(attr, type, p.data()), std::string("write attribute ") + name);
 }
 

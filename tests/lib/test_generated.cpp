@@ -198,6 +198,8 @@ BOOST_AUTO_TEST_CASE(generated_scenario_errors) {
   ExpectError([&] { LoadNoGains(p, {"agents.mass.distribution=normal"}); }, {"agents.mass.distribution", "loguniform"});
   ExpectError([&] { LoadNoGains(p, {"agents.generatr=x"}); }, {"agents.generatr", "did you mean 'agents.generator'"});
   ExpectError([&] { LoadNoGains(p, {"topology.k=0"}); }, {"topology.k", ">= 1"});
+  // An int key beyond int's range is refused, never narrowed (4294967297 would become 1).
+  ExpectError([&] { LoadNoGains(p, {"topology.k=4294967297"}); }, {"topology.k", "expected an integer in"});
   ExpectError([&] { LoadNoGains(p, {"topology.generator=fig3"}); }, {"topology.generator", "knearest"});
   ExpectError([&] { LoadNoGains(p, {"topology.generator=chain"}); }, {"topology.k", "takes no k"});
   ExpectError([&] { LoadNoGains(p, {"topology.weights={distribution: uniform, min: 2}"}); },

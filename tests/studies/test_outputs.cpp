@@ -212,6 +212,9 @@ BOOST_AUTO_TEST_CASE(bad_output_keys_are_named) {
   BOOST_TEST(zero.find("1..5") != std::string::npos, zero);
   BOOST_TEST(message("output.robots=3-1").find("ascending") != std::string::npos);
   BOOST_TEST(message("output.robots=[1, x]").find("found \"x\"") != std::string::npos);
+  // Ids too large for an int are refused, not read as garbage.
+  BOOST_TEST(message("output.robots=[99999999999]").find("found \"99999999999\"") != std::string::npos);
+  BOOST_TEST(message("output.robots=1-99999999999").find("output.robots") != std::string::npos);
   BOOST_TEST(message("output.decimate=0").find("output.decimate") != std::string::npos);
   const std::string fmt = message("output.format=xml");
   BOOST_TEST(fmt.find("hdf5") != std::string::npos, fmt);
@@ -251,6 +254,17 @@ BOOST_AUTO_TEST_CASE(hdf5_reads_back_equal_to_the_csv) {
     }
   }
   BOOST_TEST(checked == rows.size() * (header.size() - 1));
+}
+
+// A law without adaptive states writes an empty adaptive_names attribute (H5Awrite refuses the
+// null buffer of an empty list).
+BOOST_AUTO_TEST_CASE(hdf5_without_adaptive_states) {
+  const Scenario s = Paper({"law.name=none", "output.format=hdf5", "output.decimate=100"});
+  const fs::path dir = Scratch("h5_none");
+  Streamed(dir, s);
+  const Hdf5Trajectory t = ReadHdf5Trajectory(dir / "trajectory.h5");
+  BOOST_TEST(t.t.size() > 1u);
+  BOOST_TEST(t.x.size() == t.t.size() * t.x_columns.size());
 }
 
 BOOST_AUTO_TEST_CASE(hdf5_reads_in_h5py) {

@@ -18,7 +18,10 @@ ConditionCheck RLgCheck(const Graph& graph, double r, const std::string& reading
                       rr.how.largest_block, linalg::ToString(e.method), e.residual,
                       rr.how.certified ? "certified" : "NOT certified");
   }
-  return NetworkCheck(CheckId::kRLgGeI, margin >= 0, margin,
+  // An iterative estimate that is not certified proves nothing: the check fails (its margin says
+  // by how much the estimate would have passed).
+  const bool proven = !rr.how.iterative_blocks || rr.how.certified;
+  return NetworkCheck(CheckId::kRLgGeI, margin >= 0 && proven, margin,
                       fmt::format("r = {} gives r * {:.6g} - 1 = {:.6g}; {}{}", r, rr.lambda, margin, rr.detail, how),
                       reading);
 }
