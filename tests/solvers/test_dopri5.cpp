@@ -277,7 +277,7 @@ BOOST_AUTO_TEST_CASE(stepper_order_and_interpolant_ends) {
   double previous = 0.0;
   for (double h : {0.2, 0.1, 0.05}) {
     Dopri5Stepper s(1.0, 1.0, 0.0);  // loose: every trial is accepted
-    s.Resize(1);
+    s.Resize(1, 1);
     const double x0 = 1.0;
     s.Initialize(&x0, 0.0, h);
     const auto out = s.DoStep(f);

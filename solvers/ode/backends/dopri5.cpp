@@ -23,8 +23,8 @@ class SystemRhs final : public Dopri5Stepper::Rhs {
       : system_(system), n_(n), nq_(nq), evals_(evals) {}
   bool operator()(double t, const double* x, double* dx) override {
     ++evals_;
-    return system_.Rhs(t, x, dx) && AllFinite(dx, n_) &&
-           (nq_ == 0 || (system_.QuadratureRhs(t, x, dx + n_) && AllFinite(dx + n_, nq_)));
+    return system_.Rhs(t, x, dx) && AllFiniteVector(dx, n_) &&
+           (nq_ == 0 || (system_.QuadratureRhs(t, x, dx + n_) && AllFiniteVector(dx + n_, nq_)));
   }
 
  private:
@@ -82,7 +82,7 @@ void Dopri5Backend::Bind(OdeSystem& system) {
   ne_ = n_ + nq_;
   x_.assign(ne_, 0.0);
   dx_ = x_;
-  stepper_.Resize(ne_);
+  stepper_.Resize(ne_, n_);  // f and g read the state, never the quadratures
   state_ = x_.data();
 }
 
@@ -157,7 +157,7 @@ StepResult Dopri5Backend::Step(double tb, double tol) {
   }
   const double t_new = step.t_new;
   const double* xc = stepper_.CurrentState();
-  if (!AllFinite(xc, ne_)) return NonFinite(t_new);
+  if (!stepper_.StateFinite()) return NonFinite(t_new);
   if (!(t_new - t_ > 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(t_)))) {
     return StepResult::Failure(IntegratorStatus::kErrorTestFailures,
                                o_.name + ": step size underflow at t = " + FormatTime(t_), t_);

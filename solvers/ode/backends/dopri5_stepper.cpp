@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace concord::ode {
@@ -27,8 +28,27 @@ constexpr int kStepperOrder = 5, kErrorOrder = 4;
 
 }  // namespace
 
-void Dopri5Stepper::Resize(int size) {
+bool AllFiniteVector(const double* v, int n) {
+  // x - x is 0 for finite x and NaN for an infinity or a NaN; the sum of a block is then NaN.
+  using V2 = double __attribute__((vector_size(16)));
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    V2 a, b, c, d;
+    std::memcpy(&a, v + i, sizeof a);
+    std::memcpy(&b, v + i + 2, sizeof b);
+    std::memcpy(&c, v + i + 4, sizeof c);
+    std::memcpy(&d, v + i + 6, sizeof d);
+    const V2 s = ((a - a) + (b - b)) + ((c - c) + (d - d));
+    if (!(s[0] == 0.0 && s[1] == 0.0)) return false;
+  }
+  for (; i < n; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+
+void Dopri5Stepper::Resize(int size, int read) {
   size_ = size;
+  read_ = read;
   for (auto* v : {&x_[0], &x_[1], &dx_[0], &dx_[1], &xt_, &k2_, &k3_, &k4_, &k5_, &k6_})
     v->assign(size, 0.0);
 }
@@ -78,10 +98,99 @@ Dopri5Stepper::Outcome Dopri5Stepper::DoStep(Rhs& f) {
   return out;
 }
 
-// Stages 2 to 6 from (t_, x) with k1 = f(t_, x); each stage state is built in one pass as
-// odeint's scale_sum builds it: x + (h b_s1) k1 + (h b_s2) k2 + ..., added left to right.
+namespace {
+
+// The stage states, each in one pass as odeint's scale_sum builds it: x + (h b_s1) k1 +
+// (h b_s2) k2 + ..., added left to right. Restrict-qualified so that the compiler vectorises them
+// (each element's arithmetic stays the same).
+using In = const double* __restrict;
+using Out = double* __restrict;
+
+void Stage(int n, Out xt, In x, double p1, In k1) {
+  for (int i = 0; i < n; ++i) xt[i] = x[i] + p1 * k1[i];
+}
+void Stage(int n, Out xt, In x, double p1, In k1, double p2, In k2) {
+  for (int i = 0; i < n; ++i) xt[i] = x[i] + p1 * k1[i] + p2 * k2[i];
+}
+void Stage(int n, Out xt, In x, double p1, In k1, double p2, In k2, double p3, In k3) {
+  for (int i = 0; i < n; ++i) xt[i] = x[i] + p1 * k1[i] + p2 * k2[i] + p3 * k3[i];
+}
+void Stage(int n, Out xt, In x, double p1, In k1, double p2, In k2, double p3, In k3, double p4,
+           In k4) {
+  for (int i = 0; i < n; ++i) xt[i] = x[i] + p1 * k1[i] + p2 * k2[i] + p3 * k3[i] + p4 * k4[i];
+}
+void Stage(int n, Out xt, In x, double p1, In k1, double p2, In k2, double p3, In k3, double p4,
+           In k4, double p5, In k5) {
+  for (int i = 0; i < n; ++i)
+    xt[i] = x[i] + p1 * k1[i] + p2 * k2[i] + p3 * k3[i] + p4 * k4[i] + p5 * k5[i];
+}
+
+// Two lanes of doubles (SSE2, the baseline of x86-64) for the loops the compiler does not
+// vectorise by itself: those that also reduce (a finiteness flag, the max norm). Each element's
+// arithmetic is the scalar one.
+using V2 = double __attribute__((vector_size(16)));
+using M2 = long long __attribute__((vector_size(16)));
+
+V2 Load(const double* p) {
+  V2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+void Store(double* p, V2 v) { std::memcpy(p, &v, sizeof v); }
+V2 Abs(V2 v) { return reinterpret_cast<V2>(reinterpret_cast<M2>(v) & 0x7fffffffffffffffLL); }
+
+// The new state (fifth order), and in the same pass the error estimate's terms without k7's
+// (odeint's xerr adds k7's term last) into e; whether every new component is finite (x - x is 0
+// for finite x, NaN otherwise, and a sum of such terms is 0 or NaN in any order).
+bool NewState(int n, Out xn, Out e, In x, In k1, In k3, In k4, In k5, In k6, double h) {
+  const double p1 = h * c1, p3 = h * c3, p4 = h * c4, p5 = h * c5, p6 = h * c6;
+  const double e1 = h * dc1, e3 = h * dc3, e4 = h * dc4, e5 = h * dc5, e6 = h * dc6;
+  V2 zero = {0.0, 0.0};
+  int i = 0;
+  for (; i + 2 <= n; i += 2) {
+    const V2 a1 = Load(k1 + i), a3 = Load(k3 + i), a4 = Load(k4 + i), a5 = Load(k5 + i),
+             a6 = Load(k6 + i);
+    const V2 v = Load(x + i) + p1 * a1 + p3 * a3 + p4 * a4 + p5 * a5 + p6 * a6;
+    Store(xn + i, v);
+    Store(e + i, e1 * a1 + e3 * a3 + e4 * a4 + e5 * a5 + e6 * a6);
+    zero += v - v;
+  }
+  bool finite = zero[0] == 0.0 && zero[1] == 0.0;
+  for (; i < n; ++i) {
+    xn[i] = x[i] + p1 * k1[i] + p3 * k3[i] + p4 * k4[i] + p5 * k5[i] + p6 * k6[i];
+    e[i] = e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i];
+    finite &= std::isfinite(xn[i]);
+  }
+  return finite;
+}
+
+// Odeint's default_error_checker: max over i of |err_i| / (atol + rtol (|x_i| + |h| |k1_i|)),
+// with err_i = partial_i + (h dc7) k7_i, a NaN term ignored as std::max(m, NaN) ignores it. The
+// max of two lanes is the max of all terms: every term is >= +0 or NaN, and max is exact.
+double ErrorNorm(int n, In partial, In x, In k1, In k7, double h, double atol, double rtol) {
+  const double e7 = h * dc7, ah = std::fabs(h);
+  V2 m = {0.0, 0.0};
+  int i = 0;
+  for (; i + 2 <= n; i += 2) {
+    const V2 e = Abs(Load(partial + i) + e7 * Load(k7 + i)) /
+                 (atol + rtol * (Abs(Load(x + i)) + ah * Abs(Load(k1 + i))));
+    m = m < e ? e : m;
+  }
+  double r = m[0] < m[1] ? m[1] : m[0];
+  for (; i < n; ++i) {
+    const double e = std::fabs(partial[i] + e7 * k7[i]) /
+                     (atol + rtol * (std::fabs(x[i]) + ah * std::fabs(k1[i])));
+    if (r < e) r = e;
+  }
+  return r;
+}
+
+}  // namespace
+
+// One trial step of size dt_ from (t_, x) with k1 = f(t_, x). The stage states are built over the
+// components f reads (odeint built them whole; the quadratures' part was never read).
 Dopri5Stepper::Trial Dopri5Stepper::TryStep(Rhs& f, double& t_fail) {
-  const int n = size_;
+  const int n = size_, m = read_;
   const double h = dt_, t = t_;
   const double* x = x_[cur_].data();
   const double* k1 = dx_[cur_].data();
@@ -95,45 +204,20 @@ Dopri5Stepper::Trial Dopri5Stepper::TryStep(Rhs& f, double& t_fail) {
     t_fail = ts;
     return false;
   };
-  {
-    const double p1 = h * b21;
-    for (int i = 0; i < n; ++i) xt[i] = x[i] + p1 * k1[i];
-  }
+  Stage(m, xt, x, h * b21, k1);
   if (!eval(t + h * a2, xt, k2)) return Trial::kEvaluationFailed;
-  {
-    const double p1 = h * b31, p2 = h * b32;
-    for (int i = 0; i < n; ++i) xt[i] = x[i] + p1 * k1[i] + p2 * k2[i];
-  }
+  Stage(m, xt, x, h * b31, k1, h * b32, k2);
   if (!eval(t + h * a3, xt, k3)) return Trial::kEvaluationFailed;
-  {
-    const double p1 = h * b41, p2 = h * b42, p3 = h * b43;
-    for (int i = 0; i < n; ++i) xt[i] = x[i] + p1 * k1[i] + p2 * k2[i] + p3 * k3[i];
-  }
+  Stage(m, xt, x, h * b41, k1, h * b42, k2, h * b43, k3);
   if (!eval(t + h * a4, xt, k4)) return Trial::kEvaluationFailed;
-  {
-    const double p1 = h * b51, p2 = h * b52, p3 = h * b53, p4 = h * b54;
-    for (int i = 0; i < n; ++i) xt[i] = x[i] + p1 * k1[i] + p2 * k2[i] + p3 * k3[i] + p4 * k4[i];
-  }
+  Stage(m, xt, x, h * b51, k1, h * b52, k2, h * b53, k3, h * b54, k4);
   if (!eval(t + h * a5, xt, k5)) return Trial::kEvaluationFailed;
-  {
-    const double p1 = h * b61, p2 = h * b62, p3 = h * b63, p4 = h * b64, p5 = h * b65;
-    for (int i = 0; i < n; ++i)
-      xt[i] = x[i] + p1 * k1[i] + p2 * k2[i] + p3 * k3[i] + p4 * k4[i] + p5 * k5[i];
-  }
+  Stage(m, xt, x, h * b61, k1, h * b62, k2, h * b63, k3, h * b64, k4, h * b65, k5);
   if (!eval(t + h, xt, k6)) return Trial::kEvaluationFailed;
-  // The new state, and in the same pass the error estimate's terms without k7 (odeint's xerr
-  // adds k7's term last), kept in k2 (no longer needed: neither the interpolant nor the error
-  // uses it).
-  {
-    const double p1 = h * c1, p3 = h * c3, p4 = h * c4, p5 = h * c5, p6 = h * c6;
-    const double e1 = h * dc1, e3 = h * dc3, e4 = h * dc4, e5 = h * dc5, e6 = h * dc6;
-    for (int i = 0; i < n; ++i) {
-      xn[i] = x[i] + p1 * k1[i] + p3 * k3[i] + p4 * k4[i] + p5 * k5[i] + p6 * k6[i];
-      k2[i] = e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i];
-    }
-  }
+  // k2 is free now: neither the error nor the interpolant uses it.
+  finite_ = NewState(n, xn, k2, x, k1, k3, k4, k5, k6, h);
   if (!eval(t + h, xn, k7)) return Trial::kEvaluationFailed;
-  const double err = ErrorNorm(x, k1, k7, h);
+  const double err = ErrorNorm(n, k2, x, k1, k7, h, atol_, rtol_);
   if (err > 1.0) {
     dt_ = Decrease(h, err);
     return Trial::kRejected;
@@ -141,20 +225,6 @@ Dopri5Stepper::Trial Dopri5Stepper::TryStep(Rhs& f, double& t_fail) {
   t_ += h;
   dt_ = Increase(h, err);
   return Trial::kAccepted;
-}
-
-// Odeint's default_error_checker: max over i of |err_i| / (atol + rtol (|x_i| + |h| |k1_i|)),
-// a NaN term ignored as std::max(m, NaN) ignores it.
-double Dopri5Stepper::ErrorNorm(const double* x, const double* k1, const double* k7, double h) const {
-  const double* partial = k2_.data();
-  const double e7 = h * dc7, ah = std::fabs(h);
-  double m = 0.0;
-  for (int i = 0; i < size_; ++i) {
-    const double e = std::fabs(partial[i] + e7 * k7[i]) /
-                     (atol_ + rtol_ * (std::fabs(x[i]) + ah * std::fabs(k1[i])));
-    if (m < e) m = e;
-  }
-  return m;
 }
 
 // Odeint's default_step_adjuster.

@@ -10,6 +10,10 @@
 
 namespace concord::ode {
 
+// Whether every v[i] is finite: the vectorised check of a state-sized vector (blocks of 8 without
+// branches, an exit per block), as cheap as a pass can be.
+bool AllFiniteVector(const double* v, int n);
+
 class Dopri5Stepper {
  public:
   // f(t, x) into dx; false when the system cannot be evaluated there.
@@ -35,7 +39,9 @@ class Dopri5Stepper {
   // max_dt 0: no limit.
   Dopri5Stepper(double atol, double rtol, double max_dt) : atol_(atol), rtol_(rtol), max_dt_(max_dt) {}
 
-  void Resize(int size);
+  // size components, of which f reads only the first `read` (the rest are quadratures: integrated
+  // and error-controlled, never an input of f), so the stage states are built for those alone.
+  void Resize(int size, int read);
   // Starts from (t, x) with the trial step dt; f at (t, x) is evaluated by the next DoStep.
   // x == CurrentState() keeps the state (only the time, the step and the derivative are reset).
   void Initialize(const double* x, double t, double dt);
@@ -45,6 +51,8 @@ class Dopri5Stepper {
   const double* CurrentState() const { return x_[cur_].data(); }
   double CurrentTime() const { return t_; }
   double CurrentTimeStep() const { return dt_; }
+  // Whether every component of the current state is finite (checked as the step computed it).
+  bool StateFinite() const { return finite_; }
   // The continuous extension over the last accepted step at t, its first `head` components into
   // y and the rest into q.
   void CalcState(double t, double* y, int head, double* q) const;
@@ -52,17 +60,17 @@ class Dopri5Stepper {
  private:
   enum class Trial { kAccepted, kRejected, kEvaluationFailed };
   Trial TryStep(Rhs& f, double& t_fail);
-  double ErrorNorm(const double* x, const double* k1, const double* k7, double h) const;
   double Decrease(double dt, double err) const;
   double Increase(double dt, double err) const;
 
   double atol_, rtol_, max_dt_;
-  int size_ = 0;
+  int size_ = 0, read_ = 0;
   std::vector<double> x_[2], dx_[2];  // the current state and its derivative, and the other pair
   int cur_ = 0;
   std::vector<double> xt_, k2_, k3_, k4_, k5_, k6_;
   double t_ = 0.0, t_old_ = 0.0, dt_ = 0.0;
   bool deriv_ok_ = false;  // dx_[cur_] is f at (t_, x_[cur_])
+  bool finite_ = true;     // of the last trial's new state
 };
 
 }  // namespace concord::ode
