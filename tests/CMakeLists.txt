@@ -13,7 +13,7 @@ function(concord_test name source)
 endfunction()
 
 # Every tests/<part>/test_*.cpp is a test of that part.
-foreach(part solvers lib synthesis studies)
+foreach(part solvers lib synthesis studies scenario)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/test_*.cpp)
   if(part STREQUAL "solvers")
     set(libs concord::solvers)
@@ -27,7 +27,7 @@ foreach(part solvers lib synthesis studies)
   foreach(src ${sources})
     get_filename_component(stem ${src} NAME_WE)
     concord_test(${part}_${stem} ${src} LIBS ${libs} LABELS ${part})
-    if(part STREQUAL "studies")
+    if(part STREQUAL "studies" OR part STREQUAL "scenario")
       add_dependencies(${part}_${stem} concord)  # end-to-end tests run the executable
     endif()
   endforeach()

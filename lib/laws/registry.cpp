@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "lib/scenario/schema.h"
+#include "lib/scenario/yaml_strict.h"
 
 namespace concord {
 
@@ -91,7 +92,7 @@ PerRobot LawOptions::Robots(const std::string& key) const {
 LawOptions LawOptions::Parse(const std::string& yaml, int followers) {
   auto source = std::make_shared<YamlSource>();
   source->file = "law options";
-  YamlReadArchive a(YamlReader(YAML::Load(yaml), source, "law"));
+  YamlReadArchive a(YamlReader(LoadYamlText(yaml, {source->file, "law", true}), source, "law"));
   a.set_followers(followers);
   LawOptions o;
   o.Serialize(a);

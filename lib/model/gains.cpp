@@ -29,22 +29,15 @@ GainSet LoadGains(const std::string& path) {
   YamlReader top(LoadYamlFile(path), source, "");
   GainSet set;
   set.source = path;
-  top.String("schema", "concord.gains/1");
+  ReadSchemaVersion(top, "concord.gains", 1);
   top.String("source", "");
   top.String("note", "");
   set.convention = top.Choice("convention", "paper", {"paper", "inverse"});
   if (!top.Has("robots")) top.Fail("robots", "required map of robot id -> {P, K, Gamma} is missing");
   YamlReader robots = top.Map("robots");
   for (const auto& key : robots.Keys()) {
-    int id = 0;
-    try {
-      std::size_t used = 0;
-      id = std::stoi(key, &used);
-      if (used != key.size()) id = 0;  // trailing text: not an id
-    } catch (const std::exception&) {  // not a number, or beyond int
-      id = 0;
-    }
-    if (id < 1) robots.Fail(key, "robot ids are integers 1..N");
+    const int id = ParseRobotId(key);
+    if (id < 1) robots.Fail(key, "robot ids are integers 1..N (written without sign or leading zero)");
     YamlReader r = robots.Map(key);
     AgentGains g;
     g.P = r.Matrix("P", -1, -1);

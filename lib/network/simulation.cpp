@@ -12,6 +12,7 @@
 #include "lib/network/network.h"
 #include "lib/network/simulation_metrics.h"
 #include "lib/network/state_layout.h"
+#include "lib/scenario/limits.h"
 #include "solvers/common/errors.h"
 #include "solvers/ode/driver.h"
 
@@ -427,6 +428,19 @@ void PiecewiseRun::ApplyEdits(double t) {
   }
 }
 
+// The in-memory trajectory holds every grid sample (t, y, u, q): a grid whose samples need more
+// than the machine's memory is refused before reserving them (a std::bad_alloc before).
+void CheckTrajectoryFits(const Scenario& s, const Trajectory& tr) {
+  const double samples = std::floor(s.horizon / s.integrator.output_dt) + 2;  // in double: never wraps
+  const double values = 1.0 + tr.state_size + tr.inputs + tr.quadratures;
+  const double bytes = samples * values * sizeof(double), memory = static_cast<double>(PhysicalMemoryBytes());
+  if (bytes > memory)
+    throw InputError(s.file, "output.dt",
+                     fmt::format("{} s gives {:.3g} samples of {} values over the horizon {} s, {:.3g} bytes held in "
+                                 "memory; this machine has {:.3g} (a longer output.dt or a shorter horizon)",
+                                 s.integrator.output_dt, samples, values, s.horizon, bytes, memory));
+}
+
 // Integrates the closed loop over the horizon into r (integration result, piece records), the
 // samples going to sinks (the in-memory trajectory among them when kept) and to metrics; the
 // run's quadratures (piecewise runs) and the peaks of ||u_i|| come back too.
@@ -443,6 +457,7 @@ void RunClosedLoop(const Scenario& s, Platoon& platoon, ControlLaw& law, Simulat
   std::optional<TrajectoryRecorder> recorder;
   std::vector<SampleSink*> sinks;
   if (options.keep_trajectory) {
+    CheckTrajectoryFits(s, tr);
     recorder.emplace(tr, static_cast<std::size_t>(s.horizon / s.integrator.output_dt) + 2);
     sinks.push_back(&*recorder);
   }

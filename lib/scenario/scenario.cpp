@@ -25,6 +25,7 @@ static void SerializeScenario(Archive& a, Scenario& s, const LoadOptions& option
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kExactIntegers = 9007199254740992.0;  // 2^53: every integer up to it is a double
 
 }  // namespace
 
@@ -409,6 +410,12 @@ void SerializeFaults(Archive& a, Scenario& s) {
                            : fmt::format("noise of faults.signals[{}] would be sampled {:.3g} times over the "
                                          "horizon (a restart each); at most 1e8", k + 1, samples));
   }
+  // A signal's value at t reads its sample index floor(t / T); up to the horizon that index must
+  // stay an exact integer, at most 2^53 (beyond, FaultModel's SampleIndex cannot settle on one).
+  if (f.enabled && !f.signals.empty() && s.horizon / f.sample_period > kExactIntegers)
+    a.Fail("sample_period", fmt::format("{} s is too short for the horizon {} s: the sample index horizon / "
+                                        "sample_period would exceed 2^53; expected at least {:.17g} s",
+                                        f.sample_period, s.horizon, s.horizon / kExactIntegers));
 }
 
 // The linear solvers any registered integrator takes, and the integrators that take one.
@@ -420,6 +427,28 @@ std::pair<std::vector<std::string>, std::vector<std::string>> LinearSolvers() {
       if (std::find(solvers.begin(), solvers.end(), l) == solvers.end()) solvers.push_back(l);
   }
   return {solvers, takers};
+}
+
+// The steps a request implies, against the run's budget (integrator.max_steps) and what the
+// arithmetic takes: a fixed step needs at least horizon / step steps and a cap on adaptive steps
+// horizon / max_step, so a count above max_steps can never finish; above 2^52 steps t + k h no
+// longer moves by a step (the spacing of doubles near the horizon is horizon 2^-52), and the
+// count no longer fits the fixed-step methods' long (a step of 1e-300 ran one step, "ok").
+void CheckStepCount(Archive& a, const Scenario& s) {
+  const ode::IntegratorOptions& o = s.integrator;
+  auto check = [&](const char* key, double h, const char* what) {
+    const double steps = std::ceil(s.horizon / h);  // +inf at worst: compared, never converted
+    if (steps > kExactIntegers / 2)
+      a.Fail(key, fmt::format("{} s is too short for the horizon {} s: {} {:.3g} steps, beyond 2^52 (the spacing of "
+                              "times near the horizon); expected at least {:.17g} s",
+                              h, s.horizon, what, steps, s.horizon / (kExactIntegers / 2)));
+    if (steps > static_cast<double>(o.max_steps))
+      a.Fail(key, fmt::format("{} s needs {} {:.17g} steps over the horizon {} s; integrator.max_steps allows {} "
+                              "(a longer step, or a larger max_steps)",
+                              h, what, steps, s.horizon, o.max_steps));
+  };
+  if (ode::Integrators().Get(o.name).capabilities.fixed_step) check("step", o.step, "at least");
+  else if (o.max_step > 0.0) check("max_step", o.max_step, "at least");
 }
 
 void SerializeIntegrator(Archive& a, Scenario& s) {
@@ -435,6 +464,7 @@ void SerializeIntegrator(Archive& a, Scenario& s) {
   a.Number("max_step", o.max_step, AtLeast(0, "expected a number >= 0 (0: no limit)"));
   if (!a.reading()) return;
   if (o.step > s.horizon) a.Fail("step", "the step is longer than the horizon");
+  CheckStepCount(a, s);
   const auto& takes = ode::Integrators().Get(o.name).capabilities.linear_solvers;
   if (o.linear_solver != ode::IntegratorOptions().linear_solver && takes.empty())
     s.warnings.push_back("integrator.linear_solver=" + o.linear_solver + " applies to " + JoinNames(takers) +
@@ -586,6 +616,7 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file, const std::vecto
     throw InputError(file, "", "the scenario is empty: expected a map with horizon, robots, law, ...");
   YamlReader top(root, src, "");
   YamlReadArchive a(top);
+  ReadSchemaVersion(*a.reader(), "concord.scenario", 1);
   ReadShape(top, a);
   Scenario s;
   s.file = file;

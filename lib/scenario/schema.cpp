@@ -52,17 +52,13 @@ void Archive::Fail(const std::string& key, const std::string& what) const {
 
 // A robot id key: 1..followers (any id >= 1 when followers is 0).
 int RobotId(YamlReader& parent, const std::string& key, int followers) {
-  int id = 0;
-  try {
-    std::size_t used = 0;
-    id = std::stoi(key, &used);
-    if (used != key.size()) id = 0;
-  } catch (const std::exception&) {
-    id = 0;
-  }
+  const int id = ParseRobotId(key);
   if (id < 1 || (followers > 0 && id > followers))
-    parent.Fail(key, followers > 0 ? fmt::format("expected a robot id 1..{}", followers)
-                                   : std::string("expected a robot id 1, 2, ..."));
+    parent.Fail(key, (followers > 0 ? fmt::format("expected a robot id 1..{}", followers)
+                                    : std::string("expected a robot id 1, 2, ...")) +
+                         (key.find_first_not_of("+0123456789") == std::string::npos && !key.empty()
+                              ? fmt::format(" written without sign or leading zero, found '{}'", key)
+                              : std::string()));
   return id;
 }
 

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <utility>
 
 #include <fmt/format.h>
 
+#include "lib/scenario/yaml_strict.h"
 #include "solvers/common/errors.h"
 
 namespace concord {
@@ -35,10 +37,11 @@ YAML::Node LoadYamlFile(const std::string& path) {
   if (fs::is_directory(path, ec)) throw InputError(path, "", "is a folder, expected a YAML file");
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot be read (permissions?)");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
   try {
-    return YAML::Load(text.str());
+    return LoadYamlText(text, {path, "", true});
   } catch (const YAML::ParserException& e) {
     throw InputError(MarkString(path, e.mark), "", "invalid YAML: " + e.msg);
   }
@@ -50,9 +53,11 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment, YamlSource& 
     throw InputError("--set " + assignment, "", "expected KEY=VALUE, e.g. law.r=5");
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError("--set " + assignment, key, "empty value: write one after '=' (null removes the key)");
   YAML::Node value;
   try {
-    value = YAML::Load(text);
+    value = LoadYamlText(text, {"--set " + assignment, key, false});
   } catch (const YAML::ParserException& e) {
     throw InputError("--set " + assignment, key, "the value is not valid YAML: " + e.msg);
   }
@@ -152,6 +157,31 @@ YamlReader YamlReader::Map(const std::string& key) {
   return YamlReader(n, source_, Field(key));
 }
 
+int ParseRobotId(const std::string& key) {
+  if (key.empty() || key.size() > 9 || key[0] == '0' || key.find_first_not_of("0123456789") != std::string::npos)
+    return 0;  // 9 digits stay below INT_MAX
+  return std::stoi(key);
+}
+
+int ReadSchemaVersion(YamlReader& top, const std::string& kind, int newest) {
+  if (!top.Has("schema")) return newest;
+  const std::string text = top.String("schema", "");
+  std::string versions = kind + "/1";
+  for (int v = 2; v <= newest; ++v) versions += ", " + kind + "/" + std::to_string(v);
+  const std::string expected =
+      fmt::format("this concord reads {} (or a file without schema:)", versions);
+  const auto slash = text.rfind('/');
+  if (slash == std::string::npos || text.substr(0, slash) != kind)
+    top.Fail("schema", fmt::format("'{}' is not a schema of this kind of file: {}", text, expected));
+  const std::string digits = text.substr(slash + 1);
+  int version = 0;
+  if (!digits.empty() && digits.size() <= 9 && digits.find_first_not_of("0123456789") == std::string::npos)
+    version = std::stoi(digits);
+  if (version < 1 || version > newest)
+    top.Fail("schema", fmt::format("unknown version '{}' of {}: {}", digits, kind, expected));
+  return version;
+}
+
 double AsNumber(const YAML::Node& n, const std::string& where, const std::string& field) {
   if (!n.IsScalar()) throw InputError(where, field, "expected a number, found " + Describe(n));
   double v = 0.0;
@@ -183,6 +213,11 @@ double YamlReader::Positive(const std::string& key, double fallback) {
 long YamlReader::Integer(const std::string& key, long fallback) {
   const double v = Number(key, static_cast<double>(fallback));
   if (std::floor(v) != v) Fail(key, fmt::format("expected an integer, found {}", v));
+  // The conversion of a double outside long's range is undefined (it gave LONG_MIN).
+  constexpr double kLongEnd = 9223372036854775808.0;  // 2^63
+  if (!(v >= -kLongEnd && v < kLongEnd))
+    Fail(key, fmt::format("expected an integer in {}..{}, found {}", std::numeric_limits<long>::min(),
+                          std::numeric_limits<long>::max(), v));
   return static_cast<long>(v);
 }
 

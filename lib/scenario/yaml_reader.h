@@ -72,6 +72,16 @@ class YamlReader {
   std::set<std::string> known_;
 };
 
+// The optional top-level `schema: KIND/VERSION` of a file (KIND e.g. "concord.gains"; the kinds
+// are listed in docs/errors.md). A file without it is read as version `newest`, as before the key
+// was checked; another kind, or a version other than 1..newest, is refused. Returns the version.
+int ReadSchemaVersion(YamlReader& top, const std::string& kind, int newest);
+
+// A key naming a robot: its id when the key is one written in decimal without sign or leading
+// zero ("1", "12"), else 0. One spelling per id, so two keys that differ are two robots and the
+// duplicate-key check of the YAML covers robot ids too ("01" next to "1" is refused, not merged).
+int ParseRobotId(const std::string& key);
+
 // Conversions of a single node; field and where are used in messages.
 double AsNumber(const YAML::Node& n, const std::string& where, const std::string& field);
 Eigen::MatrixXd AsMatrix(const YAML::Node& n, const std::string& where, const std::string& field,

@@ -134,6 +134,16 @@ std::vector<std::string> Split(const std::string& key) {
 }
 
 
+// A file of data/paper, strictly read, its schema: checked.
+YAML::Node LoadPaperFile(const std::string& path, const std::string& kind) {
+  YAML::Node doc = LoadYamlFile(path);
+  auto source = std::make_shared<YamlSource>();
+  source->file = path;
+  YamlReader top(doc, source, "");
+  ReadSchemaVersion(top, kind, 1);
+  return doc;
+}
+
 }  // namespace
 
 Study PlanStudy(StudyScope scope, const std::string& base, const std::vector<std::string>& sets) {
@@ -146,8 +156,8 @@ Study PlanStudy(StudyScope scope, const std::string& base, const std::vector<std
   const fs::path paper = fs::path(SourceDir()) / "data/paper";
   st.table2_file = (paper / "table2.yaml").string();
   st.table3_file = (paper / "table3.yaml").string();
-  st.table2_paper = LoadYamlFile(st.table2_file);
-  st.table3_paper = LoadYamlFile(st.table3_file);
+  st.table2_paper = LoadPaperFile(st.table2_file, "concord.paper_table");
+  st.table3_paper = LoadPaperFile(st.table3_file, "concord.paper_table");
   AddTable2Runs(st, sets);
   if (st.table3 || st.figures) AddTable3Runs(st, sets);
   return st;
@@ -162,7 +172,7 @@ void RunStudy(Study& study, const std::function<void(std::size_t, std::size_t, c
 
 nlohmann::json StudyAssumptions(const Study& study) {
   const fs::path file = fs::path(SourceDir()) / "data/paper/assumptions.yaml";
-  const YAML::Node doc = LoadYamlFile(file.string());
+  const YAML::Node doc = LoadPaperFile(file.string(), "concord.paper_assumptions");
   std::vector<nlohmann::json> resolved;
   for (const auto& r : study.runs) resolved.push_back(ToJson(r.scenario));
   nlohmann::json out = nlohmann::json::array();

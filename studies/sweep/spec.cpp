@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <numeric>
 
@@ -13,6 +14,7 @@
 #include "lib/laws/registry.h"
 #include "lib/scenario/scenario.h"
 #include "lib/scenario/schema.h"
+#include "lib/scenario/limits.h"
 #include "lib/scenario/yaml_reader.h"
 #include "synthesis/request.h"
 #include "synthesis/synthesis.h"
@@ -267,6 +269,30 @@ void ReadHeatmaps(YamlReadArchive& a, SweepSpec& spec) {
       Style::kFlow, "{x, y, value, boundary, level}");
 }
 
+// The points the spec implies, multiplied without wrapping around: each has an int index and is
+// a SweepPoint held in memory with at least one std::string per --set it carries, so more than
+// INT_MAX of them, or more than the machine's memory holds, can never run.
+void CheckPointCount(const SweepSpec& spec) {
+  std::uint64_t points = std::max<std::uint64_t>(1, spec.laws.size());
+  bool sampled = false;
+  for (const auto& ax : spec.axes) {
+    if (ax.kind == AxisKind::kSampled) sampled = true;
+    else points = SaturatingProduct({points, ax.values.size()});
+  }
+  if (sampled) points = SaturatingProduct({points, static_cast<std::uint64_t>(spec.samples.n)});
+  const std::uint64_t per_point = sizeof(SweepPoint) + (spec.sets.size() + 1 + 2 * spec.axes.size()) * sizeof(std::string);
+  const std::string where = MarkString(spec.file, spec.yaml["axes"].Mark());
+  const std::string count = points == UINT64_MAX ? "more than 1.8e19" : std::to_string(points);
+  const int max = std::numeric_limits<int>::max();
+  if (points > static_cast<std::uint64_t>(max))
+    throw InputError(where, "axes", fmt::format("the spec has {} points (laws x axis values x samples); at most {} "
+                                                "(a point's index is an int)", count, max));
+  const std::uint64_t bytes = SaturatingProduct({points, per_point}), memory = PhysicalMemoryBytes();
+  if (bytes > memory)
+    throw InputError(where, "axes", fmt::format("the spec's {} points need at least {} bytes to list; this machine "
+                                                "has {} bytes of memory", count, bytes, memory));
+}
+
 // The base with the spec's overrides must load; each axis key must be a scenario key (its first
 // value applied). A bad value at some point is that point's failure, not the spec's.
 void CheckAgainstBase(SweepSpec& spec) {
@@ -304,6 +330,7 @@ SweepSpec LoadSweepSpec(const std::string& path) {
   src->file = path;
   YamlReadArchive a(YamlReader(spec.yaml, src, ""));
   YamlReader& top = *a.reader();
+  ReadSchemaVersion(top, "concord.sweep_spec", 1);
   ReadHeader(top, spec);
   ReadLaws(top, spec);
   ReadSets(top, spec);
@@ -318,6 +345,7 @@ SweepSpec LoadSweepSpec(const std::string& path) {
   ReadSamples(a, spec, any_sampled);
   ReadHeatmaps(a, spec);
   a.Finish();
+  CheckPointCount(spec);
   CheckAgainstBase(spec);
   return spec;
 }

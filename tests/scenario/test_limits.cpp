@@ -1,0 +1,158 @@
+// Values that parse but cannot run are refused up front with exit 2, naming the field, the value
+// and the limit (issue 11, docs/errors.md "Error table"); each limit is tested at its edge.
+#define BOOST_TEST_MODULE limits
+#include <boost/test/unit_test.hpp>
+
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include "../common/concord_cli.h"
+#include "lib/network/simulation.h"
+#include "lib/scenario/limits.h"
+#include "lib/scenario/scenario.h"
+#include "solvers/common/errors.h"
+#include "studies/sweep/spec.h"
+
+using namespace concord;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kPaper = std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml";
+
+std::string Refusal(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+Scenario Load(std::vector<std::string> sets) { return LoadScenario(kPaper, sets); }
+
+std::string WriteSpec(const std::string& name, const std::string& axes) {
+  const fs::path dir = concord_test::SuiteDir("limits");
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << "name: s\nbase: " << kPaper << "\nlaws: [proposed]\naxes:\n" << axes;
+  return p.string();
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(saturating_products_never_wrap) {
+  BOOST_TEST(SaturatingProduct({100000, 100000, 100000}) == 100000ull * 100000 * 100000);
+  BOOST_TEST(SaturatingProduct({100000, 100000, 100000, 100000}) == UINT64_MAX);  // 10^20 > 2^64
+  BOOST_TEST(SaturatingProduct({UINT64_MAX, 0}) == 0u);
+  BOOST_TEST(SaturatingProduct({std::uint64_t{1} << 32, std::uint64_t{1} << 32}) == UINT64_MAX);
+  BOOST_TEST(SaturatingProduct({std::uint64_t{1} << 32, (std::uint64_t{1} << 32) - 1}) ==
+             (std::uint64_t{1} << 32) * ((std::uint64_t{1} << 32) - 1));
+  BOOST_TEST(PhysicalMemoryBytes() > 0u);
+}
+
+BOOST_AUTO_TEST_CASE(a_fixed_step_needs_steps_within_the_budget) {
+  // horizon 1, step 1/16: exactly 16 steps; a budget of 16 takes it, 15 cannot.
+  const std::vector<std::string> base = {"horizon=1", "integrator.name=rk4", "integrator.step=0.0625"};
+  auto with = [&](const std::string& extra) {
+    std::vector<std::string> s = base;
+    s.push_back(extra);
+    return s;
+  };
+  BOOST_CHECK_NO_THROW(Load(with("integrator.max_steps=16")));
+  const std::string e = Refusal([&] { Load(with("integrator.max_steps=15")); });
+  BOOST_TEST(Has(e, "integrator.step: 0.0625 s needs at least 16 steps over the horizon 1 s; "
+                    "integrator.max_steps allows 15"),
+             e);
+  // The case of issue 11: a step of 1e-300 ran one step and reported "ok".
+  const std::string tiny = Refusal([] { Load({"horizon=1", "integrator.name=euler", "integrator.step=1e-300"}); });
+  BOOST_TEST(Has(tiny, "integrator.step: 1e-300 s is too short for the horizon 1 s: at least 1e+300 steps, beyond 2^52"), tiny);
+  // 1e-12 (10^12 steps against the default budget of 5,000,000) ran for ever.
+  BOOST_TEST(Has(Refusal([] { Load({"horizon=1", "integrator.name=rk4", "integrator.step=1e-12"}); }),
+                 "integrator.max_steps allows 5000000"));
+  // The adaptive default ignores step, so a short one is no refusal there.
+  BOOST_CHECK_NO_THROW(Load({"horizon=1", "integrator.step=1e-12"}));
+}
+
+BOOST_AUTO_TEST_CASE(the_step_count_edge_at_2_pow_52) {
+  // horizon 1: a step of 2^-52 is 2^52 steps (kept), 2^-53 twice as many (refused), both within
+  // a budget of 10^18.
+  const std::string budget = "integrator.max_steps=1e18";
+  BOOST_CHECK_NO_THROW(Load({"horizon=1", "integrator.name=rk4", "integrator.step=2.220446049250313e-16", budget}));
+  const std::string e =
+      Refusal([&] { Load({"horizon=1", "integrator.name=rk4", "integrator.step=1.1102230246251565e-16", budget}); });
+  BOOST_TEST(Has(e, "beyond 2^52 (the spacing of times near the horizon); expected at least 2.2204460492503131e-16 s"), e);
+}
+
+BOOST_AUTO_TEST_CASE(an_integer_beyond_long_is_refused_not_wrapped) {
+  // 1e19 was converted to LONG_MIN (undefined) and reported as "expected an integer >= 1".
+  const std::string e = Refusal([] { Load({"integrator.max_steps=1e19"}); });
+  BOOST_TEST(Has(e, "integrator.max_steps: expected an integer in -9223372036854775808..9223372036854775807, found 1e+19"), e);
+  BOOST_TEST(Has(Refusal([] { Load({"integrator.max_steps=9223372036854775808"}); }), "expected an integer in"));
+  BOOST_CHECK_NO_THROW(Load({"integrator.max_steps=9223372036854774784"}));  // the largest double below 2^63
+}
+
+BOOST_AUTO_TEST_CASE(a_max_step_needs_steps_within_the_budget) {
+  BOOST_CHECK_NO_THROW(Load({"horizon=1", "integrator.max_step=0.0625", "integrator.max_steps=16"}));
+  const std::string e = Refusal([] { Load({"horizon=1", "integrator.max_step=0.0625", "integrator.max_steps=15"}); });
+  BOOST_TEST(Has(e, "integrator.max_step: 0.0625 s needs at least 16 steps over the horizon 1 s"), e);
+  BOOST_TEST(Has(Refusal([] { Load({"horizon=1", "integrator.max_step=4.9e-324"}); }), "beyond 2^52"));
+  BOOST_CHECK_NO_THROW(Load({"horizon=1", "integrator.max_step=0"}));  // 0: no cap
+}
+
+BOOST_AUTO_TEST_CASE(the_sample_period_keeps_its_index_exact) {
+  // horizon 1: T = 2^-53 gives an index of exactly 2^53 (kept), 2^-54 twice that (refused).
+  BOOST_CHECK_NO_THROW(Load({"horizon=1", "faults.sample_period=1.1102230246251565e-16"}));
+  const std::string e = Refusal([] { Load({"horizon=1", "faults.sample_period=5.551115123125783e-17"}); });
+  BOOST_TEST(Has(e, "faults.sample_period: 5.551115123125783e-17 s is too short for the horizon 1 s"), e);
+  BOOST_TEST(Has(e, "expected at least 1.1102230246251565e-16 s"), e);
+  // The case that hung: a denormal period.
+  BOOST_TEST(Has(Refusal([] { Load({"horizon=1", "faults.sample_period=4.9e-324"}); }), "would exceed 2^53"));
+  // Without fault signals the period is never read, and stays accepted as before.
+  BOOST_CHECK_NO_THROW(Load({"horizon=1", "faults.enabled=false", "faults.sample_period=4.9e-324"}));
+}
+
+BOOST_AUTO_TEST_CASE(an_output_grid_beyond_memory_is_refused) {
+  // 10^10 samples of the paper's run, kept in memory: far more than any machine's memory; it was
+  // a std::bad_alloc (exit 3) from reserving them.
+  const Scenario s = Load({"horizon=1", "output.dt=1e-10"});
+  const std::string e = Refusal([&] { Simulate(s); });
+  BOOST_TEST(Has(e, "output.dt: 1e-10 s gives 1e+10 samples of"), e);
+  BOOST_TEST(Has(e, "held in memory; this machine has"), e);
+  // The same grid streamed (no in-memory trajectory) is not refused by this check.
+  BOOST_TEST(s.integrator.output_dt == 1e-10);
+}
+
+BOOST_AUTO_TEST_CASE(sweep_points_beyond_an_int_are_refused) {
+  // Four axes of 100,000 values: 10^20 points wrapped size_t; now a saturated count, refused.
+  std::string axes;
+  for (const char* key : {"law.phi", "law.r", "law.beta0", "law.c0"})
+    axes += std::string("  - key: ") + key + "\n    range: {from: 1, to: 2, n: 100000}\n";
+  const std::string e = Refusal([&] { LoadSweepSpec(WriteSpec("points_1e20.yaml", axes)); });
+  BOOST_TEST(Has(e, "axes: the spec has more than 1.8e19 points (laws x axis values x samples); at most 2147483647"), e);
+  // 100,000 x 21,475 is the first product of these axes above INT_MAX.
+  const std::string just = "  - key: law.phi\n    range: {from: 1, to: 2, n: 100000}\n"
+                           "  - key: law.r\n    range: {from: 1, to: 2, n: 21475}\n";
+  BOOST_TEST(Has(Refusal([&] { LoadSweepSpec(WriteSpec("points_int.yaml", just)); }), "the spec has 2147500000 points"));
+  // 10^9 points fit an int, but not their list in memory.
+  const std::string big = "  - key: law.phi\n    range: {from: 1, to: 2, n: 100000}\n"
+                          "  - key: law.r\n    range: {from: 1, to: 2, n: 10000}\n";
+  const std::string m = Refusal([&] { LoadSweepSpec(WriteSpec("points_memory.yaml", big)); });
+  BOOST_TEST(Has(m, "axes: the spec's 1000000000 points need at least"), m);
+  // A spec of 20 points stays.
+  BOOST_CHECK_NO_THROW(LoadSweepSpec(std::string(CONCORD_SOURCE_DIR) + "/data/studies/phi.yaml"));
+}
+
+BOOST_AUTO_TEST_CASE(the_cli_refuses_with_exit_2_and_writes_nothing) {
+  const fs::path out = concord_test::SuiteDir("limits") / "out";
+  fs::remove_all(out);
+  const concord_test::Run r = concord_test::Concord(
+      "limits", "simulate " + kPaper + " --no-plots --set horizon=1 --set integrator.name=euler --set integrator.step=1e-300 --out " +
+                    out.string());
+  BOOST_TEST(r.code == 2);
+  BOOST_TEST(Has(r.err, "integrator.step: 1e-300 s is too short"), r.err);
+  BOOST_TEST(!fs::exists(out));
+}
