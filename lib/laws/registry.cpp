@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "lib/scenario/schema.h"
 #include "lib/scenario/yaml_strict.h"
 
@@ -92,7 +94,14 @@ PerRobot LawOptions::Robots(const std::string& key) const {
 LawOptions LawOptions::Parse(const std::string& yaml, int followers) {
   auto source = std::make_shared<YamlSource>();
   source->file = "law options";
-  YamlReadArchive a(YamlReader(LoadYamlText(yaml, {source->file, "law", true}), source, "law"));
+  YAML::Node node;
+  try {
+    node = LoadYamlText(yaml, {source->file, "law", true});
+  } catch (const YAML::ParserException& e) {
+    throw InputError(fmt::format("{}:{}:{}", source->file, e.mark.line + 1, e.mark.column + 1), "law",
+                     "invalid YAML: " + e.msg);
+  }
+  YamlReadArchive a(YamlReader(node, source, "law"));
   a.set_followers(followers);
   LawOptions o;
   o.Serialize(a);

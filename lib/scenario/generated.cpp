@@ -3,12 +3,14 @@
 // specification back, never its expansion (10,000 robots stay one agents section).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <tuple>
 
 #include <fmt/format.h>
 
 #include "lib/model/topologies.h"
+#include "lib/scenario/limits.h"
 #include "lib/scenario/sections.h"
 #include "solvers/common/errors.h"
 
@@ -49,6 +51,25 @@ std::vector<std::string> GeneratorNames() {
   return names;
 }
 
+// The edges a generator with k draws, counted before any is drawn: knearest gives robot i its
+// min(k, i) predecessors, random a parent and min(k, N - 2) more (at least). The network's
+// compressed rows index edges with an int, and each edge holds at least an int and a double.
+void CheckGeneratedEdges(Archive& a, const TopologyGenerator& g, int followers) {
+  const std::uint64_t n = static_cast<std::uint64_t>(followers), k = static_cast<std::uint64_t>(g.k);
+  std::uint64_t edges = 0;
+  if (g.generator == "knearest") edges = k >= n ? n * (n + 1) / 2 : k * (k + 1) / 2 + (n - k) * k;
+  else if (g.generator == "random") edges = n * (1 + std::min(k, n >= 2 ? n - 2 : 0));
+  else return;  // n <= 10^7 and k < 2^31: no product above wraps
+  const std::uint64_t max = static_cast<std::uint64_t>(std::numeric_limits<int>::max());
+  const std::uint64_t bytes = SaturatingProduct({edges, sizeof(int) + sizeof(double)}), memory = PhysicalMemoryBytes();
+  if (edges > max)
+    a.Fail("k", fmt::format("k = {} gives {} edges over {} robots; the network indexes at most {} (an int)", g.k, edges,
+                            followers, max));
+  if (bytes > memory)
+    a.Fail("k", fmt::format("k = {} gives {} edges over {} robots, at least {} bytes; this machine has {}", g.k, edges,
+                            followers, bytes, memory));
+}
+
 }  // namespace
 
 int GeneratedFollowers(YamlReader& top) {
@@ -82,6 +103,7 @@ void SerializeTopologyGenerator(Archive& a, TopologyGenerator& g) {
   if (p.takes_k) {
     if (a.reading() && !a.Has("k")) g.k = p.default_k;
     if (g.k > 0 || a.reading()) a.Integer("k", g.k, IntegerAtLeast(1, "expected an integer k >= 1"));
+    if (a.reading()) CheckGeneratedEdges(a, g, a.followers());
   } else if (a.reading() && a.Has("k")) {
     std::vector<std::string> with_k;
     for (const auto& t : Topologies().Entries())

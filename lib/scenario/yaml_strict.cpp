@@ -18,7 +18,14 @@ namespace {
 // next token's.
 bool ExplicitNull(const std::string& text, const YAML::Mark& mark) {
   if (mark.pos < 0 || static_cast<std::size_t>(mark.pos) >= text.size()) return false;
-  const std::string rest = text.substr(mark.pos, 5);
+  std::size_t at = static_cast<std::size_t>(mark.pos);
+  while (at < text.size() && (text[at] == '&' || text[at] == '!')) {  // an anchored node's mark is its anchor's
+    at = text.find_first_of(" \t\r\n", at);
+    if (at == std::string::npos) return false;
+    at = text.find_first_not_of(" \t", at);
+    if (at == std::string::npos) return false;
+  }
+  const std::string rest = text.substr(at, 5);
   auto word = [&](const char* w, std::size_t n) {
     if (rest.compare(0, n, w) != 0) return false;
     return rest.size() == n || std::string(" \t\r\n,]}#").find(rest[n]) != std::string::npos;
@@ -38,14 +45,14 @@ const char* const kEmptyValue =
 const char* const kEmptyItem = "empty list item ('-' with nothing after it)";
 
 std::string Twice(const std::string& key, const YAML::Mark& first, const YAML::Mark& second) {
-  return fmt::format("the key '{}' is given twice in this map, at line {} column {} and at line {} column {}", key,
-                     first.line + 1, first.column + 1, second.line + 1, second.column + 1);
+  return fmt::format("the key '{}' is given twice in this map, at line {} column {} and at line {} column {}; "
+                     "expected each key once", key, first.line + 1, first.column + 1, second.line + 1, second.column + 1);
 }
 
 std::string TooMany(std::uint64_t max_nodes) {
-  return fmt::format("the document stands for more than {} nodes once its aliases are expanded (the bound for every "
-                     "file concord reads; docs/errors.md)",
-                     max_nodes);
+  return fmt::format("the document stands for more than {} nodes once its aliases are expanded; expected at most {} "
+                     "(the bound for every file concord reads, docs/errors.md)",
+                     max_nodes, max_nodes);
 }
 
 // One open collection: its field, where the next child goes, the keys it holds so far.
@@ -94,7 +101,7 @@ class StrictHandler final : public YAML::EventHandler {
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
     const auto it = anchors_.find(anchor);
     if (it == anchors_.end()) Fail(mark, Field(), "an alias to an unknown anchor");
-    if (it->second.open) Fail(mark, Field(), "an alias inside its own anchor (a cycle)");
+    if (it->second.open) Fail(mark, Field(), "an alias inside its own anchor (a cycle); expected an alias after its anchor's node ends");
     if (Frame* f = Top(); f && f->map && f->want_key) {
       if (!it->second.scalar) Fail(mark, f->field, "a key must be text; this alias stands for a list or a map");
       Key(mark, it->second.value);
@@ -226,24 +233,31 @@ class TreeChecker {
         if (key.IsNull()) FailAt(where_, key.Mark(), field, "a key with no text");
         if (!key.IsScalar())
           FailAt(where_, key.Mark(), field, key.IsMap() ? "a key must be text, found a map" : "a key must be text, found a list");
-        const std::string child = field.empty() ? key.Scalar() : field + "." + key.Scalar();
+        // The child's field is only spelt out for a message or a collection (most nodes are scalars).
+        auto child = [&] { return field.empty() ? key.Scalar() : field + "." + key.Scalar(); };
         const auto [it, fresh] = keys.emplace(key.Scalar(), key.Mark());
-        if (!fresh) FailAt(where_, key.Mark(), child, Twice(key.Scalar(), it->second, key.Mark()));
+        if (!fresh) FailAt(where_, key.Mark(), child(), Twice(key.Scalar(), it->second, key.Mark()));
         Count(key.Mark(), field);
-        if (kv.second.IsNull() && !ExplicitNull(text_, kv.second.Mark())) FailAt(where_, key.Mark(), child, kEmptyValue);
-        Walk(kv.second, child);
+        Visit(kv.second, key.Mark(), child, kEmptyValue);
       }
     } else if (n.IsSequence()) {
       std::size_t k = 0;
       for (const auto& item : n) {
-        const std::string child = fmt::format("{}[{}]", field, ++k);
-        if (item.IsNull() && !ExplicitNull(text_, item.Mark())) FailAt(where_, item.Mark(), child, kEmptyItem);
-        Walk(item, child);
+        ++k;
+        Visit(item, item.Mark(), [&] { return fmt::format("{}[{}]", field, k); }, kEmptyItem);
       }
     }
   }
 
  private:
+  // A child: an empty one is refused at `at` (a value at its key), a scalar counted, a collection walked.
+  template <class Field>
+  void Visit(const YAML::Node& n, const YAML::Mark& at, const Field& field, const char* empty) {
+    if (n.IsNull() && !ExplicitNull(text_, n.Mark())) FailAt(where_, at, field(), empty);
+    if (n.IsMap() || n.IsSequence()) Walk(n, field());
+    else if (++total_ > where_.max_nodes) FailAt(where_, n.Mark(), field(), TooMany(where_.max_nodes));
+  }
+
   void Count(const YAML::Mark& mark, const std::string& field) {
     if (++total_ > where_.max_nodes) FailAt(where_, mark, field, TooMany(where_.max_nodes));
   }

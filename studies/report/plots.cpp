@@ -1,5 +1,6 @@
 #include "studies/report/plots.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
@@ -27,6 +28,14 @@ std::string ShellQuote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
+}
+
+// Whether some series has a point gnuplot can draw (finite x and y; y > 0 on a log scale).
+bool AnyFinitePoint(const PlotSpec& spec) {
+  for (const auto& col : spec.y)
+    for (std::size_t k = 0; k < spec.x.size() && k < col.size(); ++k)
+      if (std::isfinite(spec.x[k]) && std::isfinite(col[k]) && (!spec.logy || col[k] > 0)) return true;
+  return false;
 }
 
 }  // namespace
@@ -72,6 +81,15 @@ void WritePlot(const fs::path& dir, const PlotSpec& spec) {
     if (!sh.label.empty())
       gp += fmt::format("set label {} {} at {}, graph {} left font ',10' tc rgb '#a05010' noenhanced\n", k + 1,
                         Quote(sh.label), sh.from, 0.97 - 0.05 * static_cast<double>(k % 4));
+  }
+  if (!AnyFinitePoint(spec)) {
+    // A run that stopped at once, or diverged to non-finite values: gnuplot refuses a plot with
+    // no point ("all points y value undefined"), so draw the empty frame, saying why.
+    gp += "unset logscale\nset xrange [0:1]\nset yrange [0:1]\n";
+    gp += "set label 'no finite values to plot' at graph 0.5, graph 0.5 center\nplot -1 notitle\n";
+    WriteText(dir / (spec.name + ".gp"), gp);
+    RunGnuplot(dir, spec.name + ".gp");
+    return;
   }
   gp += "plot ";
   for (std::size_t s = 0; s < spec.series.size(); ++s) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../common/concord_cli.h"
+#include "lib/laws/options.h"
 #include "lib/network/simulation.h"
 #include "lib/scenario/limits.h"
 #include "lib/scenario/scenario.h"
@@ -126,6 +127,29 @@ BOOST_AUTO_TEST_CASE(an_output_grid_beyond_memory_is_refused) {
   BOOST_TEST(s.integrator.output_dt == 1e-10);
 }
 
+BOOST_AUTO_TEST_CASE(generated_edges_beyond_an_int_or_memory_are_refused) {
+  const std::string platoon = std::string(CONCORD_SOURCE_DIR) + "/data/scenarios/platoon.yaml";
+  // knearest over 65,536 robots with k >= n: 65536 * 65537 / 2 = 2,147,516,416 edges, the first
+  // count of this family above INT_MAX (65,535 robots give 2,147,450,880).
+  const std::string e = Refusal([&] {
+    LoadScenario(platoon, {"agents.n=65536", "topology={generator: knearest, k: 65536}"});
+  });
+  BOOST_TEST(Has(e, "topology.k: k = 65536 gives 2147516416 edges over 65536 robots; the network indexes at most 2147483647"), e);
+  // random: at least N (1 + min(k, N - 2)) edges
+  const std::string r = Refusal([&] {
+    LoadScenario(platoon, {"agents.n=100000", "topology={generator: random, k: 1000000000, seed: 1}"});
+  });
+  BOOST_TEST(Has(r, "topology.k: k = 1000000000 gives 9999900000 edges over 100000 robots"), r);
+  // the file's own k = 3 stays
+  BOOST_CHECK_NO_THROW(LoadScenario(platoon, {"agents.n=1000"}));
+}
+
+BOOST_AUTO_TEST_CASE(law_options_refuse_invalid_yaml) {
+  const std::string e = Refusal([] { LawOptions::Parse("name: [proposed\n"); });
+  BOOST_TEST(Has(e, "law options:"), e);
+  BOOST_TEST(Has(e, "law: invalid YAML"), e);
+}
+
 BOOST_AUTO_TEST_CASE(sweep_points_beyond_an_int_are_refused) {
   // Four axes of 100,000 values: 10^20 points wrapped size_t; now a saturated count, refused.
   std::string axes;
@@ -155,4 +179,25 @@ BOOST_AUTO_TEST_CASE(the_cli_refuses_with_exit_2_and_writes_nothing) {
   BOOST_TEST(r.code == 2);
   BOOST_TEST(Has(r.err, "integrator.step: 1e-300 s is too short"), r.err);
   BOOST_TEST(!fs::exists(out));
+}
+
+namespace {
+struct HasGnuplot {
+  boost::test_tools::assertion_result operator()(boost::unit_test::test_unit_id) {
+    return std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  }
+};
+}  // namespace
+
+// A run whose values are all non-finite (it stopped at t = 0) was exit 3: gnuplot refused the
+// plot ("all points y value undefined"). It is the run's own failure (exit 1), its plots empty frames.
+BOOST_AUTO_TEST_CASE(a_run_without_finite_values_still_plots, *boost::unit_test::precondition(HasGnuplot())) {
+  const fs::path out = concord_test::SuiteDir("limits") / "nan_plots";
+  fs::remove_all(out);
+  const concord_test::Run r = concord_test::Concord(
+      "limits", "simulate " + kPaper + " --set horizon=1 --set 'leader.x0=[1e300,0,0,0]' --out " + out.string());
+  BOOST_TEST(r.code == 1, r.err);
+  BOOST_TEST(Has(r.err, "simulation stopped early"), r.err);
+  BOOST_TEST(fs::exists(out / "plots" / "ux.svg"));
+  BOOST_TEST(Has(concord_test::Slurp(out / "plots" / "ux.gp"), "no finite values to plot"));
 }

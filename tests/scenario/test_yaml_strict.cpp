@@ -152,6 +152,9 @@ BOOST_AUTO_TEST_CASE(an_explicit_null_stays_allowed) {
   BOOST_CHECK_NO_THROW(LoadScenario(kPaper, {"faults.robot_scale=null"}));
   BOOST_CHECK_NO_THROW(LoadScenario(kPaper, {"faults.robot_scale=~"}));
   BOOST_CHECK_NO_THROW(CheckYamlText("a: ~\nb: null\nc: [Null, NULL]\nd: {e: ~}\n", {"t", "", true}));
+  // an anchored or tagged null: the mark is the anchor's
+  BOOST_CHECK_NO_THROW(CheckYamlText("a: &q ~\nb: *q\nc: &r null\n", {"t", "", true}));
+  BOOST_TEST(Has(Refusal([] { CheckYamlText("a: &q\nb: 1\n", {"t", "", true}); }), "t:1:1: a: empty value"));
 }
 
 BOOST_AUTO_TEST_CASE(alias_expansion_is_bounded_in_every_file_kind) {
