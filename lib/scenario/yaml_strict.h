@@ -34,7 +34,7 @@ struct YamlTextSource {
 void CheckYamlText(const std::string& text, const YamlTextSource& where);
 
 // YAML::Load with those checks. A text without '&', '*' or a document marker holds no alias and
-// one document, so its tree is walked once loaded (about a tenth of a parse); any other text is
+// one document, so its tree is walked once loaded (cheap beside the parse); any other text is
 // checked on the parser's events first (a second parse: about 1 s for the 6.8 MB gains file of
 // 10,000 robots). Both give the same messages.
 YAML::Node LoadYamlText(const std::string& text, const YamlTextSource& where);
