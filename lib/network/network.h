@@ -80,6 +80,10 @@ class PlatoonSystem final : public ode::OdeSystem {
   void JacobianPattern(std::vector<int>& colptr, std::vector<int>& rowind) const override;
   // Allocation-free; false when a value is not finite.
   bool Jacobian(double t, const double* y, double* values) override;
+  // One block per robot: block i holds x_i and z_i (the leader, block 0, x_0): the coupling
+  // through the law inside a robot is strong, between robots it goes through the graph's weights
+  // (lib/network/state_blocks.cpp; for the block Jacobi preconditioner of cvode-bdf with spgmr).
+  std::vector<int> StateBlocks() const override;
 
   std::vector<double> InitialState() const;
   int followers() const { return N_; }

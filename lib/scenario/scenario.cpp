@@ -422,6 +422,8 @@ std::pair<std::vector<std::string>, std::vector<std::string>> LinearSolvers() {
   return {solvers, takers};
 }
 
+bool VisitOutputKey(Archive& a, bool is_default);
+
 void SerializeIntegrator(Archive& a, Scenario& s) {
   ode::IntegratorOptions& o = s.integrator;
   const auto [solvers, takers] = LinearSolvers();
@@ -433,9 +435,20 @@ void SerializeIntegrator(Archive& a, Scenario& s) {
   a.Choice("linear_solver", o.linear_solver, solvers);
   a.Bool("quadrature_error_control", o.quadrature_error_control);
   a.Number("max_step", o.max_step, AtLeast(0, "expected a number >= 0 (0: no limit)"));
+  // Written only when set, so that the resolved YAML of a scenario without it stays as it was.
+  if (VisitOutputKey(a, o.preconditioner == ode::Preconditioner::kNone))
+    a.Enum("preconditioner", o.preconditioner,
+           {{ode::Preconditioner::kNone, "none"}, {ode::Preconditioner::kBlockJacobi, "block-jacobi"}});
   if (!a.reading()) return;
   if (o.step > s.horizon) a.Fail("step", "the step is longer than the horizon");
   const auto& takes = ode::Integrators().Get(o.name).capabilities.linear_solvers;
+  const auto& preconditioned = ode::Integrators().Get(o.name).capabilities.preconditioned_linear_solvers;
+  if (o.preconditioner != ode::Preconditioner::kNone &&
+      std::find(preconditioned.begin(), preconditioned.end(), o.linear_solver) == preconditioned.end())
+    a.Fail("preconditioner", "'" + ode::ToString(o.preconditioner) + "' needs an iterative linear solver: " +
+                                 (preconditioned.empty() ? o.name + " has none"
+                                                         : "linear_solver " + JoinNames(preconditioned, " or ")) +
+                                 " (here " + o.name + " with linear_solver '" + o.linear_solver + "')");
   if (o.linear_solver != ode::IntegratorOptions().linear_solver && takes.empty())
     s.warnings.push_back("integrator.linear_solver=" + o.linear_solver + " applies to " + JoinNames(takers) +
                          " only; " + o.name + " ignores it");

@@ -94,6 +94,8 @@ struct IntegratorCapabilities {
   // The values options.linear_solver may take (the first is the default); empty: it has none
   // and ignores the option.
   std::vector<std::string> linear_solvers;
+  // The linear solvers of that list that take options.preconditioner (empty: none does).
+  std::vector<std::string> preconditioned_linear_solvers;
   // Locates state events itself (the driver then does not); see docs/integrators.md.
   bool native_state_events = false;
   bool quadrature_error_control = false;  // honours options.quadrature_error_control

@@ -61,6 +61,16 @@ void RequirePositive(double value, const char* name) {
 
 }  // namespace
 
+std::string ToString(Preconditioner p) {
+  switch (p) {
+    case Preconditioner::kNone:
+      return "none";
+    case Preconditioner::kBlockJacobi:
+      return "block-jacobi";
+  }
+  return "none";
+}
+
 void CheckIntegratorOptions(const IntegratorOptions& options) {
   const IntegratorEntry& entry = Integrators().Get(options.name, "", "integrator.name");
   RequirePositive(options.rtol, "rtol");
@@ -78,6 +88,15 @@ void CheckIntegratorOptions(const IntegratorOptions& options) {
       std::find(solvers.begin(), solvers.end(), options.linear_solver) == solvers.end()) {
     throw OptionError("linear_solver", "'" + options.linear_solver + "' is not a linear solver of " +
                                            options.name + ": expected one of " + JoinNames(solvers));
+  }
+  const auto& preconditioned = entry.capabilities.preconditioned_linear_solvers;
+  if (options.preconditioner != Preconditioner::kNone &&
+      std::find(preconditioned.begin(), preconditioned.end(), options.linear_solver) == preconditioned.end()) {
+    throw OptionError("preconditioner",
+                      "'" + ToString(options.preconditioner) + "' needs an iterative linear solver; " + options.name +
+                          (preconditioned.empty() ? " has none"
+                                                  : " takes it with linear_solver " + JoinNames(preconditioned)) +
+                          " (linear_solver is '" + options.linear_solver + "')");
   }
 }
 

@@ -42,6 +42,11 @@ class OdeSystem {
   // values[k] is the entry of the pattern's k-th nonzero.
   virtual bool Jacobian(double t, const double* y, double* values) { return false; }
 
+  // Optional partition of the states into blocks coupled strongly inside and weakly between (for
+  // block preconditioners of implicit methods, with the Jacobian above): block[k] in [0, B) for
+  // state k, every id used. Empty: the system offers none.
+  virtual std::vector<int> StateBlocks() const { return {}; }
+
   // Called after every accepted internal step with the state at its end (peaks over steps).
   virtual void OnStep(double t, const double* y) {}
 
@@ -56,6 +61,11 @@ class OdeSystem {
   virtual int RootDirection(int k) const { return 0; }
   virtual bool Roots(double t, const double* y, double* g) { return true; }
 };
+
+// Preconditioner of an iterative linear solver (cvode-bdf with spgmr). kBlockJacobi: I - gamma*J
+// restricted to the system's StateBlocks, J from its analytic Jacobian (solvers/ode/block_jacobi.h).
+enum class Preconditioner { kNone, kBlockJacobi };
+std::string ToString(Preconditioner p);  // "none", "block-jacobi"
 
 struct IntegratorOptions {
   // A registered backend (Integrators()): cvode-bdf | cvode-adams | dopri5 | euler | rk4 built in.
@@ -76,6 +86,7 @@ struct IntegratorOptions {
   // steps chosen for the state alone, which can be far too long for them.
   bool quadrature_error_control = true;
   double max_step = 0.0;                  // 0: no limit
+  Preconditioner preconditioner = Preconditioner::kNone;  // with an iterative linear solver only
 };
 
 enum class IntegratorStatus {
@@ -97,6 +108,12 @@ struct IntegratorStats {
   long error_test_failures = 0;
   long nonlinear_conv_failures = 0;
   long restarts = 0;  // re-initialisations: at breakpoints, and after each handled event
+  // Iterative linear solvers (spgmr): Krylov iterations, their convergence failures, and the
+  // preconditioner's setups with a new Jacobian (preconditioner_evals) and solves.
+  long linear_iterations = 0;
+  long linear_conv_failures = 0;
+  long preconditioner_evals = 0;
+  long preconditioner_solves = 0;
   double wall_time_s = 0.0;
 };
 

@@ -86,7 +86,7 @@ nlohmann::json YamlToJson(const YAML::Node& node) {
 nlohmann::json IntegrationJson(const ode::IntegrationResult& r) {
   const auto& o = r.options;
   const auto& st = r.stats;
-  return {{"status", ode::ToString(r.status)},
+  nlohmann::json j = {{"status", ode::ToString(r.status)},
           {"message", r.message},
           {"t_reached", r.t_reached},
           {"options",
@@ -98,6 +98,16 @@ nlohmann::json IntegrationJson(const ode::IntegrationResult& r) {
             {"linear_setups", st.linear_setups}, {"error_test_failures", st.error_test_failures},
             {"nonlinear_conv_failures", st.nonlinear_conv_failures}, {"restarts", st.restarts},
             {"wall_time_s", st.wall_time_s}}}};
+  // A preconditioned run says so, with its Krylov counts (the other runs' JSON stays as it was).
+  if (o.preconditioner != ode::Preconditioner::kNone) {
+    j["options"]["preconditioner"] = ode::ToString(o.preconditioner);
+    auto& s = j["statistics"];
+    s["linear_iterations"] = st.linear_iterations;
+    s["linear_conv_failures"] = st.linear_conv_failures;
+    s["preconditioner_evals"] = st.preconditioner_evals;
+    s["preconditioner_solves"] = st.preconditioner_solves;
+  }
+  return j;
 }
 
 namespace {

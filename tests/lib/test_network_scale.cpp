@@ -216,16 +216,20 @@ BOOST_AUTO_TEST_CASE(rhs_and_jacobian_allocate_nothing_at_either_size) {
   }
 }
 
-// The sparse direct (KLU), matrix-free (SPGMR) and dense linear solvers of BDF give one ISE.
+// The sparse direct (KLU), matrix-free (SPGMR, with and without the block Jacobi preconditioner)
+// and dense linear solvers of BDF give one ISE.
 BOOST_AUTO_TEST_CASE(klu_spgmr_and_dense_bdf_agree_on_ise_at_50_robots) {
   const Platoon p = GeneratePlatoon(50, GeneratedGraph::kRandom, 11);
   auto law = MakeLaw(LawOptions{}, 4, 2);
+  const std::vector<std::string> solvers = {"dense", "klu", "spgmr", "spgmr+block-jacobi"};
   std::vector<std::vector<double>> ise;
-  for (const std::string ls : {"dense", "klu", "spgmr"}) {
+  std::vector<ode::IntegratorStats> stats;
+  for (const std::string& ls : solvers) {
     PlatoonSystem sys(p, *law);
     ode::IntegratorOptions o;
     o.name = "cvode-bdf";
-    o.linear_solver = ls;
+    o.linear_solver = ls.substr(0, ls.find('+'));
+    if (ls.find('+') != std::string::npos) o.preconditioner = ode::Preconditioner::kBlockJacobi;
     o.rtol = 1e-9;
     o.atol = 1e-11;
     o.output_dt = 1.0;
@@ -235,12 +239,64 @@ BOOST_AUTO_TEST_CASE(klu_spgmr_and_dense_bdf_agree_on_ise_at_50_robots) {
     std::vector<double> v;
     for (int i = 0; i < 50; ++i) v.push_back(r.q_end[kMetricCount * i + kIseV]);
     ise.push_back(v);
+    stats.push_back(r.stats);
   }
   double largest = 0.0;
   for (double v : ise[0]) largest = std::max(largest, v);
   BOOST_REQUIRE(largest > 1e-3);  // the leader accelerates away: every robot lags
-  for (int s = 1; s < 3; ++s)
+  for (std::size_t s = 1; s < solvers.size(); ++s)
     for (int i = 0; i < 50; ++i)
       BOOST_TEST(std::abs(ise[s][i] - ise[0][i]) <= 1e-6 * std::max(ise[0][i], 1e-3 * largest),
-                 (s == 1 ? "klu" : "spgmr") << " robot " << i + 1 << ": " << ise[s][i] << " vs dense " << ise[0][i]);
+                 solvers[s] << " robot " << i + 1 << ": " << ise[s][i] << " vs dense " << ise[0][i]);
+  // The preconditioner was set up and used.
+  const ode::IntegratorStats& pre = stats[3];
+  BOOST_TEST(pre.preconditioner_evals > 0);
+  BOOST_TEST(pre.jac_evals > 0);
+  BOOST_TEST(pre.preconditioner_solves >= pre.linear_iterations);
+  BOOST_TEST(stats[2].preconditioner_evals == 0);
+}
+
+// Once the adaptive coupling gains have grown (the stiff part of the run), the block Jacobi
+// preconditioner takes clearly fewer Krylov iterations than none (about 0.6 of them here); a
+// wrong one takes more (with the sign of gamma flipped, 1.7 times as many as none).
+BOOST_AUTO_TEST_CASE(block_jacobi_cuts_the_krylov_iterations) {
+  const Platoon p = GeneratePlatoon(50, GeneratedGraph::kRandom, 11);
+  auto law = MakeLaw(LawOptions{}, 4, 2);
+  std::vector<ode::IntegratorStats> stats;
+  for (const auto pc : {ode::Preconditioner::kNone, ode::Preconditioner::kBlockJacobi}) {
+    PlatoonSystem sys(p, *law);
+    ode::IntegratorOptions o;
+    o.name = "cvode-bdf";
+    o.linear_solver = "spgmr";
+    o.preconditioner = pc;
+    o.rtol = 1e-9;
+    o.atol = 1e-11;
+    o.output_dt = 10.0;
+    const auto r =
+        ode::MakeIntegrator(o)->Integrate(sys, 0.0, 100.0, sys.InitialState(), [](double, const double*, const double*) {});
+    BOOST_REQUIRE_MESSAGE(r.ok(), ode::ToString(pc) << ": " << r.message);
+    stats.push_back(r.stats);
+  }
+  const ode::IntegratorStats &plain = stats[0], &pre = stats[1];
+  BOOST_TEST(plain.linear_iterations > 0);
+  BOOST_TEST(plain.preconditioner_solves == 0);
+  BOOST_TEST(pre.linear_iterations < 0.75 * plain.linear_iterations,
+             "linear iterations: " << pre.linear_iterations << " preconditioned, " << plain.linear_iterations << " without");
+  BOOST_TEST(pre.rhs_evals < plain.rhs_evals);
+}
+
+// The blocks are the robots: x_i and z_i together, the leader alone, and nothing else.
+BOOST_AUTO_TEST_CASE(state_blocks_are_the_robots) {
+  const Platoon p = GeneratePlatoon(7, GeneratedGraph::kRandom, 3);
+  auto law = MakeLaw(LawOptions{}, 4, 2);
+  PlatoonSystem sys(p, *law);
+  const std::vector<int> block = sys.StateBlocks();
+  BOOST_REQUIRE(static_cast<int>(block.size()) == sys.StateSize());
+  const StateLayout l = sys.layout();
+  BOOST_REQUIRE(l.adaptive_per_robot() > 0);
+  for (int j = 0; j < l.n(); ++j) BOOST_TEST(block[l.Leader(j)] == 0);
+  for (int i = 1; i <= 7; ++i) {
+    for (int j = 0; j < l.n(); ++j) BOOST_TEST(block[l.Robot(i, j)] == i);
+    for (int a = 0; a < l.adaptive_per_robot(); ++a) BOOST_TEST(block[l.Adaptive(i, a)] == i);
+  }
 }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "lib/scenario/scenario.h"
 #include "lib/scenario/schema.h"
@@ -111,4 +112,30 @@ BOOST_AUTO_TEST_CASE(checks_run_where_the_value_is_given) {
   }
   BOOST_CHECK_THROW(LoadScenario(kPaper, {"law.r.3=0"}), InputError);
   BOOST_CHECK_THROW(LoadScenario(kPaper, {"state.vx_index=0"}), InputError);  // equal to px_index
+}
+
+// integrator.preconditioner: parsed, written back only when set, refused without an iterative
+// linear solver (with the field named).
+BOOST_AUTO_TEST_CASE(the_preconditioner_is_an_integrator_key) {
+  const Scenario plain = LoadScenario(kPaper);
+  BOOST_TEST((plain.integrator.preconditioner == ode::Preconditioner::kNone));
+  BOOST_TEST(ToYamlString(plain).find("preconditioner") == std::string::npos);
+  const Scenario s = LoadScenario(
+      kPaper, {"integrator.name=cvode-bdf", "integrator.linear_solver=spgmr", "integrator.preconditioner=block-jacobi"});
+  BOOST_TEST((s.integrator.preconditioner == ode::Preconditioner::kBlockJacobi));
+  BOOST_TEST(ToYamlString(s).find("preconditioner: block-jacobi") != std::string::npos);
+  const Scenario back = ParseScenario(Emitted(s), s.file);
+  BOOST_TEST((back.integrator.preconditioner == ode::Preconditioner::kBlockJacobi));
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"integrator.name=cvode-bdf", "integrator.preconditioner=block-jacobi"},
+        std::vector<std::string>{"integrator.preconditioner=block-jacobi"},
+        std::vector<std::string>{"integrator.name=cvode-bdf", "integrator.linear_solver=spgmr",
+                                 "integrator.preconditioner=ilu"}}) {
+    try {
+      LoadScenario(kPaper, bad);
+      BOOST_FAIL("accepted " << bad.back());
+    } catch (const InputError& e) {
+      BOOST_TEST(std::string(e.what()).find("integrator.preconditioner") != std::string::npos, e.what());
+    }
+  }
 }

@@ -25,6 +25,7 @@
 #include "solvers/common/errors.h"
 #include "solvers/ode/backend.h"
 #include "solvers/ode/backend_support.h"
+#include "solvers/ode/block_jacobi.h"
 
 namespace concord::ode {
 namespace {
@@ -85,6 +86,11 @@ struct CallbackData {
   std::vector<sunindextype> slot;            // system nonzero k -> matrix nonzero
   std::vector<double> values;                // the system's Jacobian values
 
+  // SPGMR with the block Jacobi preconditioner (values above hold J at its last evaluation).
+  bool preconditioned = false;
+  BlockJacobi block_jacobi;
+  long preconditioner_jacobians = 0;  // Jacobian evaluations made by the preconditioner's setups
+
   // 1: recoverable (CVODES retries with a smaller step), -1: give up.
   int Failure(double t, FailureKind kind) {
     if (tracker.Retry(t)) return 1;
@@ -138,6 +144,31 @@ int JacobianCallback(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, voi
       }
     }
   }
+  return 0;
+}
+
+// The preconditioner's setup: J's diagonal blocks, new when CVODES does not let the last ones be
+// reused (jok false), then I - gamma*J_b factored. A zero pivot is recoverable (a smaller step).
+int PrecSetupCallback(realtype t, N_Vector y, N_Vector /*fy*/, booleantype jok, booleantype* jcur,
+                      realtype gamma, void* user_data) {
+  auto* d = static_cast<CallbackData*>(user_data);
+  if (!jok) {
+    const int nnz = static_cast<int>(d->values.size());
+    if (!d->system->Jacobian(t, N_VGetArrayPointer(y), d->values.data()) ||
+        !AllFinite(d->values.data(), nnz)) {
+      return d->Failure(t, FailureKind::kJacobian);
+    }
+    d->block_jacobi.Gather(d->values.data());
+    ++d->preconditioner_jacobians;
+  }
+  *jcur = jok ? SUNFALSE : SUNTRUE;
+  return d->block_jacobi.Factor(gamma) ? 0 : 1;
+}
+
+int PrecSolveCallback(realtype /*t*/, N_Vector /*y*/, N_Vector /*fy*/, N_Vector r, N_Vector z,
+                      realtype /*gamma*/, realtype /*delta*/, int /*lr*/, void* user_data) {
+  auto* d = static_cast<CallbackData*>(user_data);
+  d->block_jacobi.Solve(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
   return 0;
 }
 
@@ -205,6 +236,10 @@ void AddSegmentStats(void* mem, bool has_linear_solver, IntegratorStats& s) {
     // Difference-quotient Jacobian columns and Jacobian-vector products evaluate f too.
     if (CVodeGetNumLinRhsEvals(mem, &v) == CV_SUCCESS) s.rhs_evals += v;
     if (CVodeGetNumJacEvals(mem, &v) == CV_SUCCESS) s.jac_evals += v;
+    if (CVodeGetNumLinIters(mem, &v) == CV_SUCCESS) s.linear_iterations += v;
+    if (CVodeGetNumLinConvFails(mem, &v) == CV_SUCCESS) s.linear_conv_failures += v;
+    if (CVodeGetNumPrecEvals(mem, &v) == CV_SUCCESS) s.preconditioner_evals += v;
+    if (CVodeGetNumPrecSolves(mem, &v) == CV_SUCCESS) s.preconditioner_solves += v;
   }
 }
 
@@ -226,6 +261,7 @@ class CvodesBackend final : public Backend {
   IntegratorStats Stats() const override;
 
  private:
+  void BindBlockJacobi(const OdeSystem& system);
   StepResult Create(double t, const double* y, const double* q);
   StepResult CreateSolvers();
   StepResult CreateQuadraturesAndRoots();
@@ -277,6 +313,7 @@ void CvodesBackend::Bind(OdeSystem& system) {
   // otherwise; SPGMR is matrix-free (difference-quotient Jacobian-vector products).
   use_jacobian_ = bdf_ && system.HasJacobian() && ls_name != "spgmr";
   sparse_ = bdf_ && ls_name == "klu";
+  const bool preconditioned = bdf_ && ls_name == "spgmr" && o_.preconditioner == Preconditioner::kBlockJacobi;
   system_ = &system;
   n_ = system.StateSize();
   nq_ = system.QuadratureSize();
@@ -287,6 +324,23 @@ void CvodesBackend::Bind(OdeSystem& system) {
   data_.nr = nr_;
   data_.sparse = sparse_;
   if (use_jacobian_) LoadJacobianPattern(system, n_, sparse_, data_);
+  data_.preconditioned = preconditioned;
+  data_.preconditioner_jacobians = 0;
+  if (preconditioned) BindBlockJacobi(system);
+}
+
+// The block Jacobi preconditioner takes its blocks from the system's analytic Jacobian.
+void CvodesBackend::BindBlockJacobi(const OdeSystem& system) {
+  const std::vector<int> blocks = system.StateBlocks();
+  if (!system.HasJacobian() || blocks.empty()) {
+    throw InputError(kRunSource, "integrator.preconditioner",
+                     "'block-jacobi' needs the system's analytic Jacobian and its state blocks, but the system has " +
+                         std::string(system.HasJacobian() ? "no state blocks (StateBlocks() is empty)"
+                                                          : "no analytic Jacobian (HasJacobian() is false)") +
+                         "; use 'none'");
+  }
+  LoadJacobianPattern(system, n_, false, data_);
+  data_.block_jacobi.Build(n_, data_.sys_colptr, data_.sys_rowind, blocks);
 }
 
 void CvodesBackend::Release() {
@@ -359,6 +413,7 @@ StepResult CvodesBackend::Create(double t, const double* y, const double* q) {
   }
   StepResult r = CreateSolvers();
   if (r.failed()) return r;
+
   r = CreateQuadraturesAndRoots();
   if (r.failed()) return r;
   data_.tracker.Accepted(t);
@@ -385,7 +440,8 @@ StepResult CvodesBackend::CreateSolvers() {
                                   ctx_.get()));
     if (matrix_) linear_solver_.reset(SUNLinSol_KLU(y_.get(), matrix_.get(), ctx_.get()));
   } else {
-    linear_solver_.reset(SUNLinSol_SPGMR(y_.get(), SUN_PREC_NONE, 0, ctx_.get()));
+    const int prec = data_.preconditioned ? SUN_PREC_LEFT : SUN_PREC_NONE;
+    linear_solver_.reset(SUNLinSol_SPGMR(y_.get(), prec, 0, ctx_.get()));
   }
   if (!linear_solver_) return Failed("could not create the " + ls_name + " linear solver");
   flag = CVodeSetLinearSolver(cv, linear_solver_.get(), matrix_.get());
@@ -393,6 +449,10 @@ StepResult CvodesBackend::CreateSolvers() {
   if (use_jacobian_) {
     flag = CVodeSetJacFn(cv, JacobianCallback);
     if (flag != CV_SUCCESS) return SetupFailed("CVodeSetJacFn", flag);
+  }
+  if (data_.preconditioned) {
+    flag = CVodeSetPreconditioner(cv, PrecSetupCallback, PrecSolveCallback);
+    if (flag != CV_SUCCESS) return SetupFailed("CVodeSetPreconditioner", flag);
   }
   return {};
 }
@@ -551,6 +611,7 @@ const double* CvodesBackend::Quadratures() {
 IntegratorStats CvodesBackend::Stats() const {
   IntegratorStats s = accumulated_;
   if (mem_ && session_stepped_) AddSegmentStats(mem_.get(), bdf_, s);
+  s.jac_evals += data_.preconditioner_jacobians;
   return s;
 }
 
@@ -570,6 +631,7 @@ void RegisterCvodesIntegrators(Registry<IntegratorEntry>& registry) {
   bdf.implicit = true;
   bdf.analytic_jacobian = true;
   bdf.linear_solvers = {"dense", "klu", "spgmr"};
+  bdf.preconditioned_linear_solvers = {"spgmr"};
   auto factory = [](bool is_bdf) {
     return [is_bdf](const IntegratorOptions& o) { return std::make_unique<CvodesBackend>(o, is_bdf); };
   };
