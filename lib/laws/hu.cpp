@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/laws/kernel.h"
 #include "lib/laws/registry.h"
 #include "lib/scenario/schema.h"
 
@@ -36,44 +37,47 @@ void HuCore(double feedforward, const MatF& Fx, const MatFu& Fu, const MatK& K, 
   zdot[0] = eta.dot(tn);
 }
 
-// The law over a whole network: each active robot's B_i^+ (A_0 - A_i), B_i^+ B_0, K and Gamma
-// packed in evaluation order.
+// The law's part of a robot's record in the network's sweep (lib/laws/kernel.h): B_i^+ (A_0 -
+// A_i), B_i^+ B_0, K and Gamma.
 template <int Nn, int Mm>
-class HuKernel final : public LawKernel {
+class HuRecord {
  public:
-  HuKernel(double feedforward, const std::vector<Eigen::MatrixXd>& fx, const std::vector<Eigen::MatrixXd>& fu,
-           const NetworkStructure& net)
-      : feedforward_(feedforward), n_(net.n), m_(net.m), u0_(net.u0), mu0_(net.leader->m()) {
+  static constexpr int kAdaptive = 1;
+  HuRecord(const NetworkStructure& net, double feedforward, const std::vector<Eigen::MatrixXd>& fx,
+           const std::vector<Eigen::MatrixXd>& fu)
+      : feedforward_(feedforward), n_(net.n), m_(net.m), u0_(net.u0), mu0_(net.leader->m()), gains_(net.gains),
+        fx_(&fx), fu_(&fu) {
     tn_.resize(n_);
     tm_.resize(m_);
-    for (int i : net.active) robots_.push_back({fx[i], fu[i], net.gains[i - 1]->K, net.gains[i - 1]->Gamma, i});
   }
-  void Evaluate(const NetworkSignals& s) override {
-    using Vec = Eigen::Map<const Eigen::Matrix<double, Nn, 1>>;
-    Eigen::Map<const Eigen::Matrix<double, Mm, 1>> u0(u0_, mu0_);
-    for (const Robot& rb : robots_) {
-      const int k = rb.i - 1;
-      HuCore(feedforward_, rb.Fx, rb.Fu, rb.K, rb.Gamma, Vec(s.x + k * n_, n_), Vec(s.eta + k * n_, n_), u0, s.z + k,
-             s.u + k * m_, s.zdot + k, tn_, tm_);
-      PositiveZeros(s.u + k * m_, m_);
-    }
+  int Slots() const { return 2 * m_ * n_ + m_ * m_ + n_ * n_; }
+  void Pack(int i, double* out) const {
+    out = PackMatrix((*fx_)[i], out);
+    out = PackMatrix((*fu_)[i], out);
+    out = PackMatrix(gains_[i - 1]->K, out);
+    PackMatrix(gains_[i - 1]->Gamma, out);
+  }
+  template <class MatB, class Vec, class Each>
+  void Evaluate(const double* rec, double, const MatB&, const Vec& x, const Vec&, const Vec& eta, const double* z,
+                double* u, double* zdot, Each&&) {
+    const int mn = m_ * n_;
+    const Eigen::Map<const Eigen::Matrix<double, Mm, Nn>> Fx(rec, m_, n_), K(rec + mn + m_ * m_, m_, n_);
+    const Eigen::Map<const Eigen::Matrix<double, Mm, Mm>> Fu(rec + mn, m_, m_);
+    const Eigen::Map<const Eigen::Matrix<double, Nn, Nn>> G(rec + 2 * mn + m_ * m_, n_, n_);
+    const Eigen::Map<const Eigen::Matrix<double, Mm, 1>> u0(u0_, mu0_);
+    HuCore(feedforward_, Fx, Fu, K, G, x, eta, u0, z, u, zdot, tn_, tm_);
   }
 
  private:
-  struct Robot {
-    Eigen::Matrix<double, Mm, Nn> Fx;
-    Eigen::Matrix<double, Mm, Mm> Fu;
-    Eigen::Matrix<double, Mm, Nn> K;
-    Eigen::Matrix<double, Nn, Nn> Gamma;
-    int i;
-  };
   double feedforward_;
   int n_, m_;
   const double* u0_;
   int mu0_;
+  std::span<const AgentGains* const> gains_;
+  const std::vector<Eigen::MatrixXd>* fx_;  // the law's, indexed by robot; used while packing
+  const std::vector<Eigen::MatrixXd>* fu_;
   Eigen::Matrix<double, Nn, 1> tn_;
   Eigen::Matrix<double, Mm, 1> tm_;
-  std::vector<Robot> robots_;
 };
 
 class HuLaw final : public ControlLaw {
@@ -109,8 +113,7 @@ class HuLaw final : public ControlLaw {
 
   // The leader has the followers' m inputs (the network checks it), so B_i^+ B_0 is m x m.
   std::unique_ptr<LawKernel> MakeKernel(const NetworkStructure& net) const override {
-    if (net.n == 4 && net.m == 2) return std::make_unique<HuKernel<4, 2>>(o_.hu_feedforward, fx_, fu_, net);
-    return std::make_unique<HuKernel<Eigen::Dynamic, Eigen::Dynamic>>(o_.hu_feedforward, fx_, fu_, net);
+    return MakeFusedKernel<HuRecord>(net, o_.hu_feedforward, fx_, fu_);
   }
 
   // du/dx = k_ff B^+ (A_0 - A_i), du/deta = c K, du/dc = K eta; dcdot/deta = eta^T (Gamma + Gamma^T).

@@ -49,6 +49,30 @@ struct LawJacobian {
   void SetZero();
 };
 
+// LawJacobian's blocks seen with sizes fixed at compile time where they are (Nn = n, Mm = m, Na = na;
+// or Eigen::Dynamic), so that a law's partials run as fixed-size code on the network's storage.
+template <int Nn, int Mm, int Na>
+struct LawJacobianView {
+  template <int R, int C>
+  using M = Eigen::Map<Eigen::Matrix<double, R, C>>;
+  explicit LawJacobianView(LawJacobian& J)
+      : du_dx(J.du_dx.data(), J.du_dx.rows(), J.du_dx.cols()),
+        du_dxi(J.du_dxi.data(), J.du_dxi.rows(), J.du_dxi.cols()),
+        du_deta(J.du_deta.data(), J.du_deta.rows(), J.du_deta.cols()),
+        du_dz(J.du_dz.data(), J.du_dz.rows(), J.du_dz.cols()),
+        dzdot_dx(J.dzdot_dx.data(), J.dzdot_dx.rows(), J.dzdot_dx.cols()),
+        dzdot_dxi(J.dzdot_dxi.data(), J.dzdot_dxi.rows(), J.dzdot_dxi.cols()),
+        dzdot_deta(J.dzdot_deta.data(), J.dzdot_deta.rows(), J.dzdot_deta.cols()),
+        dzdot_dz(J.dzdot_dz.data(), J.dzdot_dz.rows(), J.dzdot_dz.cols()),
+        rel(J.dzdot_drel) {}
+  M<Mm, Nn> du_dx, du_dxi, du_deta;
+  M<Mm, Na> du_dz;
+  M<Na, Nn> dzdot_dx, dzdot_dxi, dzdot_deta;
+  M<Na, Na> dzdot_dz;
+  M<Na, Nn> dzdot_drel(std::size_t k) { return M<Na, Nn>(rel[k].data(), rel[k].rows(), rel[k].cols()); }
+  std::vector<Eigen::MatrixXd>& rel;
+};
+
 // 1 where M is nonzero, 0 elsewhere: for JacobianStructure.
 Eigen::MatrixXd Structure(const Eigen::MatrixXd& M);
 
@@ -81,28 +105,29 @@ struct NetworkStructure {
   std::span<const int> in_ptr, in_j;
   std::span<const double> in_w, g;
   std::span<const int> active;  // robots (1..N, increasing) that compute u_i and zdot_i
+  std::span<const char> stopped;  // [i - 1]: robot i's state is frozen (empty: none is)
 };
 
-// One evaluation's signals, robot-major and contiguous: robot i's entries at (i - 1) * n (x, xi,
-// eta), (i - 1) * m (u) and (i - 1) * na (z, zdot).
-struct NetworkSignals {
-  const double* x = nullptr;    // x_1 .. x_N
-  const double* xi = nullptr;   // xi_i = x_i - x_0 - d_i
-  const double* eta = nullptr;  // eta_i = sum_j a_ij (xi_i - xi_j) + g_i xi_i
-  const double* z = nullptr;    // adaptive states
-  const double* x0 = nullptr;   // leader state
-  double* u = nullptr;
-  double* zdot = nullptr;
+// One sweep's buffers, robot-major and contiguous: robot i's entries at (i - 1) * n (xi, xdot),
+// (i - 1) * m (u) and (i - 1) * na (zdot).
+struct NetworkPass {
+  const double* y = nullptr;  // the closed loop's state [x_0, x_1, ..., x_N, z_1, ..., z_N]
+  double* xi = nullptr;       // out: xi_i = x_i - x_0 - d_i
+  double* u = nullptr;        // out: u_i (0 for a robot that computes no control)
+  double* xdot = nullptr;     // out: x_i' = A_i x_i + B_i u_i without faults (0: stopped)
+  double* zdot = nullptr;     // out: z_i' (0 for a robot that computes no control)
+  double* copy = nullptr;     // out, unless null: y itself, entry by entry (the caller's cache)
 };
 
-// A law's evaluation over the whole network at once, prepared for one network (per-robot data
-// packed, fixed-size matrices where the sizes allow): the fast path of the right-hand side.
+// A law's evaluation over the whole network at once, prepared for one network: the fast path of
+// the right-hand side (lib/laws/kernel.h builds one from a law's formula).
 class LawKernel {
  public:
   virtual ~LawKernel() = default;
-  // u_i and zdot_i of every active robot, as ControlLaw::Evaluate gives them (to rounding); the
-  // other robots' entries are left alone. Must not allocate.
-  virtual void Evaluate(const NetworkSignals& s) = 0;
+  // Every follower's xi, u, x' (faults left to the caller) and z' at p.y, with u and z' as
+  // ControlLaw::Evaluate gives them and the drift as the network computes it, to the bit. True
+  // when every x' and z' written is finite. Must not allocate.
+  virtual bool Sweep(const NetworkPass& p) = 0;
 };
 
 // Eigen's dynamic-size matrix-vector products start their sums from +0, its fixed-size ones from

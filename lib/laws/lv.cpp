@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/laws/kernel.h"
 #include "lib/laws/registry.h"
 #include "lib/scenario/schema.h"
 
@@ -36,35 +37,35 @@ void LvCore(double phi, const MatK& K, const MatG& Gamma, const Vec& eta, const 
   zdot[0] = -phi * (c - 1.0) + eta.dot(tn);
 }
 
-// The law over a whole network: each active robot's K, Gamma and phi packed in evaluation order.
+// The law's part of a robot's record in the network's sweep (lib/laws/kernel.h): K, Gamma, phi.
 template <int Nn, int Mm>
-class LvKernel final : public LawKernel {
+class LvRecord {
  public:
-  LvKernel(const LvOptions& o, const NetworkStructure& net) : n_(net.n), m_(net.m) {
+  static constexpr int kAdaptive = 1;
+  LvRecord(const NetworkStructure& net, const LvOptions& o) : o_(o), n_(net.n), m_(net.m), gains_(net.gains) {
     tn_.resize(n_);
     tm_.resize(m_);
-    for (int i : net.active) robots_.push_back({net.gains[i - 1]->K, net.gains[i - 1]->Gamma, o.phi.at(i), i});
   }
-  void Evaluate(const NetworkSignals& s) override {
-    using Vec = Eigen::Map<const Eigen::Matrix<double, Nn, 1>>;
-    for (const Robot& rb : robots_) {
-      const int k = rb.i - 1;
-      LvCore(rb.phi, rb.K, rb.Gamma, Vec(s.eta + k * n_, n_), s.z + k, s.u + k * m_, s.zdot + k, tn_, tm_);
-      PositiveZeros(s.u + k * m_, m_);
-    }
+  int Slots() const { return m_ * n_ + n_ * n_ + 1; }
+  void Pack(int i, double* out) const {
+    out = PackMatrix(gains_[i - 1]->K, out);
+    out = PackMatrix(gains_[i - 1]->Gamma, out);
+    out[0] = o_.phi.at(i);
+  }
+  template <class MatB, class Vec, class Each>
+  void Evaluate(const double* rec, double, const MatB&, const Vec&, const Vec&, const Vec& eta, const double* z,
+                double* u, double* zdot, Each&&) {
+    const Eigen::Map<const Eigen::Matrix<double, Mm, Nn>> K(rec, m_, n_);
+    const Eigen::Map<const Eigen::Matrix<double, Nn, Nn>> G(rec + m_ * n_, n_, n_);
+    LvCore(rec[m_ * n_ + n_ * n_], K, G, eta, z, u, zdot, tn_, tm_);
   }
 
  private:
-  struct Robot {
-    Eigen::Matrix<double, Mm, Nn> K;
-    Eigen::Matrix<double, Nn, Nn> Gamma;
-    double phi;
-    int i;
-  };
+  LvOptions o_;
   int n_, m_;
+  std::span<const AgentGains* const> gains_;
   Eigen::Matrix<double, Nn, 1> tn_;
   Eigen::Matrix<double, Mm, 1> tm_;
-  std::vector<Robot> robots_;
 };
 
 class LvLaw final : public ControlLaw {
@@ -84,8 +85,7 @@ class LvLaw final : public ControlLaw {
   }
 
   std::unique_ptr<LawKernel> MakeKernel(const NetworkStructure& net) const override {
-    if (net.n == 4 && net.m == 2) return std::make_unique<LvKernel<4, 2>>(o_, net);
-    return std::make_unique<LvKernel<Eigen::Dynamic, Eigen::Dynamic>>(o_, net);
+    return MakeFusedKernel<LvRecord>(net, o_);
   }
 
   // du/deta = c K, du/dc = K eta; dcdot/deta = eta^T (Gamma + Gamma^T) (Gamma is not symmetric

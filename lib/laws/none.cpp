@@ -2,6 +2,7 @@
 #include <memory>
 #include <vector>
 
+#include "lib/laws/kernel.h"
 #include "lib/laws/registry.h"
 #include "lib/scenario/schema.h"
 
@@ -13,30 +14,25 @@ struct NoOptions {
   void Serialize(Archive&) {}
 };
 
-// The law over a whole network: u_i = K_i eta_i with each active robot's K packed.
+// The law's part of a robot's record in the network's sweep (lib/laws/kernel.h): K.
 template <int Nn, int Mm>
-class NoAdaptationKernel final : public LawKernel {
+class NoAdaptationRecord {
  public:
-  explicit NoAdaptationKernel(const NetworkStructure& net) : n_(net.n), m_(net.m) {
-    for (int i : net.active) robots_.push_back({net.gains[i - 1]->K, i});
-  }
-  void Evaluate(const NetworkSignals& s) override {
-    for (const Robot& rb : robots_) {
-      const int k = rb.i - 1;
-      Eigen::Map<const Eigen::Matrix<double, Nn, 1>> eta(s.eta + k * n_, n_);
-      Eigen::Map<Eigen::Matrix<double, Mm, 1>> u(s.u + k * m_, m_);
-      u.noalias() = rb.K * eta;
-      PositiveZeros(s.u + k * m_, m_);
-    }
+  static constexpr int kAdaptive = 0;
+  explicit NoAdaptationRecord(const NetworkStructure& net) : n_(net.n), m_(net.m), gains_(net.gains) {}
+  int Slots() const { return m_ * n_; }
+  void Pack(int i, double* out) const { PackMatrix(gains_[i - 1]->K, out); }
+  template <class MatB, class Vec, class Each>
+  void Evaluate(const double* rec, double, const MatB&, const Vec&, const Vec&, const Vec& eta, const double*,
+                double* u_out, double*, Each&&) {
+    const Eigen::Map<const Eigen::Matrix<double, Mm, Nn>> K(rec, m_, n_);
+    Eigen::Map<Eigen::Matrix<double, Mm, 1>> u(u_out, m_);
+    u.noalias() = K * eta;
   }
 
  private:
-  struct Robot {
-    Eigen::Matrix<double, Mm, Nn> K;
-    int i;
-  };
   int n_, m_;
-  std::vector<Robot> robots_;
+  std::span<const AgentGains* const> gains_;
 };
 
 class NoAdaptationLaw final : public ControlLaw {
@@ -51,8 +47,7 @@ class NoAdaptationLaw final : public ControlLaw {
     u.noalias() = ctx.gains->K * eta;
   }
   std::unique_ptr<LawKernel> MakeKernel(const NetworkStructure& net) const override {
-    if (net.n == 4 && net.m == 2) return std::make_unique<NoAdaptationKernel<4, 2>>(net);
-    return std::make_unique<NoAdaptationKernel<Eigen::Dynamic, Eigen::Dynamic>>(net);
+    return MakeFusedKernel<NoAdaptationRecord>(net);
   }
   // u = K eta: du/deta = K, constant.
   bool HasJacobian() const override { return true; }

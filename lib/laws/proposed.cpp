@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/laws/kernel.h"
 #include "lib/laws/registry.h"
 #include "lib/scenario/schema.h"
 
@@ -104,51 +105,49 @@ void ProposedCore(const ProposedOptions& o, double r, double phi, double g, int 
   zdot[1] = bdot;
 }
 
-// The law over a whole network: each active robot's P, K, Gamma, B, r, phi and g packed in the
-// order the robots are evaluated, with sizes fixed at compile time when they are (Nn, Mm).
+// The law's part of a robot's record in the network's sweep (lib/laws/kernel.h): P, Gamma, K, r
+// and phi. B is the network's (it drives the drift too).
 template <int Nn, int Mm>
-class ProposedKernel final : public LawKernel {
+class ProposedRecord {
  public:
-  ProposedKernel(const ProposedOptions& o, const NetworkStructure& net) : o_(o), net_(net), s_(net.n, net.m) {
-    robots_.reserve(net.active.size());
-    for (int i : net.active) {
-      const AgentGains& gains = *net.gains[i - 1];
-      robots_.push_back({gains.P, gains.Gamma, gains.K, net.agents[i - 1]->B, o.r.at(i), o.phi.at(i), net.g[i - 1], i});
+  static constexpr int kAdaptive = 2;
+  ProposedRecord(const NetworkStructure& net, const ProposedOptions& o) : o_(o), net_(net), s_(net.n, net.m) {}
+  int Slots() const { return 2 * net_.n * net_.n + net_.m * net_.n + 2; }
+  void Pack(int i, double* out) const {
+    const AgentGains& gains = *net_.gains[i - 1];
+    for (const Eigen::MatrixXd* M : {&gains.P, &gains.Gamma}) {
+      const Eigen::MatrixXd& S = M->size() ? *M : Eigen::MatrixXd::Zero(net_.n, net_.n).eval();
+      out = PackMatrix(S, out);
     }
+    out = PackMatrix(gains.K, out);
+    out[0] = o_.r.at(i);
+    out[1] = o_.phi.at(i);
   }
-
-  void Evaluate(const NetworkSignals& s) override {
-    using Vec = Eigen::Map<const Eigen::Matrix<double, Nn, 1>>;
+  template <class MatB, class Vec, class Each>
+  void Evaluate(const double* rec, double g, const MatB& B, const Vec& x, const Vec& xi, const Vec& eta,
+                const double* z, double* u, double* zdot, Each&& each) {
     const int n = net_.n, m = net_.m;
-    for (const Robot& rb : robots_) {
-      const int k = rb.i - 1;
-      auto each = [&](auto&& f) {
-        for (int e = net_.in_ptr[k]; e < net_.in_ptr[k + 1]; ++e) f(Vec(s.xi + net_.in_j[e] * n, n), net_.in_w[e]);
-      };
-      ProposedCore(o_, rb.r, rb.phi, rb.g, net_.followers, rb.P, rb.K, rb.Gamma, rb.B, Vec(s.x + k * n, n),
-                   Vec(s.xi + k * n, n), Vec(s.eta + k * n, n), s.z + k * 2, s.u + k * m, s.zdot + k * 2, s_, each);
-      PositiveZeros(s.u + k * m, m);
+    const Eigen::Map<const Eigen::Matrix<double, Nn, Nn>> P(rec, n, n), G(rec + n * n, n, n);
+    const Eigen::Map<const Eigen::Matrix<double, Mm, Nn>> K(rec + 2 * n * n, m, n);
+    rec += 2 * n * n + m * n;
+    if constexpr (Nn == Eigen::Dynamic) {
+      ProposedCore(o_, rec[0], rec[1], g, net_.followers, P, K, G, B, x, xi, eta, z, u, zdot, s_, each);
+    } else {  // on the stack, where the compiler keeps it in registers
+      ProposedScratch<Nn, Mm> s(n, m);
+      ProposedCore(o_, rec[0], rec[1], g, net_.followers, P, K, G, B, x, xi, eta, z, u, zdot, s, each);
     }
   }
 
  private:
-  struct Robot {
-    Eigen::Matrix<double, Nn, Nn> P, Gamma;
-    Eigen::Matrix<double, Mm, Nn> K;
-    Eigen::Matrix<double, Nn, Mm> B;
-    double r, phi, g;
-    int i;
-  };
   ProposedOptions o_;
   NetworkStructure net_;
-  ProposedScratch<Nn, Mm> s_;
-  std::vector<Robot> robots_;
+  ProposedScratch<Nn, Mm> s_;  // dynamic sizes: allocated once
 };
 
 class ProposedLaw final : public ControlLaw {
  public:
   ProposedLaw(const ProposedOptions& o, const LawOptions& all, int n, int m)
-      : o_(o), gains_from_(all.gains_from), s_(n, m), tn_(n), sn_(n), gn_(n), bx_(m), ke_(m), ks_(m) {}
+      : o_(o), gains_from_(all.gains_from), s_(n, m), js_(n, m) {}
 
   std::string name() const override { return "proposed"; }
   std::vector<AdaptiveState> AdaptiveStates() const override {
@@ -171,8 +170,7 @@ class ProposedLaw final : public ControlLaw {
   }
 
   std::unique_ptr<LawKernel> MakeKernel(const NetworkStructure& net) const override {
-    if (net.n == 4 && net.m == 2) return std::make_unique<ProposedKernel<4, 2>>(o_, net);
-    return std::make_unique<ProposedKernel<Eigen::Dynamic, Eigen::Dynamic>>(o_, net);
+    return MakeFusedKernel<ProposedRecord>(net, o_);
   }
 
   // The partials of Evaluate's forms, with w = v^T P v (v = xi or eta), dw/dv = v^T (P + P^T) and
@@ -218,61 +216,12 @@ class ProposedLaw final : public ControlLaw {
   }
 
   void Jacobian(const RobotContext& ctx, const double* z, LawJacobian& J) override {
-    const int n = ctx.agent->n();
-    const int i = ctx.i;
-    Eigen::Map<const Eigen::VectorXd> x(ctx.x, n), eta(ctx.eta, n);
-    Eigen::Map<const Eigen::VectorXd> xi(ctx.xi_all + (i - 1) * n, n);
-    const Eigen::MatrixXd& B = ctx.agent->B;
-    const Eigen::MatrixXd& P = ctx.gains->P;
-    const Eigen::MatrixXd& K = ctx.gains->K;
-    const Eigen::MatrixXd& Gamma = ctx.gains->Gamma;
-    const double c = z[kC], beta = z[kBeta];
-
-    // u = beta B^T x + (c + w) K eta
-    const bool w_eta = o_.w_source == ProposedOptions::WSource::kEta;
-    const auto& v = w_eta ? eta : xi;
-    tn_.noalias() = P * v;
-    const double w = v.dot(tn_);
-    tn_.noalias() += P.transpose() * v;  // (dw/dv)^T
-    bx_.noalias() = B.transpose() * x;
-    ke_.noalias() = K * eta;
-    J.du_dx = beta * B.transpose();
-    J.du_deta = (c + w) * K;
-    if (w_eta) {
-      J.du_deta.noalias() += ke_ * tn_.transpose();
+    if (ctx.agent->n() == 4 && ctx.agent->m() == 2) {
+      ProposedScratch<4, 2> s(4, 2);  // on the stack: fixed-size code, registers
+      Partials<4, 2>(ctx, z, J, s);
     } else {
-      J.du_dxi.noalias() = ke_ * tn_.transpose();
+      Partials<Eigen::Dynamic, Eigen::Dynamic>(ctx, z, J, js_);
     }
-    J.du_dz.col(kC) = ke_;
-    J.du_dz.col(kBeta) = bx_;
-
-    // cdot = L(c) + S_c; betadot = r x^T B K s_beta
-    const double phi = o_.phi.at(i), r = o_.r.at(i);
-    J.dzdot_dz(kC, kC) = o_.leakage == ProposedOptions::Leakage::kLinear ? -phi : -2.0 * phi * (c - 1.0);
-    gn_.noalias() = K.transpose() * bx_;  // (d(bx^T K s)/ds)^T
-    J.dzdot_deta.row(kBeta) = r * gn_.transpose();
-    if (o_.sum_form == ProposedOptions::SumForm::kPrinted) {
-      const double g = ctx.graph->g(i);
-      int k = 0;
-      for (const auto& nb : ctx.graph->InNeighbours(i)) {
-        Eigen::Map<const Eigen::VectorXd> xj(ctx.xi_all + (nb.j - 1) * n, n);
-        sn_ = (xi - xj) + g * xi;  // e_ij = rel_ij + g_i xi_i
-        tn_.noalias() = Gamma * sn_;
-        tn_.noalias() += Gamma.transpose() * sn_;
-        J.dzdot_drel[k++].row(kC) = nb.w * tn_.transpose();
-        J.dzdot_dxi.row(kC) += (nb.w * g) * tn_.transpose();
-      }
-      J.dzdot_dxi.row(kBeta) = (r * (ctx.followers - 2) * g) * gn_.transpose();
-      sn_ = eta + (ctx.followers - 2) * g * xi;
-      ks_.noalias() = K * sn_;
-    } else {
-      tn_.noalias() = Gamma * eta;
-      tn_.noalias() += Gamma.transpose() * eta;
-      J.dzdot_deta.row(kC) = tn_.transpose();
-      ks_ = ke_;
-    }
-    tn_.noalias() = B * ks_;
-    J.dzdot_dx.row(kBeta) = r * tn_.transpose();
   }
 
   std::vector<std::pair<std::string, std::string>> Readings() const override {
@@ -286,12 +235,81 @@ class ProposedLaw final : public ControlLaw {
             {"law.gains_from", gains_from_}};
   }
 
+  // The partials of (4) at (ctx, z), with n and m at compile time where they are (Nn, Mm): one
+  // code for the 4-state agents and every other size. s: n- and m-vectors of scratch.
+  template <int Nn, int Mm>
+  void Partials(const RobotContext& ctx, const double* z, LawJacobian& Jd, ProposedScratch<Nn, Mm>& s) const {
+    using Vec = Eigen::Map<const Eigen::Matrix<double, Nn, 1>>;
+    const int n = ctx.agent->n(), m = ctx.agent->m();
+    const int i = ctx.i;
+    LawJacobianView<Nn, Mm, Nn == Eigen::Dynamic ? Eigen::Dynamic : 2> J(Jd);
+    const Vec x(ctx.x, n), eta(ctx.eta, n), xi(ctx.xi_all + (i - 1) * n, n);
+    const Eigen::Map<const Eigen::Matrix<double, Nn, Mm>> B(ctx.agent->B.data(), n, m);
+    const Eigen::Map<const Eigen::Matrix<double, Nn, Nn>> P(ctx.gains->P.data(), n, n);
+    const Eigen::Map<const Eigen::Matrix<double, Mm, Nn>> K(ctx.gains->K.data(), m, n);
+    const Eigen::Map<const Eigen::Matrix<double, Nn, Nn>> Gamma(ctx.gains->Gamma.data(), n, n);
+    const double c = z[kC], beta = z[kBeta];
+    auto& tn = s.tn;
+    auto& sn = s.sn;
+    auto& bx = s.bx;
+    auto& ke = s.ke;
+    auto& ks = s.ks;
+
+    // u = beta B^T x + (c + w) K eta
+    const bool w_eta = o_.w_source == ProposedOptions::WSource::kEta;
+    const Vec& v = w_eta ? eta : xi;
+    tn.noalias() = P * v;
+    const double w = v.dot(tn);
+    tn.noalias() += P.transpose() * v;  // (dw/dv)^T
+    bx.noalias() = B.transpose() * x;
+    ke.noalias() = K * eta;
+    J.du_dx = beta * B.transpose();
+    J.du_deta = (c + w) * K;
+    if (w_eta) {
+      J.du_deta.noalias() += ke * tn.transpose();
+    } else {
+      J.du_dxi.noalias() = ke * tn.transpose();
+    }
+    J.du_dz.col(kC) = ke;
+    J.du_dz.col(kBeta) = bx;
+
+    // cdot = L(c) + S_c; betadot = r x^T B K s_beta
+    const double phi = o_.phi.at(i), r = o_.r.at(i);
+    J.dzdot_dz(kC, kC) = o_.leakage == ProposedOptions::Leakage::kLinear ? -phi : -2.0 * phi * (c - 1.0);
+    auto& gn = s.sn;  // (d(bx^T K s)/ds)^T, in sn until the printed form's sums need it
+    gn.noalias() = K.transpose() * bx;
+    J.dzdot_deta.row(kBeta) = r * gn.transpose();
+    if (o_.sum_form == ProposedOptions::SumForm::kPrinted) {
+      const double g = ctx.graph->g(i);
+      const double rg = r * (ctx.followers - 2) * g;
+      J.dzdot_dxi.row(kBeta) = rg * gn.transpose();
+      int k = 0;
+      for (const auto& nb : ctx.graph->InNeighbours(i)) {
+        const Vec xj(ctx.xi_all + (nb.j - 1) * n, n);
+        sn = (xi - xj) + g * xi;  // e_ij = rel_ij + g_i xi_i
+        tn.noalias() = Gamma * sn;
+        tn.noalias() += Gamma.transpose() * sn;
+        J.dzdot_drel(k++).row(kC) = nb.w * tn.transpose();
+        J.dzdot_dxi.row(kC) += (nb.w * g) * tn.transpose();
+      }
+      sn = eta + (ctx.followers - 2) * g * xi;
+      ks.noalias() = K * sn;
+    } else {
+      tn.noalias() = Gamma * eta;
+      tn.noalias() += Gamma.transpose() * eta;
+      J.dzdot_deta.row(kC) = tn.transpose();
+      ks = ke;
+    }
+    tn.noalias() = B * ks;
+    J.dzdot_dx.row(kBeta) = r * tn.transpose();
+  }
+
  private:
   ProposedOptions o_;
   std::string gains_from_;
   static constexpr int kC = 0, kBeta = 1;  // z = [c, beta]
-  ProposedScratch<Eigen::Dynamic, Eigen::Dynamic> s_;  // Evaluate's
-  Eigen::VectorXd tn_, sn_, gn_, bx_, ke_, ks_;            // Jacobian's
+  ProposedScratch<Eigen::Dynamic, Eigen::Dynamic> s_;   // Evaluate's
+  ProposedScratch<Eigen::Dynamic, Eigen::Dynamic> js_;  // Jacobian's (dynamic sizes)
 };
 
 }  // namespace

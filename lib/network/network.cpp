@@ -4,6 +4,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -103,7 +104,15 @@ void PlatoonSystem::BuildStructure() {
     Eigen::Map<Eigen::MatrixXd>(drift_a_.data() + (i - 1) * n_ * n_, n_, n_) = a.A;
     Eigen::Map<Eigen::MatrixXd>(drift_b_.data() + (i - 1) * n_ * m_, n_, m_) = a.B;
     if (mode_[i - 1] == Participation::kActive) active_.push_back(i);
+    stopped_.push_back(mode_[i - 1] == Participation::kStopped ? 1 : 0);
+    vx_.push_back(a.vx_index);
+    px_.push_back(a.px_index);
   }
+  for (const FaultSignal& sig : faults_.signals())
+    if (sig.robot >= 1 && sig.robot <= N_ && mode_[sig.robot - 1] != Participation::kStopped)
+      faulted_.push_back(sig.robot);
+  std::sort(faulted_.begin(), faulted_.end());
+  faulted_.erase(std::unique(faulted_.begin(), faulted_.end()), faulted_.end());
   NetworkStructure net;
   net.followers = N_;
   net.n = n_;
@@ -119,7 +128,9 @@ void PlatoonSystem::BuildStructure() {
   net.in_w = in_w_;
   net.g = g_;
   net.active = active_;
+  net.stopped = stopped_;
   kernel_ = law_.MakeKernel(net);
+  if (kernel_) xdot_.assign(N_ * n_, 0.0);
 }
 
 std::vector<double> PlatoonSystem::InitialState() const {
@@ -165,29 +176,38 @@ void PlatoonSystem::Errors(const double* y) {
 
 void PlatoonSystem::Evaluate(double t, const double* y) {
   if (cached_ && t == last_t_ && std::memcmp(y, last_y_.data(), sizeof(double) * size_) == 0) return;
+  if (kernel_) {
+    Sweep(y, xdot_.data(), zdot_.data());
+    last_t_ = t;
+    return;
+  }
   if (n_ == 4) {
     Errors<4>(y);
   } else {
     Errors<Eigen::Dynamic>(y);
   }
   // Withdrawn robots: no control, adaptation frozen (u_ and zdot_ stay zero from construction).
-  if (kernel_) {
-    NetworkSignals s;
-    s.x = y + RobotOffset(1);
-    s.xi = xi_.data();
-    s.eta = eta_.data();
-    s.z = y + AdaptiveOffset(1);
-    s.x0 = y;
-    s.u = u_.data();
-    s.zdot = zdot_.data();
-    kernel_->Evaluate(s);
-  } else {
-    for (int i : active_)
-      law_.Evaluate(Context(i, y), y + AdaptiveOffset(i), u_.data() + (i - 1) * m_, zdot_.data() + (i - 1) * na_);
-  }
+  for (int i : active_)
+    law_.Evaluate(Context(i, y), y + AdaptiveOffset(i), u_.data() + (i - 1) * m_, zdot_.data() + (i - 1) * na_);
   std::memcpy(last_y_.data(), y, sizeof(double) * size_);
   last_t_ = t;
   cached_ = true;
+}
+
+// The kernel's one sweep: xi_, u_, the followers' x' (no faults) and z' at xdot and zdot, and y
+// copied into the cache as it is read. The cache's time is set by the caller.
+bool PlatoonSystem::Sweep(const double* y, double* xdot, double* zdot) {
+  NetworkPass p;
+  p.y = y;
+  p.xi = xi_.data();
+  p.u = u_.data();
+  p.xdot = xdot;
+  p.zdot = zdot;
+  p.copy = last_y_.data();
+  cached_ = false;  // until the copy is whole
+  const bool finite = kernel_->Sweep(p);
+  cached_ = true;
+  return finite;
 }
 
 RobotContext PlatoonSystem::Context(int i, const double* y) const {
@@ -235,6 +255,7 @@ bool PlatoonSystem::Drift(double t, const double* y, double* ydot) const {
 }
 
 bool PlatoonSystem::Rhs(double t, const double* y, double* ydot) {
+  if (kernel_) return FusedRhs(t, y, ydot);
   Evaluate(t, y);
   Eigen::Map<const Eigen::VectorXd> x0(y, n_);
   Eigen::Map<Eigen::VectorXd> x0dot(ydot, n_);
@@ -255,12 +276,60 @@ bool PlatoonSystem::Rhs(double t, const double* y, double* ydot) {
   return finite;
 }
 
+// The kernel writes the followers' part of ydot in its sweep; the leader and the faults (added
+// after the drift, as Drift does) are written here. A block that is not finite before its fault
+// is added is not finite after, so checking the faulted blocks again is enough.
+bool PlatoonSystem::FusedRhs(double t, const double* y, double* ydot) {
+  bool finite = Sweep(y, ydot + RobotOffset(1), ydot + AdaptiveOffset(1));
+  last_t_ = t;
+  Eigen::Map<const Eigen::VectorXd> x0(y, n_);
+  Eigen::Map<Eigen::VectorXd> x0dot(ydot, n_);
+  x0dot.noalias() = p_.leader.A * x0;
+  x0dot += leader_drift_;
+  finite = finite && x0dot.allFinite();
+  for (int i : faulted_) {
+    faults_.AddTo(i, t, ydot + RobotOffset(i));
+    finite = finite && Eigen::Map<const Eigen::VectorXd>(ydot + RobotOffset(i), n_).allFinite();
+  }
+  return finite;
+}
+
+namespace {
+
+bool SameBits(const double* a, const double* b, int n) {
+  for (int k = 0; k < n; ++k) {
+    std::uint64_t x, y;
+    std::memcpy(&x, a + k, sizeof x);
+    std::memcpy(&y, b + k, sizeof y);
+    if (x != y) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+// After Rhs at the same (t, y), as the integrators call it, the controls are cached: the cache's
+// key is compared robot by robot in the same sweep that reads y for the metrics (one pass over y
+// rather than a memcmp of all of it and then the metrics).
 bool PlatoonSystem::QuadratureRhs(double t, const double* y, double* qdot) {
-  Evaluate(t, y);
+  const int n = n_;
+  bool fresh = !(cached_ && t == last_t_ && SameBits(y, last_y_.data(), n) &&
+                 SameBits(y + AdaptiveOffset(1), last_y_.data() + AdaptiveOffset(1), na_ * N_));
+  if (fresh) {
+    cached_ = false;
+    Evaluate(t, y);
+  }
   for (int i = 1; i <= N_; ++i) {
-    const Agent& a = p_.followers[i - 1];
-    const double ev = y[RobotOffset(i) + a.vx_index] - y[a.vx_index];
-    const double ep = xi_[(i - 1) * n_ + a.px_index];
+    const double* x = y + RobotOffset(i);
+    if (!fresh && !SameBits(x, last_y_.data() + RobotOffset(i), n)) {
+      cached_ = false;  // y differs from the cached state: evaluate and start again
+      Evaluate(t, y);
+      fresh = true;
+      i = 0;
+      continue;
+    }
+    const double ev = x[vx_[i - 1]] - y[vx_[i - 1]];
+    const double ep = xi_[(i - 1) * n + px_[i - 1]];
     double uu = 0.0;
     for (int k = 0; k < m_; ++k) uu += u_[(i - 1) * m_ + k] * u_[(i - 1) * m_ + k];
     double* q = qdot + kMetricCount * (i - 1);
@@ -270,9 +339,7 @@ bool PlatoonSystem::QuadratureRhs(double t, const double* y, double* qdot) {
     q[kIaeP] = std::abs(ep);
     q[kEnergy] = uu;
   }
-  for (int k = 0; k < kMetricCount * N_; ++k)
-    if (!std::isfinite(qdot[k])) return false;
-  return true;
+  return Eigen::Map<const Eigen::VectorXd>(qdot, kMetricCount * N_).allFinite();
 }
 
 const double* PlatoonSystem::Controls(double t, const double* y) {
@@ -445,8 +512,16 @@ void PlatoonSystem::JacobianPattern(std::vector<int>& colptr, std::vector<int>& 
 
 bool PlatoonSystem::Jacobian(double t, const double* y, double* values) {
   if (!law_.HasJacobian()) return false;
-  // Evaluate keeps xi_ and eta_ consistent with the (t, y) the RHS cache is keyed on.
+  // Evaluate keeps the cache consistent with (t, y); the law's partials read eta_, which only the
+  // per-robot path keeps.
   Evaluate(t, y);
+  if (kernel_) {
+    if (n_ == 4) {
+      Errors<4>(y);
+    } else {
+      Errors<Eigen::Dynamic>(y);
+    }
+  }
   for (int i = 1; i <= N_; ++i) {
     LawJacobian& J = law_jac_[i - 1];
     assert(J.dzdot_drel.size() == p_.graph.InNeighbours(i).size());  // graph fixed since construction
@@ -457,12 +532,11 @@ bool PlatoonSystem::Jacobian(double t, const double* y, double* values) {
     AssembleStrip(i, J, mode == Participation::kStopped ? zero_a_ : a.A, a.B, -1.0,
                   strips_.data() + strip_offset_[i]);
   }
-  bool finite = true;
-  for (std::size_t k = 0; k < source_.size(); ++k) {
-    values[k] = strips_[source_[k]];
-    finite = finite && std::isfinite(values[k]);
-  }
-  return finite;
+  const double* strips = strips_.data();
+  const int* source = source_.data();
+  const std::size_t nnz = source_.size();
+  for (std::size_t k = 0; k < nnz; ++k) values[k] = strips[source[k]];
+  return Eigen::Map<const Eigen::VectorXd>(values, static_cast<Eigen::Index>(nnz)).allFinite();
 }
 
 }  // namespace concord

@@ -97,6 +97,8 @@ class PlatoonSystem final : public ode::OdeSystem {
 
  private:
   void Evaluate(double t, const double* y);
+  bool Sweep(const double* y, double* xdot, double* zdot);
+  bool FusedRhs(double t, const double* y, double* ydot);
   template <int Nn>
   void Errors(const double* y);  // xi_ and eta_
   template <int Nn, int Mm>
@@ -135,7 +137,11 @@ class PlatoonSystem final : public ode::OdeSystem {
   std::vector<const Agent*> agents_;
   std::vector<const AgentGains*> gains_;
   std::vector<int> active_;
+  std::vector<char> stopped_;  // [i - 1]: robot i's state is frozen
+  std::vector<int> vx_, px_;   // [i - 1]: where robot i's v_x and p_x sit in x_i (the metrics)
+  std::vector<int> faulted_;   // robots with a fault signal, not stopped (faults are added to x')
   std::unique_ptr<LawKernel> kernel_;
+  std::vector<double> xdot_;   // the followers' x' when the kernel's sweep only serves the cache
   Eigen::MatrixXd zero_a_;           // the drift of a stopped robot (Jacobian)
 
   // Jacobian: per-robot law partials, the strips (leader's d x_0'/d x_0 = A_0 first, written

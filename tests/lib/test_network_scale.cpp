@@ -4,6 +4,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -148,9 +149,11 @@ double WorstError(const std::vector<double>& f, const Eigen::VectorXd& ref) {
 
 // Every built-in law, on both generated graphs, 4-state agents (fixed-size kernels) and 2-state
 // ones (the dynamic-size path), some robots withdrawn.
-void CheckAgainstReference(bool line, bool withdrawn) {
+// edit, when given, changes the platoon before the laws are made.
+void CheckAgainstReference(bool line, bool withdrawn, const std::function<void(Platoon&)>& edit = {}) {
   for (const auto kind : {GeneratedGraph::kNearest, GeneratedGraph::kRandom}) {
     Platoon p = GeneratePlatoon(12, kind, 7, 3, line);
+    if (edit) edit(p);
     if (withdrawn) {
       p.participation.assign(12, Participation::kActive);
       p.participation[2] = Participation::kStopped;
@@ -186,6 +189,22 @@ BOOST_AUTO_TEST_CASE(dynamic_size_agents_agree_with_the_dense_reference) { Check
 BOOST_AUTO_TEST_CASE(withdrawn_robots_agree_with_the_dense_reference) {
   CheckAgainstReference(false, true);
   CheckAgainstReference(true, true);
+}
+
+// The kernels' records keep only the pairs of entries of A and B that differ between robots (the
+// rest once per network): agents whose matrices differ in more entries than the masses, and gains
+// that are not symmetric, must give the same right-hand side as the dense reference.
+BOOST_AUTO_TEST_CASE(records_rebuild_unsymmetric_gains_and_unlike_agents) {
+  const auto unlike = [](Platoon& p) {
+    const int n = p.leader.n();
+    p.gains.robots.at(2).P(0, n - 1) += 0.05;
+    p.gains.robots.at(5).Gamma(n - 1, 0) -= 0.03;
+    p.followers[3].A(0, 0) = -0.1;
+    p.followers[6].B(0, 0) = 0.2;
+  };
+  CheckAgainstReference(false, false, unlike);
+  CheckAgainstReference(true, false, unlike);
+  CheckAgainstReference(false, true, unlike);
 }
 
 BOOST_AUTO_TEST_CASE(rhs_and_jacobian_allocate_nothing_at_either_size) {

@@ -1,0 +1,196 @@
+// The followers' right-hand side in one sweep: xi, eta, the law, the drift, the adaptive states'
+// derivatives and the finiteness check, robot after robot over one contiguous record per robot.
+// A law supplies its part of the record and its formula (a "core", see below) and gets its
+// LawKernel from MakeFusedKernel; docs/performance.md says why the records look as they do.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "lib/laws/law.h"
+#include "solvers/common/errors.h"
+
+namespace concord {
+
+namespace kernel_detail {
+
+inline bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+}  // namespace kernel_detail
+
+// A matrix into a record, column-major; the core reads it back with an Eigen::Map of fixed size
+// (straight from the record: a copy into a matrix first would make the products' 16-byte loads
+// wait on 8-byte stores).
+inline double* PackMatrix(const Eigen::MatrixXd& M, double* out) {
+  return std::copy(M.data(), M.data() + M.size(), out);
+}
+
+// The sweep over a network for one law. Core (the law's part) provides
+//   static constexpr int kAdaptive;                     adaptive states per robot
+//   int Slots() const;                                  doubles of its per-robot record
+//   void Pack(int i, double* out) const;                robot i's record
+//   void Evaluate(const double* rec, double g, const MatB& B, const Vec& x, const Vec& xi,
+//                 const VecN& eta, const double* z, double* u, double* zdot, Each&& each);
+// where each(f) calls f(xi_j, a_ij) for the in-neighbours j in the graph's order. Record of robot
+// i: [degree, mode, g_i, last robot whose xi it needs] [the entries of A_i and B_i that differ
+// between robots] [the core's record] [(a_ij, j) per in-neighbour]. The entries of A and B equal
+// in every robot (the zeros and ones of a double integrator, say) are kept once, in a_ and b_.
+template <int Nn, int Mm, class Core>
+class FusedKernel final : public LawKernel {
+ public:
+  FusedKernel(const NetworkStructure& net, Core core)
+      : N_(net.followers), n_(net.n), m_(net.m), na_(net.na), core_(std::move(core)) {
+    CONCORD_THROW_UNLESS(na_ == Core::kAdaptive, "the law's kernel and the network disagree on the adaptive states");
+    a_.resize(n_, n_);
+    b_.resize(n_, m_);
+    h_.resize(n_);
+    Build(net);
+  }
+
+  bool Sweep(const NetworkPass& p) override {
+    using VecN = Eigen::Matrix<double, Nn, 1>;
+    using VecM = Eigen::Matrix<double, Mm, 1>;
+    using VecA = Eigen::Matrix<double, Nn == Eigen::Dynamic ? Eigen::Dynamic : Core::kAdaptive, 1>;
+    const int n = n_, m = m_, na = na_;
+    const double* y = p.y;
+    const double* X = y + n;
+    const double* Z = y + n * (N_ + 1);
+    const Eigen::Map<const VecN> x0(y, n);
+    if (p.copy) std::copy(y, y + n, p.copy);
+    const int avar = 2 * static_cast<int>(a_var_.size()), bvar = 2 * static_cast<int>(b_var_.size());
+    const int core_slots = core_.Slots();
+    const double* r = rec_.data();
+    int done = 0;  // xi_j is computed for j < done
+    bool finite = true;
+    for (int k = 0; k < N_; ++k) {
+      const int degree = static_cast<int>(r[0]), mode = static_cast<int>(r[1]), need = static_cast<int>(r[3]);
+      const double g = r[2];
+      for (; done <= need; ++done)
+        Eigen::Map<VecN>(p.xi + done * n, n) =
+            Eigen::Map<const VecN>(X + done * n, n) - x0 - Eigen::Map<const VecN>(d_.data() + done * n, n);
+      const double* v = r + kHeader;
+      const double* law = v + avar + bvar;
+      const double* nb = law + core_slots;
+      r = nb + 2 * degree;
+      Eigen::Map<VecN> xdot(p.xdot + k * n, n);
+      double* u = p.u + k * m;
+      double* zdot = p.zdot + k * na;
+      if (p.copy) {  // fixed sizes: no call to memmove per robot
+        Eigen::Map<VecN>(p.copy + n * (k + 1), n) = Eigen::Map<const VecN>(X + k * n, n);
+        Eigen::Map<VecA>(p.copy + n * (N_ + 1) + k * na, na) = Eigen::Map<const VecA>(Z + k * na, na);
+      }
+      if (mode != kActive) {
+        Eigen::Map<VecM>(u, m).setZero();
+        Eigen::Map<VecA>(zdot, na).setZero();
+        if (mode == kStopped) {
+          xdot.setZero();
+          continue;
+        }
+      }
+      CopyPairs(v, a_var_, a_.data(), n * n);
+      CopyPairs(v + avar, b_var_, b_.data(), n * m);
+      const Eigen::Map<const VecN> x(X + k * n, n), xi(p.xi + k * n, n);
+      if (mode == kActive) {
+        // eta_i = g_i xi_i + sum_j a_ij (xi_i - xi_j), summed in the graph's order.
+        h_ = g * xi;
+        for (int e = 0; e < degree; ++e)
+          h_ += nb[2 * e] * (xi - Eigen::Map<const VecN>(p.xi + static_cast<int>(nb[2 * e + 1]) * n, n));
+        auto each = [&](auto&& f) {
+          for (int e = 0; e < degree; ++e)
+            f(Eigen::Map<const VecN>(p.xi + static_cast<int>(nb[2 * e + 1]) * n, n), nb[2 * e]);
+        };
+        core_.Evaluate(law, g, b_, x, xi, Eigen::Map<const VecN>(h_.data(), n), Z + k * na, u, zdot, each);
+        PositiveZeros(u, m);
+        finite = finite && Eigen::Map<const VecA>(zdot, na).allFinite();
+      }
+      xdot.noalias() = a_ * x;
+      xdot.noalias() += b_ * Eigen::Map<const VecM>(u, m);
+      finite = finite && xdot.allFinite();
+    }
+    return finite;
+  }
+
+ private:
+  static constexpr int kHeader = 4;
+  static constexpr int kActive = 0, kCoasting = 1, kStopped = 2;
+
+  // Entries of a matrix go in pairs (column-major positions 2p, 2p + 1): copied with one 16-byte
+  // store, which the products' 16-byte loads can read straight from the store buffer (two 8-byte
+  // stores would stall them).
+  static void CopyPairs(const double* from, const std::vector<int>& pairs, double* to, int size) {
+    for (std::size_t s = 0; s < pairs.size(); ++s) {
+      const int at = 2 * pairs[s];
+      if (at + 1 < size) {
+        std::memcpy(to + at, from + 2 * s, 2 * sizeof(double));
+      } else {
+        to[at] = from[2 * s];
+      }
+    }
+  }
+  // The pairs of entries of M (per robot, by get) that are not the same, bit for bit, in every
+  // robot; the first robot's M holds the others.
+  template <class Get>
+  static std::vector<int> VaryingPairs(const NetworkStructure& net, Get&& get) {
+    const Eigen::MatrixXd& first = get(*net.agents[0]);
+    std::vector<int> pairs;
+    for (int p = 0; 2 * p < first.size(); ++p) {
+      bool same = true;
+      for (const Agent* a : net.agents)
+        for (int c = 2 * p; c < std::min<int>(2 * p + 2, first.size()); ++c)
+          same = same && kernel_detail::SameBits(get(*a).data()[c], first.data()[c]);
+      if (!same) pairs.push_back(p);
+    }
+    return pairs;
+  }
+  static void PushPairs(const Eigen::MatrixXd& M, const std::vector<int>& pairs, std::vector<double>& out) {
+    for (int p : pairs) out.insert(out.end(), {M.data()[2 * p], 2 * p + 1 < M.size() ? M.data()[2 * p + 1] : 0.0});
+  }
+
+  void Build(const NetworkStructure& net) {
+    a_ = net.agents[0]->A;
+    b_ = net.agents[0]->B;
+    a_var_ = VaryingPairs(net, [](const Agent& a) -> const Eigen::MatrixXd& { return a.A; });
+    b_var_ = VaryingPairs(net, [](const Agent& a) -> const Eigen::MatrixXd& { return a.B; });
+    std::vector<char> active(N_, 0);
+    for (int i : net.active) active[i - 1] = 1;
+    d_.resize(static_cast<std::size_t>(N_) * n_);
+    for (int i = 1; i <= N_; ++i) {
+      const Agent& a = *net.agents[i - 1];
+      std::copy(a.offset.data(), a.offset.data() + n_, d_.data() + (i - 1) * n_);
+      const int e0 = net.in_ptr[i - 1], e1 = net.in_ptr[i];
+      int need = i - 1;
+      for (int e = e0; e < e1; ++e) need = std::max(need, net.in_j[e]);
+      const int mode = !net.stopped.empty() && net.stopped[i - 1] ? kStopped : active[i - 1] ? kActive : kCoasting;
+      rec_.insert(rec_.end(), {static_cast<double>(e1 - e0), static_cast<double>(mode), net.g[i - 1],
+                               static_cast<double>(need)});
+      PushPairs(a.A, a_var_, rec_);
+      PushPairs(a.B, b_var_, rec_);
+      const std::size_t at = rec_.size();
+      rec_.resize(at + core_.Slots(), 0.0);
+      if (mode == kActive) core_.Pack(i, rec_.data() + at);
+      for (int e = e0; e < e1; ++e) rec_.insert(rec_.end(), {net.in_w[e], static_cast<double>(net.in_j[e])});
+    }
+  }
+
+  int N_, n_, m_, na_;
+  Core core_;
+  std::vector<double> rec_, d_;
+  std::vector<int> a_var_, b_var_;  // pairs of entries that differ between robots (CopyPairs)
+  Eigen::Matrix<double, Nn, Nn> a_;
+  Eigen::Matrix<double, Nn, Mm> b_;
+  Eigen::Matrix<double, Nn, 1> h_;  // eta_i
+};
+
+// The kernel of a law whose core is Core<Nn, Mm>: fixed sizes for the 4-state agents (n = 4,
+// m = 2), dynamic ones otherwise.
+template <template <int, int> class Core, class... Args>
+std::unique_ptr<LawKernel> MakeFusedKernel(const NetworkStructure& net, const Args&... args) {
+  if (net.n == 4 && net.m == 2) return std::make_unique<FusedKernel<4, 2, Core<4, 2>>>(net, Core<4, 2>(net, args...));
+  using Dyn = Core<Eigen::Dynamic, Eigen::Dynamic>;
+  return std::make_unique<FusedKernel<Eigen::Dynamic, Eigen::Dynamic, Dyn>>(net, Dyn(net, args...));
+}
+
+}  // namespace concord
