@@ -258,12 +258,21 @@ void SerializeTopology(Archive& a, Scenario& s) {
 void SerializeGainsFile(Archive& a, Scenario& s, const LoadOptions& options) {
   namespace fs = std::filesystem;
   const std::string& gains_override = options.gains_override;
-  const bool synthesise = a.reading() ? gains_override.empty() && a.Has("gains") && a.reader()->Node("gains").IsMap()
-                                      : s.gains_synthesis.has_value();
-  if (synthesise) {
-    if (a.reading()) s.gains_synthesis.emplace();
+  const bool designed = a.reading() ? gains_override.empty() && a.Has("gains") && a.reader()->Node("gains").IsMap()
+                                    : s.gains_synthesis.has_value() || s.gains_family.has_value();
+  if (designed) {
     a.Section("gains", [&](Archive& g) {
-      if (g.reading() && !g.Has("synthesise")) g.Fail("synthesise", "expected a gains file, or {synthesise: {form, objective, qmin, backend}}");
+      if (g.reading() && g.Has("synthesise") == g.Has("family"))
+        g.Fail(g.Has("family") ? "family" : "synthesise",
+               g.Has("family") ? "give either synthesise or family, not both"
+                               : "expected a gains file, {synthesise: {form, objective, qmin, backend}} or "
+                                 "{family: {file, draw, seed}}");
+      if (g.reading() ? g.Has("family") : s.gains_family.has_value()) {
+        if (g.reading()) s.gains_family.emplace();
+        g.Section("family", [&](Archive& f) { SerializeGainsFamily(f, s); });
+        return;
+      }
+      if (g.reading()) s.gains_synthesis.emplace();
       g.Section("synthesise", [&](Archive& sy) { SerializeGainsSynthesis(sy, *s.gains_synthesis); });
     });
     return;
@@ -592,6 +601,10 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file, const std::vecto
   s.overrides = overrides;
   SerializeScenario(a, s, options);
   a.Finish();
+  if (s.gains_family) {
+    s.gains = FamilyGains(s);  // now that law.gains_from is known
+    return s;
+  }
   if (s.gains_file.empty()) return s;  // designed later (synthesise), or by synth
   s.gains = LoadGains(s.gains_file);
   CompleteGains(s.gains, s.robots, s.law.gains_from);

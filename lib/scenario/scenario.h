@@ -19,6 +19,7 @@
 #include "lib/laws/registry.h"
 #include "lib/network/network.h"
 #include "lib/model/per_robot.h"
+#include "lib/scenario/gains_family.h"
 #include "lib/scenario/output_options.h"
 #include "lib/scenario/schema.h"
 #include "solvers/ode/integrator.h"
@@ -153,8 +154,9 @@ struct Scenario {
   std::string topology = "fig3";  // a registered name, NAME:SEED, inline, or a generator's name
   std::optional<TopologyGenerator> topology_generator;
   Graph graph;
-  std::string gains_file;         // resolved path; "" when gains are synthesised or absent
+  std::string gains_file;         // resolved path; "" when gains are synthesised, drawn or absent
   std::optional<GainsSynthesis> gains_synthesis;
+  std::optional<GainsFamily> gains_family;  // gains: {family: ...}: drawn when the scenario is read
   GainSet gains;                  // completed for the scenario's robots (empty until resolved)
   LawOptions law;
   FaultOptions faults;

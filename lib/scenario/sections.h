@@ -25,5 +25,7 @@ void SerializePlacement(Archive& a, FaultPlacement& p);
 // The signals of placement k (1-based), two per robot: +v(t) on vx and -v(t) on vy.
 std::vector<FaultSpec> PlacedSignals(const FaultPlacement& p, int k, int states);
 void SerializeGainsSynthesis(Archive& a, GainsSynthesis& g);
+// gains.family (gains_family.cpp): read after the robots, which it draws for.
+void SerializeGainsFamily(Archive& a, Scenario& s);
 
 }  // namespace concord

@@ -127,7 +127,37 @@ Scenario ParseCommandScenario(const YAML::Node& root, const std::string& file, c
   return s;
 }
 
+namespace {
+
+// gains.family: the gains drawn, each robot's design named above it.
+void WriteDrawnGains(const std::filesystem::path& dir, const Scenario& s) {
+  const GainsFamily& f = *s.gains_family;
+  std::map<int, std::string> notes;
+  for (const auto& [id, g] : s.gains.robots) {
+    const int k = f.drawn.at(id - 1);
+    notes[id] = fmt::format("design {} (robots.{} of the family file)", k + 1, f.design_ids[k]);
+  }
+  const std::string perturbed =
+      f.perturb_relative ? fmt::format("K perturbed: each entry times 1 + {} (2u - 1), seed {}; P and Gamma as drawn.\n"
+                                       "K is not -B^T P: read this file back with law.gains_from: file.",
+                                       *f.perturb_relative, f.perturb_seed)
+                         : fmt::format("K and Gamma {} under convention '{}'.",
+                                       s.law.gains_from == "file" ? "as the designs give them"
+                                                                  : "computed from P and each robot's B",
+                                       s.gains.convention);
+  WriteText(dir / "gains.yaml",
+            GainsToYaml(s.gains,
+                        fmt::format("Gains drawn from a family (gains.family) when the scenario was loaded, concord {}:\n"
+                                    "{} designs of {}, draw {}{}.\n{}",
+                                    ConcordVersion(), f.design_ids.size(), f.file, ToString(f.draw),
+                                    f.draw == FamilyDraw::kSeeded ? fmt::format(", seed {}", f.seed) : "", perturbed),
+                        notes));
+}
+
+}  // namespace
+
 void WriteDesignedGains(const std::filesystem::path& dir, const Scenario& s) {
+  if (s.gains_family) return WriteDrawnGains(dir, s);
   if (!s.gains_synthesis || !s.gains_synthesis->resolved) return;
   const GainsSynthesis& g = *s.gains_synthesis;
   WriteText(dir / "gains.yaml",

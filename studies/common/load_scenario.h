@@ -24,7 +24,8 @@ Scenario ParseCommandScenario(const YAML::Node& root, const std::string& file,
 // InputError at the request's key for a bad request, or naming the robot whose synthesis failed.
 void SynthesiseScenarioGains(Scenario& s);
 
-// The gains a scenario designed when loaded, as a gains file (dir/gains.yaml); nothing otherwise.
+// The gains a scenario designed (synthesise) or drew (family) when loaded, as a gains file
+// (dir/gains.yaml); nothing otherwise.
 void WriteDesignedGains(const std::filesystem::path& dir, const Scenario& s);
 
 // How many synthesis solves the process cache has run and answered (tests, progress).
