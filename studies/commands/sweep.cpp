@@ -20,6 +20,7 @@
 #include "studies/common/progress.h"
 #include "studies/report/plots.h"
 #include "studies/sweep/cluster.h"
+#include "studies/sweep/columns.h"
 #include "studies/sweep/journal.h"
 #include "studies/sweep/outputs.h"
 #include "studies/sweep/point.h"
@@ -77,6 +78,11 @@ SweepPlan PlanSweep(const SweepOptions& o) {
   return plan;
 }
 
+// The file the base's gains come from (a gains file, or a gains family's designs): in the fingerprint.
+std::string GainsSourceFile(const Scenario& base) {
+  return base.gains_file.empty() && base.gains_family ? base.gains_family->file : base.gains_file;
+}
+
 // Rank 0 checks DIR and finds or starts the journal; its verdict (0, or the exit code it reports)
 // reaches every rank.
 int OpenJournalOnRoot(const Cluster& cluster, const SweepOptions& o, const SweepPlan& plan, SweepJournal& journal) {
@@ -84,7 +90,7 @@ int OpenJournalOnRoot(const Cluster& cluster, const SweepOptions& o, const Sweep
   if (cluster.rank() == 0) {
     try {
       OpenSweepJournal({o.out, o.spec, o.force, o.resume,
-                        SweepFingerprint(plan.spec, plan.points, plan.columns, plan.base.gains_file),
+                        SweepFingerprint(plan.spec, plan.points, plan.columns, GainsSourceFile(plan.base)),
                         plan.columns.size(), plan.points.size()},
                        journal);
     } catch (const InputError&) {
@@ -132,7 +138,10 @@ int WriteOutputs(const Cluster& cluster, const SweepOptions& o, const SweepPlan&
   }
   OutputDir out(o.out, o.force);
   const SweepTotals totals = WriteSweepResults(out.path(), plan.columns, entries);
-  const SweepRunRecord record{o.spec, plan.points.size(), o.jobs, cluster.size(), o.resume, o.force, o.plots};
+  const fs::path robots = journal.partial / "robots";
+  if (RobotFiles(plan.spec, plan.base.followers()) && fs::exists(robots)) fs::rename(robots, out / "robots");
+  SweepRunRecord record{o.spec, plan.points.size(), o.jobs, cluster.size(), o.resume, o.force, o.plots};
+  record.robot_files = RobotFiles(plan.spec, plan.base.followers());
   WriteText(out / "sweep.json", SweepJson(plan.spec, record, totals.counts, plan.columns, plan.base).dump(2) + "\n");
   WriteSweepReport(out.path(), plan.spec, plan.columns, results, plan.plots);
   out.Commit();
@@ -153,14 +162,25 @@ int RunSweepOn(const Cluster& cluster, const SweepOptions& o) {
   ctx.spec = &plan.spec;
   ctx.base_root = plan.base_root;
   ctx.followers = plan.base.followers();
+  ctx.run_progress = !o.quiet;
   SweepJournal journal;
   if (const int status = OpenJournalOnRoot(cluster, o, plan, journal)) return status;  // rank 0 reports
   const SweepShare share = ShareOfRank(plan.points, DoneEverywhere(cluster, journal), cluster);
   std::unique_ptr<Progress> progress = StartProgress(cluster, o, plan, share, journal.done.size());
   RunShare(cluster, ctx, share, o.jobs, plan.columns.size(), plan.points.size(),
            [&](const JournalEntry& e, const std::string& line) {
-             journal.file.Append(line);
-             journal.done[e.result.index] = e;
+             if (e.result.robots_csv.empty()) {
+               journal.file.Append(line);
+               journal.done[e.result.index] = e;
+             } else {  // the per-robot table to its file first: a journalled point has its file
+               const fs::path file = JournalRobotsCsv(journal.partial, e.result.index);
+               fs::create_directories(file.parent_path());
+               WriteText(file, e.result.robots_csv);
+               JournalEntry kept = e;
+               kept.result.robots_csv.clear();
+               journal.file.Append(JournalLine(kept.result, kept.rank));
+               journal.done[e.result.index] = std::move(kept);
+             }
              if (progress) progress->Tick(e.result.status);
            });
   if (cluster.rank() != 0) return 0;

@@ -35,6 +35,7 @@ struct Field {
                            // each robot's object); empty: results.csv only
   std::function<std::string(const View&)> cell;
   std::function<nlohmann::json(const View&)> value;
+  bool files_only = false;  // an aggregate over robots, recorded when the per-robot metrics are in files
 };
 
 constexpr const char* kRobotsPath = "metrics/robots";
@@ -210,11 +211,75 @@ std::vector<Field> RobotFields() {
   };
 }
 
-// The table, in results.csv order (the per-robot fields last: their columns repeat robot by robot).
+// The robot that maximises m (the first on a tie), or nullptr without robots.
+const RobotMetrics* Worst(const View& v, double RobotMetrics::*m) {
+  const RobotMetrics* worst = nullptr;
+  for (const auto& r : v.sim().robots)
+    if (!worst || r.*m > worst->*m) worst = &r;
+  return worst;
+}
+
+bool ConvergedLast(const RobotMetrics& m) { return !m.convergence.empty() && m.convergence.back().time.has_value(); }
+
+// With robot files: the per-robot table's summaries, in results.csv and results.jsonl.
+std::vector<Field> RobotAggregateFields() {
+  const Part p = Part::kSimulation;
+  auto max_of = [&](std::string name, std::string definition, double RobotMetrics::*m) {
+    Field f = Number(p, name, std::move(definition), "metrics/" + name, [m](const View& v) {
+      const RobotMetrics* w = Worst(v, m);
+      return w ? w->*m : NAN;
+    });
+    f.files_only = true;
+    return f;
+  };
+  auto robot_of = [&](std::string name, std::string definition, double RobotMetrics::*m) {
+    Field f{Repeat::kOnce, p, name, std::move(definition), "metrics/" + name,
+            [m](const View& v) { const RobotMetrics* w = Worst(v, m); return w ? std::to_string(w->id) : std::string(); },
+            [m](const View& v) { const RobotMetrics* w = Worst(v, m); return w ? nlohmann::json(w->id) : nlohmann::json(nullptr); }};
+    f.files_only = true;
+    return f;
+  };
+  auto last_max = [](const View& v) -> double {
+    double t = 0;
+    for (const auto& r : v.sim().robots) {
+      if (!ConvergedLast(r)) return NAN;
+      t = std::max(t, *r.convergence.back().time);
+    }
+    return t;
+  };
+  auto not_converged = [](const View& v) {
+    long n = 0;
+    for (const auto& r : v.sim().robots) n += !ConvergedLast(r);
+    return n;
+  };
+  std::vector<Field> f = {
+      max_of("ise_max", "largest ISE of v_xi - v_x0 over robots", &RobotMetrics::ise),
+      robot_of("ise_max_robot", "the robot of ise_max (the first on a tie)", &RobotMetrics::ise),
+      max_of("iae_max", "largest IAE of v_xi - v_x0 over robots", &RobotMetrics::iae),
+      max_of("energy_max", "largest integral of ||u_i||^2 over robots", &RobotMetrics::energy),
+      robot_of("peak_u_max_robot", "the robot of peak_u_max (the first on a tie)", &RobotMetrics::peak_u),
+      {Repeat::kOnce, p, "convergence_last_max",
+       "latest convergence time of the last phase over robots, s; empty: some robot did not converge",
+       "metrics/convergence_last_max", [last_max](const View& v) { return NumIfFinite(last_max(v)); },
+       [last_max](const View& v) { return JNum(last_max(v)); }},
+      {Repeat::kOnce, p, "not_converged", "number of robots not converged in the last phase", "metrics/not_converged",
+       [not_converged](const View& v) { return std::to_string(not_converged(v)); },
+       [not_converged](const View& v) { return nlohmann::json(not_converged(v)); }},
+      {Repeat::kOnce, p, "robots_csv", "the point's per-robot metrics: robots/point_<index>.csv, relative to results.csv",
+       "metrics/robots_csv", [](const View& v) { return SweepRobotsCsvName(v.point().index); },
+       [](const View& v) { return nlohmann::json(SweepRobotsCsvName(v.point().index)); }},
+  };
+  for (auto& x : f) x.files_only = true;
+  return f;
+}
+
+// The table, in results.csv order (the per-robot fields last: their columns repeat robot by robot;
+// with robot files the aggregates take their place).
 const std::vector<Field>& Fields() {
   static const std::vector<Field> fields = [] {
     std::vector<Field> all;
-    for (auto part : {PointFields(), SimulationFields(), LyapunovFields(), StaticFields(), RobotFields()})
+    for (auto part : {PointFields(), SimulationFields(), LyapunovFields(), StaticFields(), RobotFields(),
+                      RobotAggregateFields()})
       all.insert(all.end(), part.begin(), part.end());
     return all;
   }();
@@ -249,36 +314,56 @@ void Set(nlohmann::json& record, const std::string& path, nlohmann::json value) 
 
 }  // namespace
 
+bool RobotFiles(const SweepSpec& spec, int followers) {
+  return spec.per_robot == PerRobotLayout::kFiles ||
+         (spec.per_robot == PerRobotLayout::kAuto && followers > kRobotColumnsUpTo);
+}
+
+std::string SweepRobotsCsvName(int index) { return fmt::format("robots/point_{}.csv", index); }
+
+namespace {
+
+// The fields recorded once per point in this layout (per-robot fields apart).
+bool Once(const Field& f, bool robot_files) { return f.repeat != Repeat::kPerRobot && (!f.files_only || robot_files); }
+
+}  // namespace
+
 std::vector<std::string> SweepColumns(const SweepSpec& spec, int followers) {
+  const bool files = RobotFiles(spec, followers);
   std::vector<std::string> c;
   for (const Field& f : Fields()) {
-    if (f.name.empty() || f.repeat == Repeat::kPerRobot) continue;
+    if (f.name.empty() || !Once(f, files)) continue;
     if (f.repeat == Repeat::kPerAxis) {
       for (const auto& a : spec.axes) c.push_back(a.key);
     } else {
       c.push_back(f.name);
     }
   }
-  for (int i = 1; i <= followers; ++i)
+  for (int i = 1; !files && i <= followers; ++i)
     for (const Field& f : Fields())
       if (!f.name.empty() && f.repeat == Repeat::kPerRobot) c.push_back(fmt::format("{}_{}", f.name, i));
   return c;
 }
 
-nlohmann::json SweepColumnDefinitions() {
+nlohmann::json SweepColumnDefinitions(bool robot_files) {
   nlohmann::json d = nlohmann::json::object();
   for (const Field& f : Fields()) {
-    if (f.name.empty()) continue;
-    if (f.repeat == Repeat::kPerRobot) d[f.name + "_<i>"] = f.definition + " (robot i)";
-    else d[f.name] = f.definition;
+    if (f.name.empty() || (f.files_only && !robot_files)) continue;
+    if (f.repeat == Repeat::kPerRobot) {
+      if (robot_files) d[f.name] = f.definition + " (robots/point_<index>.csv, one row per robot)";
+      else d[f.name + "_<i>"] = f.definition + " (robot i)";
+    } else {
+      d[f.name] = f.definition;
+    }
   }
   return d;
 }
 
 std::vector<std::string> SweepCells(const SweepSpec& spec, int followers, const PointOutcome& o) {
+  const bool files = RobotFiles(spec, followers);
   std::vector<std::string> cells;
   for (const Field& f : Fields()) {
-    if (f.name.empty() || f.repeat == Repeat::kPerRobot) continue;
+    if (f.name.empty() || !Once(f, files)) continue;
     const bool present = Present(o, f.part);
     if (f.repeat == Repeat::kPerAxis) {
       for (std::size_t k = 0; k < spec.axes.size(); ++k) cells.push_back(present ? f.cell({o, spec, k}) : "");
@@ -286,7 +371,7 @@ std::vector<std::string> SweepCells(const SweepSpec& spec, int followers, const 
       cells.push_back(present ? f.cell({o, spec}) : "");
     }
   }
-  for (int i = 1; i <= followers; ++i) {
+  for (int i = 1; !files && i <= followers; ++i) {
     const RobotMetrics* m = RobotOf(o, i);
     for (const Field& f : Fields())
       if (!f.name.empty() && f.repeat == Repeat::kPerRobot) cells.push_back(m ? f.cell({o, spec, 0, m}) : "");
@@ -294,12 +379,13 @@ std::vector<std::string> SweepCells(const SweepSpec& spec, int followers, const 
   return cells;
 }
 
-nlohmann::json SweepRecord(const SweepSpec& spec, const PointOutcome& o) {
+nlohmann::json SweepRecord(const SweepSpec& spec, const PointOutcome& o, bool robot_files) {
   nlohmann::json rec = nlohmann::json::object();
   nlohmann::json robots = nlohmann::json::array();
-  for (std::size_t k = 0; o.simulation && k < o.simulation->robots.size(); ++k) robots.push_back(nlohmann::json::object());
+  for (std::size_t k = 0; !robot_files && o.simulation && k < o.simulation->robots.size(); ++k)
+    robots.push_back(nlohmann::json::object());
   for (const Field& f : Fields()) {
-    if (f.json.empty() || !Present(o, f.part)) continue;
+    if (f.json.empty() || !Present(o, f.part) || (f.files_only && !robot_files)) continue;
     if (f.repeat == Repeat::kPerAxis) {
       nlohmann::json values = nlohmann::json::object();
       for (std::size_t k = 0; k < spec.axes.size(); ++k) values[spec.axes[k].key] = f.value({o, spec, k});
@@ -310,8 +396,30 @@ nlohmann::json SweepRecord(const SweepSpec& spec, const PointOutcome& o) {
       Set(rec, f.json, f.value({o, spec}));
     }
   }
-  if (o.simulation) Set(rec, kRobotsPath, std::move(robots));
+  if (o.simulation && !robot_files) Set(rec, kRobotsPath, std::move(robots));
   return rec;
+}
+
+std::string SweepRobotsCsv(const PointOutcome& o) {
+  if (!o.simulation) return "";
+  static const SweepSpec kNoAxes;
+  std::string csv = "id";
+  for (const Field& f : Fields())
+    if (!f.name.empty() && f.repeat == Repeat::kPerRobot) {
+      csv += ',';
+      csv += f.name;
+    }
+  csv += "\n";
+  for (const auto& m : o.simulation->robots) {
+    csv += std::to_string(m.id);
+    for (const Field& f : Fields())
+      if (!f.name.empty() && f.repeat == Repeat::kPerRobot) {
+        csv += ',';
+        csv += f.cell({o, kNoAxes, 0, &m});
+      }
+    csv += "\n";
+  }
+  return csv;
 }
 
 }  // namespace concord

@@ -48,14 +48,27 @@ struct PointOutcome {
   std::optional<Lyapunov> lyapunov;
 };
 
+// per_robot: auto puts the per-robot metrics in files above this many followers (the threshold
+// of metrics.json, studies/common/simulate_outputs.h).
+constexpr int kRobotColumnsUpTo = 100;
+// True when the spec's points write their per-robot metrics to robots/point_<index>.csv (and
+// results.csv has aggregate columns in place of ise_<i>, ...).
+bool RobotFiles(const SweepSpec& spec, int followers);
+
 // The results.csv header: index, law, the axes, status, diverged_time, reason, the summary and
-// Lyapunov columns, then per robot i the metrics (ise_i, iae_i, ...).
+// Lyapunov columns, then per robot i the metrics (ise_i, iae_i, ...) — or, with robot files, the
+// aggregates over robots (ise_max, ...) and robots_csv.
 std::vector<std::string> SweepColumns(const SweepSpec& spec, int followers);
 // What each column means (sweep.json, the summary page).
-nlohmann::json SweepColumnDefinitions();
+nlohmann::json SweepColumnDefinitions(bool robot_files = false);
 
-// The point's results.csv row (one cell per SweepColumns entry) and results.jsonl object.
+// The point's results.csv row (one cell per SweepColumns entry) and results.jsonl object (with
+// robot files: no metrics.robots, metrics.robots_csv instead).
 std::vector<std::string> SweepCells(const SweepSpec& spec, int followers, const PointOutcome& o);
-nlohmann::json SweepRecord(const SweepSpec& spec, const PointOutcome& o);
+nlohmann::json SweepRecord(const SweepSpec& spec, const PointOutcome& o, bool robot_files = false);
+// The point's per-robot table (robots/point_<index>.csv): id and the per-robot columns of
+// results.csv, one row per robot; empty when the point has no simulation.
+std::string SweepRobotsCsv(const PointOutcome& o);
+std::string SweepRobotsCsvName(int index);  // "robots/point_<index>.csv"
 
 }  // namespace concord

@@ -15,6 +15,7 @@
 
 #include "solvers/common/errors.h"
 #include "studies/common/output_dir.h"
+#include "studies/sweep/columns.h"
 #include "studies/sweep/status.h"
 
 namespace concord {
@@ -116,10 +117,13 @@ std::string SweepFingerprint(const SweepSpec& spec, const std::vector<SweepPoint
 }
 
 std::string JournalLine(const SweepPointResult& r, int rank) {
-  const nlohmann::json j = {{"index", r.index}, {"status", ToString(r.status)}, {"cells", r.cells},
-                            {"json", r.json},   {"wall_s", r.wall_s}, {"rank", rank}};
+  nlohmann::json j = {{"index", r.index}, {"status", ToString(r.status)}, {"cells", r.cells},
+                      {"json", r.json},   {"wall_s", r.wall_s}, {"rank", rank}};
+  if (!r.robots_csv.empty()) j["robots_csv"] = r.robots_csv;  // between ranks only: rank 0 writes it out
   return j.dump() + "\n";
 }
+
+fs::path JournalRobotsCsv(const fs::path& partial, int index) { return partial / SweepRobotsCsvName(index); }
 
 std::optional<JournalEntry> ParseJournalLine(const std::string& line, std::size_t ncols, std::size_t npoints) {
   try {
@@ -133,6 +137,7 @@ std::optional<JournalEntry> ParseJournalLine(const std::string& line, std::size_
     r.cells = j.at("cells").get<std::vector<std::string>>();
     r.json = j.at("json").get<std::string>();
     r.wall_s = j.at("wall_s").get<double>();
+    r.robots_csv = j.value("robots_csv", "");
     e.rank = j.value("rank", 0);
     if (r.index < 0 || static_cast<std::size_t>(r.index) >= npoints || r.cells.size() != ncols) return std::nullopt;
     return e;

@@ -27,7 +27,10 @@ struct JournalEntry {
   SweepPointResult result;
   int rank = 0;
 };
-std::string JournalLine(const SweepPointResult& r, int rank);  // with its newline
+// With its newline. A result's robots_csv travels in the line from another rank; rank 0 writes it
+// to the journal folder (JournalRobotsCsv) and journals the line without it.
+std::string JournalLine(const SweepPointResult& r, int rank);
+std::filesystem::path JournalRobotsCsv(const std::filesystem::path& partial, int index);
 // A journal line back into an entry; empty for a torn or foreign line (wrong fields, an index
 // outside the points, a row of another width, an unknown status).
 std::optional<JournalEntry> ParseJournalLine(const std::string& line, std::size_t ncols, std::size_t npoints);

@@ -4,6 +4,7 @@
 
 #include "studies/common/common.h"
 #include "studies/common/output_dir.h"
+#include "studies/sweep/columns.h"
 #include "studies/sweep/point.h"
 
 namespace concord {
@@ -43,13 +44,14 @@ nlohmann::json SynthesisJson(const SweepSynthesis& s) {
           {"gain_convention", s.gain_convention}};
 }
 
-const nlohmann::json& FilesJson() {
-  static const nlohmann::json files = {
+nlohmann::json FilesJson(bool robot_files) {
+  nlohmann::json files = {
       {"results.csv", "one row per point, ordered by index; numbers written with 17 significant digits"},
       {"results.jsonl", "one JSON object per point, same order"},
       {"timings.csv", "wall time per point (not part of the results, so results compare bit for bit)"},
       {"heatmaps/", "SVG heat maps with their .dat and gnuplot .gp"},
       {"summary.html", "self-contained summary page"}};
+  if (robot_files) files["robots/"] = "point_<index>.csv: one row per robot, the per-robot metrics of each point";
   return files;
 }
 
@@ -57,7 +59,7 @@ const nlohmann::json& FilesJson() {
 
 nlohmann::json SweepJson(const SweepSpec& spec, const SweepRunRecord& run, const StatusCounts& counts,
                          const std::vector<std::string>& columns, const Scenario& base) {
-  return {{"schema", "concord.sweep/1"},
+  nlohmann::json j = {{"schema", "concord.sweep/1"},
           {"name", spec.name},
           {"description", spec.description},
           {"spec_file", fs::absolute(run.spec_file).lexically_normal().string()},
@@ -75,12 +77,15 @@ nlohmann::json SweepJson(const SweepSpec& spec, const SweepRunRecord& run, const
           {"points", run.points},
           {"status_counts", counts.ToJson()},
           {"columns", columns},
-          {"column_definitions", SweepColumnDefinitions()},
-          {"files", FilesJson()},
+          {"column_definitions", SweepColumnDefinitions(run.robot_files)},
+          {"files", FilesJson(run.robot_files)},
           {"options", {{"jobs", run.jobs}, {"ranks", run.ranks}, {"resume", run.resume}, {"force", run.force},
                        {"plots", run.plots}}},
           {"base_scenario", ToJson(base)},
           {"versions", VersionsJson()}};
+  if (spec.per_robot != PerRobotLayout::kAuto || run.robot_files)  // absent for the sweeps before the key
+    j["per_robot"] = run.robot_files ? "files" : "columns";
+  return j;
 }
 
 }  // namespace concord

@@ -29,6 +29,7 @@ struct SweepRunRecord {
   std::size_t points = 0;
   int jobs = 1, ranks = 1;
   bool resume = false, force = false, plots = true;
+  bool robot_files = false;  // per-robot metrics in robots/ (RobotFiles)
 };
 nlohmann::json SweepJson(const SweepSpec& spec, const SweepRunRecord& run, const StatusCounts& counts,
                          const std::vector<std::string>& columns, const Scenario& base);

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -10,6 +11,7 @@
 #include "lib/theorem1/eq09_lyapunov.h"
 #include "lib/theorem1/eq20_bound.h"
 #include "studies/common/load_scenario.h"
+#include "studies/common/progress.h"
 #include "studies/verify/checks/r_lg.h"
 #include "synthesis/network_r.h"
 #include "synthesis/request.h"
@@ -70,37 +72,57 @@ void Resynthesise(const SweepSpec& spec, Scenario& s) {
   s.gains = gains;
 }
 
-// Every k-th output sample (and the last), k = round(dt / output_dt); empty when k <= 1.
-SimulationResult Decimate(const SimulationResult& r, double dt, double output_dt) {
-  SimulationResult out;
-  const long k = output_dt > 0 ? std::lround(dt / output_dt) : 0;
-  if (k <= 1 || r.trajectory.size() < 3) return out;
-  out.integration = r.integration;  // everything but the trajectory, which is thinned
-  out.robots = r.robots;
-  out.adaptive_names = r.adaptive_names;
-  out.readings = r.readings;
-  out.n = r.n;
-  out.m = r.m;
-  out.followers = r.followers;
-  const Trajectory& a = r.trajectory;
-  Trajectory& b = out.trajectory;
-  b.state_size = a.state_size;
-  b.inputs = a.inputs;
-  b.quadratures = a.quadratures;
-  const std::size_t n = a.size(), kept = n / static_cast<std::size_t>(k) + 2;
-  b.t.reserve(kept);
-  b.y.reserve(kept * a.state_size);
-  b.u.reserve(kept * a.inputs);
-  b.q.reserve(kept * a.quadratures);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i % static_cast<std::size_t>(k) != 0 && i + 1 != n) continue;
-    b.t.push_back(a.t[i]);
-    b.y.insert(b.y.end(), a.y.begin() + i * a.state_size, a.y.begin() + (i + 1) * a.state_size);
-    if (a.inputs) b.u.insert(b.u.end(), a.u.begin() + i * a.inputs, a.u.begin() + (i + 1) * a.inputs);
-    if (a.quadratures) b.q.insert(b.q.end(), a.q.begin() + i * a.quadratures, a.q.begin() + (i + 1) * a.quadratures);
+// What a point keeps of its run, sample by sample while it integrates: every k-th output sample
+// and the last (the analysis grid, k = round(analysis_dt / output.dt); every sample when k <= 1),
+// and the first sample whose state leaves the divergence threshold. So a point's memory is its
+// analysis grid, not its output grid (a sample is about 1 MB at N = 10,000).
+class AnalysisRecorder final : public SampleSink {
+ public:
+  AnalysisRecorder(double dt, double output_dt, double threshold)
+      : k_(output_dt > 0 ? std::max(1L, std::lround(dt / output_dt)) : 1), threshold_(threshold) {}
+  void Begin(const SimulationResult& r) override {
+    kept_.state_size = r.trajectory.state_size;
+    kept_.inputs = r.trajectory.inputs;
+    kept_.quadratures = r.trajectory.quadratures;
   }
-  return out;
-}
+  void Sample(double t, const double* y, const double* u, const double* q) override {
+    if (!blow_up_)
+      for (int j = 0; j < kept_.state_size; ++j)
+        if (!std::isfinite(y[j]) || std::abs(y[j]) > threshold_) {
+          blow_up_ = {t, j, std::abs(y[j])};
+          break;
+        }
+    Trajectory& into = count_++ % k_ == 0 ? kept_ : last_;
+    if (&into == &last_) last_.t.clear(), last_.y.clear(), last_.u.clear(), last_.q.clear();
+    into.t.push_back(t);
+    into.y.insert(into.y.end(), y, y + kept_.state_size);
+    into.u.insert(into.u.end(), u, u + kept_.inputs);
+    into.q.insert(into.q.end(), q, q + kept_.quadratures);
+  }
+  // The analysis grid: the kept samples, and the last one when it fell between them.
+  Trajectory Take() {
+    if (count_ % k_ != 1 % k_ && !last_.t.empty()) {
+      kept_.t.push_back(last_.t[0]);
+      kept_.y.insert(kept_.y.end(), last_.y.begin(), last_.y.end());
+      kept_.u.insert(kept_.u.end(), last_.u.begin(), last_.u.end());
+      kept_.q.insert(kept_.q.end(), last_.q.begin(), last_.q.end());
+    }
+    return std::move(kept_);
+  }
+  struct BlowUp {
+    double t;
+    int component;
+    double value;
+  };
+  const std::optional<BlowUp>& blow_up() const { return blow_up_; }
+
+ private:
+  long k_;
+  double threshold_;
+  long count_ = 0;
+  Trajectory kept_, last_;
+  std::optional<BlowUp> blow_up_;
+};
 
 const ConditionCheck* Find(const std::vector<ConditionCheck>& v, CheckId id, const std::string& reading = "") {
   for (const auto& c : v)
@@ -109,7 +131,7 @@ const ConditionCheck* Find(const std::vector<ConditionCheck>& v, CheckId id, con
 }
 
 // Diverged: the integrator's failure, or a state that leaves the threshold (or is not finite).
-void FindDivergence(const SweepSpec& spec, const SimulationResult& sim, PointOutcome& o) {
+void FindDivergence(const SweepSpec& spec, const SimulationResult& sim, const AnalysisRecorder& rec, PointOutcome& o) {
   o.status = PointStatus::kOk;
   if (!sim.ok()) {
     o.status = PointStatus::kDiverged;
@@ -117,18 +139,12 @@ void FindDivergence(const SweepSpec& spec, const SimulationResult& sim, PointOut
     o.reason = fmt::format("integrator {}: {}", ode::ToString(sim.integration.status), sim.integration.message);
     return;
   }
-  const Trajectory& tr = sim.trajectory;
-  for (std::size_t k = 0; k < tr.size(); ++k)
-    for (int j = 0; j < tr.state_size; ++j) {
-      const double v = tr.Y(k, j);
-      if (!std::isfinite(v) || std::abs(v) > spec.divergence_threshold) {
-        o.status = PointStatus::kDiverged;
-        o.diverged_time = tr.t[k];
-        o.reason = fmt::format("|state {}| = {:.6g} exceeds divergence_threshold {:g}", j, std::abs(v),
-                               spec.divergence_threshold);
-        return;
-      }
-    }
+  if (const auto& b = rec.blow_up()) {
+    o.status = PointStatus::kDiverged;
+    o.diverged_time = b->t;
+    o.reason = fmt::format("|state {}| = {:.6g} exceeds divergence_threshold {:g}", b->component, b->value,
+                           spec.divergence_threshold);
+  }
 }
 
 PointOutcome::Statics StaticsOf(const std::vector<ConditionCheck>& checks) {
@@ -147,10 +163,8 @@ PointOutcome::Statics StaticsOf(const std::vector<ConditionCheck>& checks) {
   return st;
 }
 
-// V of (9), the bound (20) and the dynamic checks on every k-th output sample (analysis_dt).
-PointOutcome::Lyapunov LyapunovOf(const SweepSpec& spec, const Scenario& s, const SimulationResult& sim) {
-  const SimulationResult coarse = Decimate(sim, spec.analysis_dt, s.integrator.output_dt);
-  const SimulationResult& an = coarse.trajectory.size() ? coarse : sim;
+// V of (9), the bound (20) and the dynamic checks on the analysis grid (an: AnalysisRecorder's).
+PointOutcome::Lyapunov LyapunovOf(const Scenario& s, const SimulationResult& an) {
   const LyapunovSeries L = LyapunovAlong(s, an);
   const BoundSeries B = BoundAlong(s, an, ProofQbarMin(s));
   PointOutcome::Lyapunov ly;
@@ -172,12 +186,20 @@ PointOutcome EvaluatePoint(SweepContext& ctx, const SweepPoint& p) {
   try {
     Scenario s = ParseCommandScenario(ctx.base_root, spec.base, p.sets);
     if (spec.gains == GainsPolicy::kResynthesise) Resynthesise(spec, s);
-    const SimulationResult sim = Simulate(s);
-    FindDivergence(spec, sim, o);
+    AnalysisRecorder rec(spec.analysis_dt, s.integrator.output_dt, spec.divergence_threshold);
+    SimulationOptions so;
+    so.keep_trajectory = false;
+    so.sinks = {&rec};
+    std::optional<RunProgress> progress;  // silent unless the run lasts (a minute in a log)
+    if (ctx.run_progress) so.sinks.push_back(&progress.emplace(fmt::format("sweep point {}", p.index), s.horizon));
+    SimulationResult sim = Simulate(s, so);
+    if (progress) progress->Finish();
+    sim.trajectory = rec.Take();
+    FindDivergence(spec, sim, rec, o);
     o.simulation = PointOutcome::Simulation{sim.integration, sim.robots};
     // Static conditions (cached), and the dynamic ones along the run when it did not blow up.
     o.statics = StaticsOf(ctx.statics.Get(s));
-    if (o.status == PointStatus::kOk) o.lyapunov = LyapunovOf(spec, s, sim);
+    if (o.status == PointStatus::kOk) o.lyapunov = LyapunovOf(s, sim);
   } catch (const std::exception& e) {  // a bad value, a failed synthesis: the point's failure
     o.status = PointStatus::kFailed;
     o.reason = e.what();
@@ -238,8 +260,10 @@ SweepPointResult RunSweepPoint(SweepContext& ctx, const SweepPoint& p) {
   res.status = o.status;
   res.diverged_time = o.diverged_time;
   res.reason = o.reason;
+  const bool files = RobotFiles(*ctx.spec, ctx.followers);
   res.cells = SweepCells(*ctx.spec, ctx.followers, o);
-  res.json = SweepRecord(*ctx.spec, o).dump();
+  res.json = SweepRecord(*ctx.spec, o, files).dump();
+  if (files) res.robots_csv = SweepRobotsCsv(o);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

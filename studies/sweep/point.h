@@ -25,6 +25,7 @@ struct SweepPointResult {
   std::string reason;               // diverged, failed: why
   std::vector<std::string> cells;   // the results.csv row, one cell per SweepColumns entry
   std::string json;                 // the results.jsonl line (no newline)
+  std::string robots_csv;           // with robot files (RobotFiles): robots/point_<index>.csv's text
   double wall_s = 0.0;              // not part of the results (timings.csv)
 };
 
@@ -48,6 +49,7 @@ struct SweepContext {
   const SweepSpec* spec = nullptr;
   YAML::Node base_root;  // the base scenario as read
   int followers = 0;     // of the base scenario
+  bool run_progress = false;  // each point's run reports on stderr when it is long (RunProgress)
   StaticConditionCache statics;
 };
 

@@ -119,6 +119,9 @@ const char* ToString(AxisKind k) {
 const char* ToString(AxisScale s) { return s == AxisScale::kLog ? "log" : "linear"; }
 const char* ToString(SampleMethod m) { return m == SampleMethod::kLhs ? "lhs" : "random"; }
 const char* ToString(GainsPolicy g) { return g == GainsPolicy::kFixed ? "fixed" : "resynthesise"; }
+const char* ToString(PerRobotLayout l) {
+  return l == PerRobotLayout::kAuto ? "auto" : l == PerRobotLayout::kColumns ? "columns" : "files";
+}
 
 std::string ExactNumber(double v) { return fmt::format("{:.17g}", v); }
 
@@ -314,6 +317,8 @@ SweepSpec LoadSweepSpec(const std::string& path) {
   a.Number("analysis_dt", spec.analysis_dt, [](double v) {
     return v >= 0 ? std::string() : fmt::format("expected a time >= 0 (0: the output grid), found {}", v);
   });
+  a.Enum("per_robot", spec.per_robot,
+         {{PerRobotLayout::kAuto, "auto"}, {PerRobotLayout::kColumns, "columns"}, {PerRobotLayout::kFiles, "files"}});
   const bool any_sampled = ReadAxes(top, spec, src);
   ReadSamples(a, spec, any_sampled);
   ReadHeatmaps(a, spec);

@@ -19,10 +19,14 @@ enum class AxisKind { kValues, kRange, kSampled };  // values | range | sampled
 enum class AxisScale { kLinear, kLog };                // linear | log
 enum class SampleMethod { kLhs, kRandom };             // lhs | random
 enum class GainsPolicy { kFixed, kResynthesise };      // fixed | resynthesise
+// Where each robot's metrics go: results.csv columns (ise_<i>, ...), or one CSV per point under
+// robots/ with aggregate columns in results.csv; auto: columns up to 100 followers (as metrics.json).
+enum class PerRobotLayout { kAuto, kColumns, kFiles };  // auto | columns | files
 const char* ToString(AxisKind k);
 const char* ToString(AxisScale s);
 const char* ToString(SampleMethod m);
 const char* ToString(GainsPolicy g);
+const char* ToString(PerRobotLayout l);
 
 struct SweepAxis {
   std::string key;                  // a scenario key, e.g. law.r, faults.robot_scale.2, topology
@@ -78,6 +82,7 @@ struct SweepSpec {
   // cost: README, "What each point records"); 0: the full output grid.
   double analysis_dt = 0.1;
   std::vector<SweepHeatmap> heatmaps;
+  PerRobotLayout per_robot = PerRobotLayout::kAuto;
   YAML::Node yaml;  // as read (written back into sweep.json)
 };
 
