@@ -78,12 +78,18 @@ void Resynthesise(const SweepSpec& spec, Scenario& s) {
 // analysis grid, not its output grid (a sample is about 1 MB at N = 10,000).
 class AnalysisRecorder final : public SampleSink {
  public:
-  AnalysisRecorder(double dt, double output_dt, double threshold)
-      : k_(output_dt > 0 ? std::max(1L, std::lround(dt / output_dt)) : 1), threshold_(threshold) {}
+  AnalysisRecorder(double dt, double output_dt, double threshold, double horizon)
+      : k_(output_dt > 0 ? std::max(1L, std::lround(dt / output_dt)) : 1), threshold_(threshold),
+        expected_(output_dt > 0 ? static_cast<std::size_t>(horizon / output_dt) / k_ + 2 : 2) {}
   void Begin(const SimulationResult& r) override {
     kept_.state_size = r.trajectory.state_size;
     kept_.inputs = r.trajectory.inputs;
     kept_.quadratures = r.trajectory.quadratures;
+    // Reserved as the in-memory trajectory is: growth by doubling would hold up to twice the grid.
+    kept_.t.reserve(expected_);
+    kept_.y.reserve(expected_ * kept_.state_size);
+    kept_.u.reserve(expected_ * kept_.inputs);
+    kept_.q.reserve(expected_ * kept_.quadratures);
   }
   void Sample(double t, const double* y, const double* u, const double* q) override {
     if (!blow_up_)
@@ -119,6 +125,7 @@ class AnalysisRecorder final : public SampleSink {
  private:
   long k_;
   double threshold_;
+  std::size_t expected_;  // output samples kept, from the horizon (events may add a few)
   long count_ = 0;
   Trajectory kept_, last_;
   std::optional<BlowUp> blow_up_;
@@ -186,7 +193,7 @@ PointOutcome EvaluatePoint(SweepContext& ctx, const SweepPoint& p) {
   try {
     Scenario s = ParseCommandScenario(ctx.base_root, spec.base, p.sets);
     if (spec.gains == GainsPolicy::kResynthesise) Resynthesise(spec, s);
-    AnalysisRecorder rec(spec.analysis_dt, s.integrator.output_dt, spec.divergence_threshold);
+    AnalysisRecorder rec(spec.analysis_dt, s.integrator.output_dt, spec.divergence_threshold, s.horizon);
     SimulationOptions so;
     so.keep_trajectory = false;
     so.sinks = {&rec};

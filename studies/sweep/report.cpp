@@ -25,7 +25,7 @@ constexpr std::size_t kShownPoints = 500, kShownValues = 12;
 
 using ColumnIndex = std::function<std::size_t(const std::string&)>;
 
-std::string Head(const SweepSpec& spec, std::size_t points) {
+std::string Head(const SweepSpec& spec, std::size_t points, bool robot_files) {
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
   h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   h += "<title>concord sweep: " + HtmlEscape(spec.name) + "</title>\n<style>\n";
@@ -38,8 +38,9 @@ std::string Head(const SweepSpec& spec, std::size_t points) {
   if (!spec.description.empty()) h += "<p>" + HtmlEscape(spec.description) + "</p>\n";
   h += fmt::format("<p>{} points on base scenario <code>{}</code>; gains {}; seed {}. Files: "
                    "<code>results.csv</code>, <code>results.jsonl</code>, <code>timings.csv</code>, "
-                   "<code>sweep.json</code>, <code>heatmaps/</code>.</p>\n",
-                   points, HtmlEscape(spec.base), HtmlEscape(ToString(spec.gains)), spec.seed);
+                   "<code>sweep.json</code>, <code>heatmaps/</code>{}.</p>\n",
+                   points, HtmlEscape(spec.base), HtmlEscape(ToString(spec.gains)), spec.seed,
+                   robot_files ? ", <code>robots/</code> (each point's per-robot metrics)" : "");
   return h;
 }
 
@@ -145,7 +146,7 @@ void WriteSweepReport(const fs::path& dir, const SweepSpec& spec, const std::vec
   const ColumnIndex col = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin());
   };
-  WriteText(dir / "summary.html", Head(spec, results.size()) + AxesTable(spec) + OutcomeTable(results, col) +
+  WriteText(dir / "summary.html", Head(spec, results.size(), std::find(columns.begin(), columns.end(), "robots_csv") != columns.end()) + AxesTable(spec) + OutcomeTable(results, col) +
                                       HeatmapSection(spec, maps, plots) + PointsTable(spec, results, col) + Foot());
 }
 
