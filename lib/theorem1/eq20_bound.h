@@ -22,13 +22,28 @@ namespace concord {
 // blocks and the sparse L + G (Lanczos, warm-started from the previous sample).
 inline constexpr int kDenseBoundUpTo = 50;
 
+// Above the threshold each sample's two norms are decided for the sample's decision (margin(t) > 0,
+// step (14) inside (0, 1); norm_bracket.h): by a bracket [estimate from below, certified upper
+// bound] where it suffices, else by Lanczos to this Ritz tolerance, then to linalg::kRitzTolerance
+// (docs/theorem1.md, "At scale").
+inline constexpr double kBoundLooseTolerance = 1e-6;
+
 // qbar_min is lambda_min(Qbar) (a reading: the caller says where Q comes from). On the samples
 // before the network first changes (FixedNetworkUntil). dense_up_to: the threshold (tests lower it
-// to compare both paths).
+// to compare both paths); loose_tolerance: the first Lanczos' (tests raise it; at or below
+// linalg::kRitzTolerance every value is the strict Lanczos', for comparisons of values).
 struct BoundSeries {
   std::vector<double> t, xi_norm2, q_term, phi_term, R, F, Pi0, margin, step14;
+  // The iterative path only (iterative = false on the dense one): how the norms were decided.
+  // Values of R and step14 are then estimates from below (|M v| / |v|).
+  bool iterative = false;
+  double loose_tolerance = 0.0;
+  std::size_t r_certified = 0, step14_certified = 0;  // samples decided by a certified bracket
+  std::size_t r_lanczos = 0, step14_lanczos = 0;      // samples that took a Lanczos (any tolerance)
+  std::size_t r_refined = 0, step14_refined = 0;      // samples that took the strict Lanczos
+  long products = 0;                                  // products with M and M^T of every norm
 };
 BoundSeries BoundAlong(const Scenario& s, const SimulationResult& r, double qbar_min,
-                       int dense_up_to = kDenseBoundUpTo);
+                       int dense_up_to = kDenseBoundUpTo, double loose_tolerance = kBoundLooseTolerance);
 
 }  // namespace concord

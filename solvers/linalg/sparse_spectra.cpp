@@ -39,18 +39,18 @@ struct Op {
   }
 };
 
-constexpr double kKrylovTolerance = 1e-12;  // Spectra's: Ritz estimate <= tol * |theta|
+constexpr double kKrylovTolerance = kRitzTolerance;
 constexpr int kMaxRestarts = 300;
 constexpr int kDenseBelow = 8;  // Spectra needs nev < ncv <= n; tiny problems go dense
 
 // The wanted eigenpair of op (one), or false. Symmetric: Lanczos; otherwise Arnoldi (real part).
 bool Krylov(Op& op, bool symmetric, Spectra::SortRule rule, const double* start, double& theta, Eigen::VectorXd& v,
-            int subspace = 40) {
+            int subspace = 40, double tolerance = kKrylovTolerance) {
   const int ncv = std::min(op.n, subspace);
   if (symmetric) {
     Spectra::SymEigsSolver<Op> eigs(op, 1, ncv);
     start ? eigs.init(start) : eigs.init();
-    eigs.compute(rule, kMaxRestarts, kKrylovTolerance, rule);
+    eigs.compute(rule, kMaxRestarts, tolerance, rule);
     if (eigs.info() != Spectra::CompInfo::Successful) return false;
     theta = eigs.eigenvalues()(0);
     v = eigs.eigenvectors().col(0);
@@ -175,7 +175,8 @@ SpectralEstimate ZMatrixMinEigenvalue(const SparseMatrix& a, bool symmetric) {
   return e;
 }
 
-SpectralEstimate SpectralNormOf(int rows, int cols, const Product& m, const Product& mt, Eigen::VectorXd* start) {
+SpectralEstimate SpectralNormOf(int rows, int cols, const Product& m, const Product& mt, Eigen::VectorXd* start,
+                                double tolerance) {
   SpectralEstimate e;
   e.method = SpectralMethod::kLanczos;
   if (rows == 0 || cols == 0) {
@@ -210,8 +211,8 @@ SpectralEstimate SpectralNormOf(int rows, int cols, const Product& m, const Prod
     e.method = SpectralMethod::kDense;
   } else {
     // Seeded with a good vector a small subspace converges at once; else (or failing that) 20.
-    const bool ok = (seeded && Krylov(gram, true, Spectra::SortRule::LargestAlge, seed.data(), theta, v, 6)) ||
-                    Krylov(gram, true, Spectra::SortRule::LargestAlge, nullptr, theta, v, 20);
+    const bool ok = (seeded && Krylov(gram, true, Spectra::SortRule::LargestAlge, seed.data(), theta, v, 6, tolerance)) ||
+                    Krylov(gram, true, Spectra::SortRule::LargestAlge, nullptr, theta, v, 20, tolerance);
     CONCORD_THROW_UNLESS(ok, "SpectralNormOf: Lanczos did not converge");
   }
   Eigen::VectorXd gv(cols);

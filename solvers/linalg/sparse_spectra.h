@@ -42,11 +42,16 @@ inline constexpr double kSpectralTolerance = 1e-9;
 // min_i (Av)_i / v_i <= tau <= max_i (Av)_i / v_i. Symmetric A uses Lanczos, otherwise Arnoldi.
 SpectralEstimate ZMatrixMinEigenvalue(const SparseMatrix& a, bool symmetric);
 
+// The Krylov solvers' convergence test (Spectra's): Ritz estimate <= tolerance * |theta|.
+inline constexpr double kRitzTolerance = 1e-12;
+
 // The largest singular value of M (rows x cols), given y = M x and y = M^T x: Lanczos on M^T M.
 // start (cols entries, or empty) seeds the iteration, e.g. with the vector of a previous call;
-// on return it holds the right singular vector found.
+// on return it holds the right singular vector found. tolerance: the Ritz test's (a looser one
+// for a caller that knows how much accuracy its decision needs; residual says what was reached).
 using Product = std::function<void(const double* x, double* y)>;
-SpectralEstimate SpectralNormOf(int rows, int cols, const Product& m, const Product& mt, Eigen::VectorXd* start = nullptr);
+SpectralEstimate SpectralNormOf(int rows, int cols, const Product& m, const Product& mt, Eigen::VectorXd* start = nullptr,
+                                double tolerance = kRitzTolerance);
 SpectralEstimate SpectralNormOf(const SparseMatrix& m, Eigen::VectorXd* start = nullptr);
 
 }  // namespace concord::linalg

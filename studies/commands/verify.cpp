@@ -1,6 +1,8 @@
 // concord verify: which conditions of Theorem 1 hold for given gains and scenario, by how much.
 // Static and dynamic conditions, as report.json and a self-contained report.html.
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -8,7 +10,9 @@
 #include "solvers/common/errors.h"
 #include "lib/scenario/scenario.h"
 #include "studies/commands/commands.h"
+#include "lib/theorem1/r_lg.h"
 #include "studies/common/common.h"
+#include "studies/common/progress.h"
 #include "studies/common/load_scenario.h"
 #include "studies/verify/conditions.h"
 #include "studies/common/output_dir.h"
@@ -18,14 +22,64 @@
 
 namespace concord {
 
+namespace {
+
+// Above this many followers verify says on stderr what it is doing and how long each part took
+// (the data/ files and the tests stay below it: their stderr is empty).
+constexpr std::size_t kPhasesAbove = kDenseReadingsUpTo;
+
+class Phases {
+ public:
+  explicit Phases(std::size_t followers) : on_(followers > kPhasesAbove), last_(Clock::now()) {}
+  void Start(const std::string& what) {
+    if (on_) std::cerr << "verify: " << what << " ..." << std::endl;
+    last_ = Clock::now();
+    cpu_ = std::clock();
+  }
+  // Wall and CPU time: on a shared machine the CPU time is the figure to compare.
+  void Done(const std::string& what) {
+    const double s = std::chrono::duration<double>(Clock::now() - last_).count();
+    const double cpu = static_cast<double>(std::clock() - cpu_) / CLOCKS_PER_SEC;
+    if (on_) std::cerr << fmt::format("verify: {}: {:.2f} s ({:.2f} s CPU)", what, s, cpu) << std::endl;
+  }
+  bool on() const { return on_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  bool on_;
+  Clock::time_point last_;
+  std::clock_t cpu_ = 0;
+};
+
+}  // namespace
+
 VerificationSummary WriteVerification(const std::filesystem::path& dir, const Scenario& s,
                                       const nlohmann::json& options, std::ostream* table) {
+  Phases phases(s.robots.size());
+  phases.Start(fmt::format("static checks of {} robots", s.robots.size()));
   std::vector<ConditionCheck> checks = StaticConditions(s);
-  const SimulationResult sim = Simulate(s);
+  phases.Done("static checks");
+  phases.Start("simulating");
+  SimulationOptions sim_options;
+  RunProgress progress("verify: simulate", s.horizon);
+  if (phases.on()) sim_options.sinks.push_back(&progress);
+  const SimulationResult sim = Simulate(s, sim_options);
+  progress.Finish();
+  phases.Done(fmt::format("simulation ({} right-hand sides, {} steps)", sim.integration.stats.rhs_evals, sim.integration.stats.steps));
+  phases.Start("V and V-dot (9) on the output samples");
   const LyapunovSeries lyap = LyapunovAlong(s, sim);
+  phases.Done("(9)");
+  phases.Start("(20) and step (14) on the output samples");
   const BoundSeries bound = BoundAlong(s, sim, ProofQbarMin(s));
+  phases.Done(fmt::format("(20) and (14) on {} samples ({} products; certified by a bracket: {} for (20), {} for "
+                          "(14); strict Lanczos: {} and {})",
+                          bound.t.size(), bound.products, bound.r_certified, bound.step14_certified, bound.r_refined,
+                          bound.step14_refined));
+  phases.Start("dynamic checks");
   const auto dynamic = DynamicConditions(s, sim, lyap, bound);
   checks.insert(checks.end(), dynamic.begin(), dynamic.end());
+  phases.Done("dynamic checks");
+  phases.Start("report.json, report.html, series.csv");
   nlohmann::json conditions = nlohmann::json::array();
   VerificationSummary summary;
   summary.checks = checks.size();
@@ -76,6 +130,7 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
                    bound.xi_norm2[k], bound.q_term[k], bound.phi_term[k], bound.R[k], bound.F[k], bound.Pi0[k],
                    bound.margin[k], bound.step14[k]);
   WriteText(dir / "series.csv", fmt::to_string(csv));
+  phases.Done("report");
   return summary;
 }
 

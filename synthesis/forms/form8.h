@@ -25,4 +25,18 @@ class Form8Form final : public ConditionForm {
 // Empty when A is nonsingular (no such bound).
 std::optional<double> Form8NullSpaceBound(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
 
+// The supremum of λ_min(Q) over every P without a solver, where it is known to be attained: for
+// the damped double integrator (per axis A = [0 1; 0 −a], B = [0; a], a = 1/m, the state ordered
+// positions then velocities) a P > 0 reaches the null-space bound 2/(1 + m²) exactly
+// (docs/theorem1.md, "(8)"). The witness is checked numerically: P > 0 and the λ_min(Q) it
+// admits within 1e-9 (relative) of the bound, which no P exceeds, so the supremum is the bound.
+// Empty when (A, B) has another shape or the check fails (then ask max-qmin).
+struct Form8Attained {
+  double supremum = 0.0;      // the null-space bound
+  double admitted = 0.0;      // λ_min(Q) the witness admits
+  double witness_pmin = 0.0;  // λ_min(P) of the witness
+  Eigen::MatrixXd P;          // the witness
+};
+std::optional<Form8Attained> Form8AttainedSupremum(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
+
 }  // namespace concord::synthesis

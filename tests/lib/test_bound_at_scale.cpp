@@ -9,6 +9,7 @@
 #include "lib/scenario/scenario.h"
 #include "lib/theorem1/eq14_step_norm.h"
 #include "lib/theorem1/eq20_bound.h"
+#include "solvers/linalg/sparse_spectra.h"
 
 using namespace concord;
 
@@ -28,7 +29,8 @@ BOOST_AUTO_TEST_CASE(sparse_and_dense_bound_agree_on_the_paper_scenario) {
                                     {"horizon=8", "faults.noise_sigma=0", set});
     const SimulationResult r = Simulate(s);
     BOOST_REQUIRE(r.ok());
-    const BoundSeries dense = BoundAlong(s, r, 1.0), sparse = BoundAlong(s, r, 1.0, 0);
+    // The strict tolerance: every value by Lanczos (the default decides, see below).
+    const BoundSeries dense = BoundAlong(s, r, 1.0), sparse = BoundAlong(s, r, 1.0, 0, linalg::kRitzTolerance);
     BOOST_REQUIRE(dense.t.size() > 10);
     Agree(sparse.R, dense.R, "R");
     Agree(sparse.F, dense.F, "F");
@@ -57,4 +59,34 @@ BOOST_AUTO_TEST_CASE(step14_sparse_matches_dense_on_random_graphs) {
     BOOST_TEST(std::abs(e.value - exact) <= 1e-10 * exact, e.value << " vs " << exact);
     BOOST_TEST(e.certified);
   }
+}
+
+namespace {
+
+const Scenario& Paper() {
+  static const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
+                                         {"horizon=8", "faults.noise_sigma=0", "law.name=proposed"});
+  return s;
+}
+
+}  // namespace
+
+// The default path above the threshold: each norm decided by a bracket. Every sample's decision
+// (the sign of margin(t), step (14) inside (0, 1)) is the dense path's, certified, and the values
+// are estimates from below.
+BOOST_AUTO_TEST_CASE(loose_estimates_decide_as_the_dense_path) {
+  const SimulationResult r = Simulate(Paper());
+  BOOST_REQUIRE(r.ok());
+  const BoundSeries dense = BoundAlong(Paper(), r, 1.0), loose = BoundAlong(Paper(), r, 1.0, 0);
+  BOOST_TEST(!dense.iterative);
+  BOOST_TEST(loose.iterative);
+  BOOST_REQUIRE(loose.t.size() == dense.t.size());
+  for (std::size_t k = 0; k < dense.t.size(); ++k) {
+    BOOST_TEST((loose.margin[k] > 0) == (dense.margin[k] > 0), "margin[" << k << "]");
+    BOOST_TEST(Step14Inside(loose.step14[k]) == Step14Inside(dense.step14[k]), "step14[" << k << "]");
+    BOOST_TEST(loose.R[k] <= dense.R[k] * (1 + 1e-10), "from below, R[" << k << "]");
+    BOOST_TEST(loose.step14[k] <= dense.step14[k] * (1 + 1e-10), "from below, step14[" << k << "]");
+  }
+  BOOST_TEST(loose.r_certified + loose.step14_certified > 0u);
+  BOOST_TEST(loose.r_certified <= loose.t.size());
 }

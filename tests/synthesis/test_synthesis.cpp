@@ -108,6 +108,27 @@ BOOST_DATA_TEST_CASE(form8_max_qmin_reaches_the_bound, bdata::make(std::vector<s
   BOOST_TEST(Rel(r.objective, 2.0 / (1 + m * m)) < 1e-4, backend << ": " << r.objective);
 }
 
+// The attained route of verify's supremum at scale: the witness P > 0 reaches the null-space
+// bound to rounding, and max-qmin (Ipopt) finds the same value; another (A, B) gets no answer.
+BOOST_AUTO_TEST_CASE(form8_attained_supremum_agrees_with_max_qmin) {
+  for (double m : {0.2, 0.5, 1.0, 3.7, 10.0}) {
+    const Agent ag = DoubleIntegratorAgent(1, m);
+    const auto a = Form8AttainedSupremum(ag.A, ag.B);
+    BOOST_REQUIRE(a.has_value());
+    BOOST_TEST(Rel(a->supremum, 2.0 / (1 + m * m)) < 1e-12, "m = " << m);
+    BOOST_TEST(Rel(a->admitted, a->supremum) < 1e-12, "m = " << m);
+    BOOST_TEST(a->witness_pmin > 0);
+    BOOST_TEST(Rel(AdmittedQmin(Form::kForm8, ag.A, ag.B, a->P), a->supremum) < 1e-12);
+    const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, Opt("ipopt", "form8", "max-qmin"));
+    BOOST_REQUIRE(r.supremum.has_value());
+    BOOST_TEST(Rel(*r.supremum, a->supremum) < 1e-7, "m = " << m << ": " << *r.supremum << " vs " << a->supremum);
+  }
+  Agent other = DoubleIntegratorAgent(1, 2.0);
+  other.A(0, 0) = -0.1;  // not the damped double integrator
+  BOOST_TEST(!Form8AttainedSupremum(other.A, other.B).has_value());
+  BOOST_TEST(!Form8AttainedSupremum(M1(-1.0), M1(1.0)).has_value());
+}
+
 BOOST_AUTO_TEST_CASE(form8_infeasible_request_reports_the_supremum) {
   // Theorem 1 asks lambda_min(Q) > 2; form (8) never admits it for these robots.
   const Agent ag = DoubleIntegratorAgent(1, 0.2);

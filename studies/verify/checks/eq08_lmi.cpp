@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "synthesis/batch.h"
+#include "synthesis/forms/form8.h"
 #include "synthesis/synthesis.h"
 
 namespace concord {
@@ -41,10 +42,15 @@ void Lmi(const CheckContext& c, LmiForm only, std::vector<ConditionCheck>& out) 
 // Over every P: for form8 concord synth's max-qmin (an Ipopt solve) and the bound from the null
 // space of A^T; the proof form's Riccati equation reaches any Q.
 // Identical agents (bit-for-bit equal A, B) share one solve: the text depends on (A, B) only.
+// Above kSupremumBySolverUpTo followers an attained bound replaces the solve where it is known.
 std::string Form8Supremum(const Agent& a, int robot);
 
 std::string Supremum(const CheckContext& c) {
   if (FormOf(c) == LmiForm::kProof) return "supremum over every P: unbounded (the Riccati equation reaches any Q)";
+  if (static_cast<int>(c.scenario.robots.size()) > kSupremumBySolverUpTo) {
+    const Agent& a = c.scenario.robots.at(c.robot);
+    if (auto text = Form8SupremumAttained(a.A, a.B)) return *text;
+  }
   static std::mutex mutex;
   static std::map<std::string, std::string> known;
   const Agent& a = c.scenario.robots.at(c.robot);
@@ -69,6 +75,20 @@ std::string Form8Supremum(const Agent& a, int robot) {
                                    : std::string("not found"),
                      bound ? fmt::format("; bound for every P from the null space of A^T: {:.9g}", *bound) : "");
 }
+
+}  // namespace
+
+std::optional<std::string> Form8SupremumAttained(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  const auto r = synthesis::Form8AttainedSupremum(A, B);
+  if (!r) return std::nullopt;
+  return fmt::format("supremum over every P: {:.9g} (attained: the bound for every P from the null space of A^T, "
+                     "reached by a P > 0 checked here, lambda_min(Q) = {:.9g})",
+                     r->supremum, r->admitted);
+}
+
+std::string Form8SupremumBySolver(const Agent& a, int robot) { return Form8Supremum(a, robot); }
+
+namespace {
 
 void QminGt2(const CheckContext& c, std::vector<ConditionCheck>& out) {
   const double q = Admitted(c);

@@ -4,7 +4,13 @@
 // and Theorem 1's lambda_min(Q) > 2 under each: reached by these P, and the supremum over every P.
 #pragma once
 
+#include <optional>
+#include <string>
+
 #include <Eigen/Dense>
+
+#include "lib/model/agent.h"
+#include "lib/theorem1/r_lg.h"
 
 #include "studies/verify/checks/check.h"
 
@@ -17,6 +23,15 @@ const char* ToString(LmiForm form);  // form8 | proof (the synthesis' names)
 // The largest lambda_min(Q) the given P admits under form: -lambda_max of the symmetric part of
 // the condition matrix (Q = 0); negative when it admits none.
 double AdmittedQmin(LmiForm form, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& P);
+
+// qmin_gt_2's supremum of (8) as printed over every P: up to this many followers concord synth's
+// max-qmin (an Ipopt solve per distinct robot, the outputs of today); above, the attained bound
+// where it is known (Form8SupremumAttained), the solve otherwise.
+inline constexpr int kSupremumBySolverUpTo = kDenseReadingsUpTo;
+// The text of the attained route, or empty when (A, B) is not of a shape it knows.
+std::optional<std::string> Form8SupremumAttained(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
+// The text of the solver route (max-qmin and the null-space bound).
+std::string Form8SupremumBySolver(const Agent& a, int robot);
 
 CheckEntry LmiForm8Check();      // kEachLmiForm: a row for form8 only
 CheckEntry LmiProofFormCheck();  // kEachLmiForm: a row for proof only

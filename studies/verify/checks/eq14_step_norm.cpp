@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "studies/verify/checks/eq20_bound.h"
+
 namespace concord {
 
 namespace {
@@ -15,8 +17,10 @@ void Step14Norm(const CheckContext& c, std::vector<ConditionCheck>& out) {
   out.push_back(NetworkCheck(CheckId::kStep14Norm, sum.step14_inside == samples,
                              std::min(sum.step14_min, 1.0 - sum.step14_max),
                              fmt::format("||(c + w)(L + G) + (c - gamma1)(L + G)^2|| in [{:.6g}, {:.6g}]; inside (0, 1) at "
-                                         "{:.4g} % of the output times",
-                                         sum.step14_min, sum.step14_max, 100.0 * sum.step14_inside / K),
+                                         "{:.4g} % of the output times{}",
+                                         sum.step14_min, sum.step14_max, 100.0 * sum.step14_inside / K,
+                                         IterativeNote(c.run->bound, "the norm", c.run->bound.step14_certified,
+                                                       c.run->bound.step14_refined, "inside (0, 1)")),
                              "spectral norm of the N x N matrix"));
 }
 

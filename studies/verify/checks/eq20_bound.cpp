@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "solvers/linalg/sparse_spectra.h"
 #include "studies/verify/checks/eq08_lmi.h"
 
 namespace concord {
@@ -16,16 +17,29 @@ double ProofQbarMin(const Scenario& s) {
   return qbar;
 }
 
+std::string IterativeNote(const BoundSeries& B, const char* norm, std::size_t certified, std::size_t refined,
+                          const char* decision) {
+  if (!B.iterative) return "";
+  return fmt::format("; {} iterative (values: estimates from below, |M v| / |v|): {} decided at {} of {} output times "
+                     "by a certified bracket [estimate, upper bound] (Lanczos to a Ritz tolerance of {:.0e} or {:.0e} "
+                     "where a closer estimate was needed: {} times), at the other {} by the Lanczos estimate alone "
+                     "(not certified)",
+                     norm, decision, certified, B.t.size(), B.loose_tolerance, linalg::kRitzTolerance, refined,
+                     B.t.size() - certified);
+}
+
 namespace {
 
 void DynamicMargin(const CheckContext& c, std::vector<ConditionCheck>& out) {
   const double qbar = ProofQbarMin(c.scenario);
   const SeriesSummary& sum = c.run->summary;
-  const double K = std::max<double>(1.0, static_cast<double>(c.run->bound.t.size()));
+  const BoundSeries& B = c.run->bound;
+  const double K = std::max<double>(1.0, static_cast<double>(B.t.size()));
   out.push_back(NetworkCheck(CheckId::kDynamicMargin, sum.margin_min > 0, sum.margin_min,
                              fmt::format("min margin(t) {:.6g} at t = {:.4g} s; positive at {:.4g} % of the output times; "
-                                         "lambda_min(Qbar) = {:.6g}",
-                                         sum.margin_min, sum.margin_min_t, 100.0 * sum.margin_positive / K, qbar),
+                                         "lambda_min(Qbar) = {:.6g}{}",
+                                         sum.margin_min, sum.margin_min_t, 100.0 * sum.margin_positive / K, qbar,
+                                         IterativeNote(B, "sigma_max(M_R)", B.r_certified, B.r_refined, "the sign of margin(t)")),
                              "(20) with Kronecker blocks, spectral norms; Q_i: the largest the P_i admit (proof form); "
                              "R and Pi0 use absolute states (they depend on the origin)"));
 }
