@@ -42,9 +42,7 @@ REWORDED = []
 
 # (glob on the case name, cause): cases of a feature the old binary does not have. The new
 # binary must succeed (exit 0); everything the case writes is new, not a difference.
-NEW = [
-    ("*_scn_platoon", "data/scenarios/platoon.yaml: generated networks (issue 10)"),
-]
+NEW = []
 
 NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 LOCATION = re.compile(r"[\w./-]+\.yaml:\d+:\d+")
