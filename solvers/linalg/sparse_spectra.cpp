@@ -19,6 +19,7 @@ std::string ToString(SpectralMethod m) {
     case SpectralMethod::kDiagonal: return "diagonal";
     case SpectralMethod::kLanczos: return "lanczos";
     case SpectralMethod::kShiftInvert: return "shift-invert";
+    case SpectralMethod::kPower: return "power";
   }
   return "?";
 }
@@ -155,23 +156,63 @@ SpectralEstimate ZMatrixMinEigenvalue(const SparseMatrix& a, bool symmetric) {
   Eigen::SparseLU<SparseMatrix> lu;
   if (symmetric) {
     ldlt.compute(shifted);
-    CONCORD_THROW_UNLESS(ldlt.info() == Eigen::Success, "ZMatrixMinEigenvalue: the shifted factorisation failed");
   } else {
     lu.analyzePattern(shifted);
     lu.factorize(shifted);
-    CONCORD_THROW_UNLESS(lu.info() == Eigen::Success, "ZMatrixMinEigenvalue: the shifted factorisation failed");
   }
+  // Neither route answered: Gershgorin's sigma is still a true lower bound on tau, but not the
+  // value; the caller sees certified = false (a check then fails, it does not crash).
+  auto unanswered = [&] {
+    e.method = SpectralMethod::kShiftInvert;
+    e.value = e.lower = sigma;
+    e.upper = INFINITY;
+    e.products = direct.count;
+    e.certified = false;
+    return e;
+  };
+  if ((symmetric ? ldlt.info() : lu.info()) != Eigen::Success) return unanswered();
   Op inverse{n, [&](const double* x, double* y) {
                const Eigen::Map<const Eigen::VectorXd> in(x, n);
                Eigen::Map<Eigen::VectorXd>(y, n) = symmetric ? Eigen::VectorXd(ldlt.solve(in)) : Eigen::VectorXd(lu.solve(in));
              }};
   const bool ok = Krylov(inverse, symmetric, symmetric ? Spectra::SortRule::LargestAlge : Spectra::SortRule::LargestMagn,
                          v.size() == n ? v.data() : nullptr, theta, v);
-  CONCORD_THROW_UNLESS(ok && theta > 0, "ZMatrixMinEigenvalue: shift-invert did not converge");
+  if (!(ok && theta > 0)) return unanswered();
   e.method = SpectralMethod::kShiftInvert;
   e.value = sigma + 1.0 / theta;
   e.products = direct.count + inverse.count;
   Certify(a, v, e);
+  return e;
+}
+
+SpectralEstimate PowerNormEstimate(int rows, int cols, const Product& m, const Product& mt, const Eigen::VectorXd* start,
+                                   int max_products) {
+  SpectralEstimate e;
+  e.method = SpectralMethod::kPower;
+  if (rows == 0 || cols == 0) {
+    e.certified = true;
+    return e;
+  }
+  Eigen::VectorXd v(cols), mv(rows), g(cols);
+  if (start && start->size() == cols && start->norm() > 0) v = *start;
+  else
+    for (int j = 0; j < cols; ++j) v(j) = 1.0 + 0.5 * std::sin(1.0 + j);  // no exact zero pattern
+  v /= v.norm();
+  double theta = 0.0;
+  for (int k = 0; k < max_products; ++k) {
+    m(v.data(), mv.data());
+    mt(mv.data(), g.data());
+    ++e.products;
+    theta = v.dot(g);  // Rayleigh quotient of M^T M at a unit v: <= sigma_max^2
+    e.residual = (g - theta * v).norm();
+    const double gn = g.norm();
+    if (!(gn > 0) || !std::isfinite(gn) || e.residual <= kSpectralTolerance * theta) break;
+    v = g / gn;
+  }
+  e.value = std::sqrt(std::max(theta, 0.0));
+  e.lower = e.value;
+  e.scale = std::max(theta, 1e-300);
+  e.certified = std::isfinite(theta) && e.residual <= kSpectralTolerance * e.scale;
   return e;
 }
 
@@ -213,7 +254,13 @@ SpectralEstimate SpectralNormOf(int rows, int cols, const Product& m, const Prod
     // Seeded with a good vector a small subspace converges at once; else (or failing that) 20.
     const bool ok = (seeded && Krylov(gram, true, Spectra::SortRule::LargestAlge, seed.data(), theta, v, 6, tolerance)) ||
                     Krylov(gram, true, Spectra::SortRule::LargestAlge, nullptr, theta, v, 20, tolerance);
-    CONCORD_THROW_UNLESS(ok, "SpectralNormOf: Lanczos did not converge");
+    if (!ok) {
+      // Not an error of the caller's: fall back to power steps, whose Rayleigh quotient is an
+      // estimate from below; `certified` then says whether its residual passes the test.
+      SpectralEstimate p = PowerNormEstimate(rows, cols, m, mt, seeded ? &seed : nullptr);
+      p.products += gram.count;
+      return p;
+    }
   }
   Eigen::VectorXd gv(cols);
   gram.perform_op(v.data(), gv.data());

@@ -13,8 +13,8 @@ namespace concord::linalg {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;  // column-major, int indices
 
-enum class SpectralMethod { kDense, kDiagonal, kLanczos, kShiftInvert };
-std::string ToString(SpectralMethod m);  // dense | diagonal | lanczos | shift-invert
+enum class SpectralMethod { kDense, kDiagonal, kLanczos, kShiftInvert, kPower };
+std::string ToString(SpectralMethod m);  // dense | diagonal | lanczos | shift-invert | power
 
 // An eigenvalue (or norm) with the numbers that certify it.
 //   residual: |A v - value v| / |v| of the vector found (for a norm: of M^T M and value^2);
@@ -53,5 +53,11 @@ using Product = std::function<void(const double* x, double* y)>;
 SpectralEstimate SpectralNormOf(int rows, int cols, const Product& m, const Product& mt, Eigen::VectorXd* start = nullptr,
                                 double tolerance = kRitzTolerance);
 SpectralEstimate SpectralNormOf(const SparseMatrix& m, Eigen::VectorXd* start = nullptr);
+
+// Power steps on M^T M from start (or a fixed pattern): value is an estimate of |M| from below
+// (lower = value); certified when the residual passes the test above within max_products.
+// SpectralNormOf falls back to it when Lanczos does not converge, rather than failing.
+SpectralEstimate PowerNormEstimate(int rows, int cols, const Product& m, const Product& mt,
+                                   const Eigen::VectorXd* start = nullptr, int max_products = 500);
 
 }  // namespace concord::linalg

@@ -90,3 +90,31 @@ BOOST_AUTO_TEST_CASE(spectral_norm_matches_the_dense_svd_and_warm_starts) {
     if (n > 8) BOOST_TEST(again.products < e.products);
   }
 }
+
+// The fallback when Lanczos does not converge: power steps give an estimate from below, certified
+// only when its residual passes; never more than the true norm, never an exception.
+BOOST_AUTO_TEST_CASE(power_norm_estimate_is_from_below_and_certified_only_when_converged) {
+  std::mt19937 gen(11);
+  std::normal_distribution<double> nd;
+  Eigen::MatrixXd a(60, 40);
+  for (int i = 0; i < a.rows(); ++i)
+    for (int j = 0; j < a.cols(); ++j) a(i, j) = nd(gen);
+  a.col(3) *= 6.0;  // a clear gap between the two largest singular values
+  const double exact = Eigen::JacobiSVD<Eigen::MatrixXd>(a).singularValues()(0);
+  const Product m = [&](const double* x, double* y) {
+    Eigen::Map<Eigen::VectorXd>(y, a.rows()) = a * Eigen::Map<const Eigen::VectorXd>(x, a.cols());
+  };
+  const Product mt = [&](const double* x, double* y) {
+    Eigen::Map<Eigen::VectorXd>(y, a.cols()) = a.transpose() * Eigen::Map<const Eigen::VectorXd>(x, a.rows());
+  };
+  const SpectralEstimate full = PowerNormEstimate(60, 40, m, mt);
+  BOOST_TEST(full.certified);
+  BOOST_TEST(ToString(full.method) == "power");
+  BOOST_TEST(full.value <= exact * (1 + 1e-14));
+  BOOST_TEST(std::abs(full.value - exact) <= 1e-8 * exact);
+  const SpectralEstimate one = PowerNormEstimate(60, 40, m, mt, nullptr, 1);
+  BOOST_TEST(!one.certified);
+  BOOST_TEST(one.products == 1);
+  BOOST_TEST(one.value <= exact * (1 + 1e-14));
+  BOOST_TEST(one.value > 0.1 * exact);
+}
