@@ -45,17 +45,27 @@ inline fs::path Scratch(const std::string& suite, const std::string& name) {
   return d;
 }
 
-inline Run Concord(const std::string& suite, const std::string& args) {
+// The suite's folder, emptied once per process.
+inline fs::path FreshSuiteDir(const std::string& suite) {
+  const fs::path p = SuiteDir(suite);
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+// A shell command with its stdout and stderr captured through the suite's folder.
+inline Run Shell(const std::string& suite, const std::string& cmd) {
   const fs::path dir = SuiteDir(suite);
   fs::create_directories(dir);
-  const std::string cmd = kConcord + " " + args + " >" + (dir / "stdout").string() + " 2>" + (dir / "stderr").string();
-  const int status = std::system(cmd.c_str());
+  const int status = std::system((cmd + " >" + (dir / "stdout").string() + " 2>" + (dir / "stderr").string()).c_str());
   Run r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = Slurp(dir / "stdout");
   r.err = Slurp(dir / "stderr");
   return r;
 }
+
+inline Run Concord(const std::string& suite, const std::string& args) { return Shell(suite, kConcord + " " + args); }
 
 // A CSV without quoted commas, as rows of named fields.
 inline std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& file) {

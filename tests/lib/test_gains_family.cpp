@@ -9,6 +9,7 @@
 #include "lib/scenario/gains_family.h"
 #include "lib/scenario/scenario.h"
 #include "solvers/common/errors.h"
+#include "../common/expect_input_error.h"
 
 using namespace concord;
 namespace fs = std::filesystem;
@@ -46,17 +47,7 @@ Scenario Load(const std::string& gains, const std::vector<std::string>& sets = {
   return LoadScenario(Write("s.yaml", Platoon(gains, n)), sets);
 }
 
-void ExpectError(const std::function<void()>& f, const std::vector<std::string>& fragments) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    const std::string w = e.what();
-    for (const auto& frag : fragments)
-      BOOST_TEST(w.find(frag) != std::string::npos, "message '" << w << "' lacks '" << frag << "'");
-    return;
-  }
-  BOOST_FAIL("no InputError");
-}
+constexpr auto& ExpectError = concord_test::ExpectInputError;
 
 const std::string kCycle = "{family: {file: " + kFamily + ", draw: cycle}}";
 

@@ -12,6 +12,7 @@
 #include "lib/model/topologies.h"
 #include "lib/scenario/scenario.h"
 #include "solvers/common/errors.h"
+#include "../common/expect_input_error.h"
 
 using namespace concord;
 namespace fs = std::filesystem;
@@ -39,17 +40,7 @@ Scenario LoadNoGains(const std::string& path, const std::vector<std::string>& se
   return LoadScenario(path, sets, LoadOptions{"", true});
 }
 
-void ExpectError(const std::function<void()>& f, const std::vector<std::string>& fragments) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    const std::string w = e.what();
-    for (const auto& frag : fragments)
-      BOOST_TEST(w.find(frag) != std::string::npos, "message '" << w << "' lacks '" << frag << "'");
-    return;
-  }
-  BOOST_FAIL("no InputError");
-}
+constexpr auto& ExpectError = concord_test::ExpectInputError;
 
 bool SameGraph(const Graph& a, const Graph& b) {
   if (a.size() != b.size()) return false;

@@ -6,6 +6,7 @@
 
 #include "solvers/common/errors.h"
 #include "lib/scenario/scenario.h"
+#include "../common/expect_input_error.h"
 
 using namespace concord;
 namespace fs = std::filesystem;
@@ -30,17 +31,7 @@ std::string Minimal(const std::string& extra = "") {
 }
 
 // Expect an InputError whose message holds every fragment.
-void ExpectError(const std::function<void()>& f, const std::vector<std::string>& fragments) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    const std::string w = e.what();
-    for (const auto& frag : fragments)
-      BOOST_TEST(w.find(frag) != std::string::npos, "message '" << w << "' lacks '" << frag << "'");
-    return;
-  }
-  BOOST_FAIL("no InputError");
-}
+constexpr auto& ExpectError = concord_test::ExpectInputError;
 
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include "solvers/common/errors.h"
 #include "studies/common/load_scenario.h"
 #include "../common/concord_cli.h"
+#include "../common/expect_input_error.h"
 
 using namespace concord;
 namespace fs = std::filesystem;
@@ -27,17 +28,7 @@ std::string Write(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-void ExpectError(const std::function<void()>& f, const std::vector<std::string>& fragments) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    const std::string w = e.what();
-    for (const auto& frag : fragments)
-      BOOST_TEST(w.find(frag) != std::string::npos, "message '" << w << "' lacks '" << frag << "'");
-    return;
-  }
-  BOOST_FAIL("no InputError");
-}
+constexpr auto& ExpectError = concord_test::ExpectInputError;
 
 }  // namespace
 

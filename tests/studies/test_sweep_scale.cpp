@@ -29,25 +29,12 @@ using concord_test::kPaper;
 using concord_test::Run;
 using concord_test::Slurp;
 
-fs::path Scratch() {
-  static const fs::path d = [] {
-    const fs::path p = fs::temp_directory_path() / ("concord_test_sweep_scale_" + std::to_string(getpid()));
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
+const fs::path& Scratch() {
+  static const fs::path d = concord_test::FreshSuiteDir("sweep_scale");
   return d;
 }
 
-Run Shell(const std::string& cmd) {
-  const fs::path o = Scratch() / "stdout", e = Scratch() / "stderr";
-  const int status = std::system((cmd + " >" + o.string() + " 2>" + e.string()).c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = Slurp(o);
-  r.err = Slurp(e);
-  return r;
-}
+Run Shell(const std::string& cmd) { return concord_test::Shell("sweep_scale", cmd); }
 
 Run Concord(const std::string& args) { return Shell(kConcord + " " + args); }
 
