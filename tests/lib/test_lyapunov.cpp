@@ -19,7 +19,7 @@ BOOST_AUTO_TEST_CASE(vdot_matches_a_finite_difference_of_v) {
   BOOST_REQUIRE(r.ok());
   const LyapunovSeries L = LyapunovAlong(s, r);
   BOOST_REQUIRE(L.t.size() == r.trajectory.size());
-  double worst = 0.0, scale = 0.0, where = 0.0;
+  double worst = 0.0, scale = 0.0, where = 0.0, worst_off = 0.0;
   int checked = 0;
   for (std::size_t k = 2; k + 2 < L.t.size(); ++k) {
     const double t = L.t[k];
@@ -34,12 +34,14 @@ BOOST_AUTO_TEST_CASE(vdot_matches_a_finite_difference_of_v) {
       where = t;
     }
     scale = std::max(scale, std::abs(L.Vdot[k]));
+    // the same comparison against a V-dot 1% off (a wrong factor in one term would be larger)
+    worst_off = std::max(worst_off, std::abs(fd - 1.01 * L.Vdot[k]));
     ++checked;
   }
   BOOST_TEST(checked > 50000);
   BOOST_TEST(worst < 1e-4 * scale, "worst |fd - Vdot| " << worst << " at t = " << where << " of max |Vdot| " << scale);
-  // and the check can fail: a V-dot off by 1% somewhere is far outside that bound
-  BOOST_TEST(0.01 * scale > 1e-4 * scale);
+  // and the check can fail: the same difference, against a V-dot off by 1%, is outside the bound
+  BOOST_TEST(worst_off > 1e-4 * scale, "a V-dot 1% off: worst " << worst_off << " of max |Vdot| " << scale);
 }
 
 BOOST_AUTO_TEST_CASE(v_at_the_start) {

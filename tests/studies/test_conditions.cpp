@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <fmt/format.h>
+
 #include "lib/scenario/scenario.h"
 #include "lib/theorem1/eq09_lyapunov.h"
 #include "lib/theorem1/eq20_bound.h"
@@ -176,15 +178,123 @@ BOOST_AUTO_TEST_CASE(vdot_check_reports_where_v_grows) {
   BOOST_TEST((c[0].id == CheckId::kVdotNonpositive));
   // the faults push V up while they act: V-dot > 0 somewhere, and the margin says by how much
   BOOST_TEST(!c[0].holds);
-  BOOST_TEST(c[0].margin < 0);
   BOOST_TEST(c[0].detail.find("% of the output times") != std::string::npos);
+  // holds and margin against the series itself, read here: holds iff no sample has V-dot > 0,
+  // margin = -max V-dot (not each other: a check that derived one from the other passes anything)
+  auto expect_from_series = [](const ConditionCheck& check, const LyapunovSeries& L) {
+    BOOST_REQUIRE(!L.Vdot.empty());
+    double vmax = -INFINITY;
+    std::size_t positive = 0;
+    for (double v : L.Vdot) {
+      vmax = std::max(vmax, v);
+      positive += v > 0;
+    }
+    BOOST_TEST(check.holds == (positive == 0), positive << " samples with V-dot > 0");
+    BOOST_TEST(check.margin == -vmax);
+    const std::string pct = fmt::format("V-dot > 0 at {:.4g} % of the output times", 100.0 * positive / L.Vdot.size());
+    BOOST_TEST(check.detail.find(pct) != std::string::npos, check.detail << " lacks " << pct);
+  };
+  expect_from_series(c[0], LyapunovAlong(s, sr));
+  BOOST_TEST(c[0].margin < 0);
   // without faults and with the Riccati gains V still need not decrease: whatever it is, the
   // check must agree with the series it summarises
   const Scenario q = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
                                   {"horizon=20", "faults.enabled=false"});
   const SimulationResult qr = Simulate(q);
-  const auto d = DynamicConditions(q, qr, LyapunovAlong(q, qr), BoundAlong(q, qr, ProofQbarMin(q)));
-  BOOST_TEST(d[0].holds == (d[0].margin >= 0));
+  const LyapunovSeries Lq = LyapunovAlong(q, qr);
+  const auto d = DynamicConditions(q, qr, Lq, BoundAlong(q, qr, ProofQbarMin(q)));
+  BOOST_TEST((d[0].id == CheckId::kVdotNonpositive));
+  expect_from_series(d[0], Lq);
+}
+
+BOOST_AUTO_TEST_CASE(bound_terms_at_t_35_recomputed_from_the_state) {
+  // (20) at t = 35 s, where xi != 0, c and beta have moved and robots 1 and 2 are faulted, every term
+  // recomputed here from the trajectory's state with Eigen: the model written out from the masses
+  // (A_i, B_i of the double integrator with drag -1/m), H = L + G of the chain written out, the
+  // faults from their printed values (robot 1: vx +2, vy -2; robot 2: 0.1 t - 3, -0.1 t + 3).
+  const double g1 = 1.5, g2 = 0.5, qbar = 0.5, tk = 35.0;
+  const Scenario s = LoadScenario(std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml",
+                                  {"horizon=36", "lyapunov.gamma1=1.5", "lyapunov.gamma2=0.5"});
+  const SimulationResult r = Simulate(s);
+  BOOST_REQUIRE(r.ok());
+  const BoundSeries b = BoundAlong(s, r, qbar);
+  std::size_t k = 0;
+  while (k < b.t.size() && b.t[k] < tk - 1e-9) ++k;
+  BOOST_REQUIRE(k < b.t.size());
+  BOOST_REQUIRE(std::abs(b.t[k] - tk) < 1e-9);
+  BOOST_REQUIRE(std::abs(r.trajectory.t[k] - tk) < 1e-9);
+  const int n = 4, N = 5;
+  const double mass[] = {0.1, 0.2, 10, 2, 0.5, 0.5};
+  auto A = [](double m) {
+    Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+    a(0, 2) = a(1, 3) = 1.0;
+    a(2, 2) = a(3, 3) = -1.0 / m;
+    return a;
+  };
+  auto B = [](double m) {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(4, 2);
+    a(2, 0) = a(3, 1) = 1.0 / m;
+    return a;
+  };
+  // the state: leader, then robots 1..N (n each), then (c_i, beta_i) per robot
+  BOOST_REQUIRE(r.adaptive_names == (std::vector<std::string>{"c", "beta"}));
+  auto Y = [&](int j) { return r.trajectory.Y(k, j); };
+  Eigen::VectorXd x0(n), xi(n * N), x(n * N), f = Eigen::VectorXd::Zero(n * N), c(N), beta(N);
+  for (int j = 0; j < n; ++j) x0(j) = Y(j);
+  for (int i = 0; i < N; ++i) {
+    for (int j = 0; j < n; ++j) {
+      x(n * i + j) = Y(n * (i + 1) + j);
+      xi(n * i + j) = x(n * i + j) - x0(j) - (j == 0 ? -20.0 * (i + 1) : 0.0);
+    }
+    c(i) = Y(n * (N + 1) + 2 * i);
+    beta(i) = Y(n * (N + 1) + 2 * i + 1);
+  }
+  f(2) = 2, f(3) = -2, f(n + 2) = 0.1 * tk - 3, f(n + 3) = -0.1 * tk + 3;
+  BOOST_REQUIRE(xi.norm() > 1e-3);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Identity(N, N);
+  for (int i = 1; i < N; ++i) H(i, i - 1) = -1.0;
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n * N, n * N);
+  Eigen::MatrixXd Pbar = Eigen::MatrixXd::Zero(n * N, n * N), BBt = Pbar, Ad = Pbar, betaI = Pbar, g2I = Pbar,
+                  B0 = Eigen::MatrixXd::Zero(n * N, 2 * N), rH = Pbar;
+  for (int i = 0; i < N; ++i) {
+    Pbar.block(n * i, n * i, n, n) = s.gains.robots.at(i + 1).P;
+    BBt.block(n * i, n * i, n, n) = B(mass[i + 1]) * B(mass[i + 1]).transpose();
+    Ad.block(n * i, n * i, n, n) = A(mass[i + 1]) - A(mass[0]);
+    B0.block(n * i, 2 * i, n, 2) = B(mass[0]);
+    betaI.block(n * i, n * i, n, n) = beta(i) * Eigen::Matrix4d::Identity();
+    g2I.block(n * i, n * i, n, n) = (1.0 - g2 / beta(i)) * Eigen::Matrix4d::Identity();
+    for (int j = 0; j < N; ++j) rH.block(n * i, n * j, n, n) = 5.0 * H(i, j) * Eigen::Matrix4d::Identity();
+  }
+  auto norm2 = [](const Eigen::MatrixXd& M) { return Eigen::JacobiSVD<Eigen::MatrixXd>(M).singularValues()(0); };
+  const double xn = xi.norm();
+  const double R = 2.0 * xn * norm2(betaI * Pbar * BBt * (rH * g2I - I)) * x.norm();
+  const double F = 2.0 * xn * (Pbar * f).norm();
+  const double u0 = 1.0;  // leader.u = [1, 0]
+  const double Pi0 = std::pow(norm2(Pbar * Ad), 2) * N * x0.squaredNorm() + std::pow(norm2(Pbar * B0), 2) * N * u0 * u0;
+  const double cg = (c.array() - g1).matrix().norm(), c1 = (c.array() - 1.0).matrix().squaredNorm();
+  const double phi = 2.0 * 1.0 * cg * c1;
+  const double margin = qbar * xn * xn - 2.0 * xn * xn + phi + R - F - Pi0;
+  Eigen::VectorXd cw(N);
+  for (int i = 0; i < N; ++i) {
+    const Eigen::VectorXd e = xi.segment(n * i, n);
+    cw(i) = c(i) + e.dot(s.gains.robots.at(i + 1).P * e);
+  }
+  const double step14 = norm2(cw.asDiagonal() * H + (c.array() - g1).matrix().asDiagonal() * H * H);
+  auto close = [](double got, double want, const char* what) {
+    BOOST_TEST(std::abs(got - want) <= 1e-9 * std::max(1.0, std::abs(want)), what << ": " << got << " vs " << want);
+  };
+  close(b.xi_norm2[k], xn * xn, "|xi|^2");
+  close(b.q_term[k], qbar * xn * xn, "q term");
+  close(b.phi_term[k], phi, "phi term");
+  close(b.R[k], R, "R");
+  close(b.F[k], F, "F");
+  close(b.Pi0[k], Pi0, "Pi0");
+  close(b.margin[k], margin, "margin");
+  close(b.step14[k], step14, "step (14)");
+  // each term is large enough here for a wrong factor to show
+  BOOST_TEST(F > 1e-3);
+  BOOST_TEST(R > 1e-3);
+  BOOST_TEST(std::abs(phi) > 1e-6);
 }
 
 BOOST_AUTO_TEST_CASE(bound_terms_at_the_start_by_hand) {
