@@ -33,6 +33,11 @@ foreach(part solvers lib synthesis studies scenario)
   endforeach()
 endforeach()
 
+# A machine without mpirun reports the MPI sweep as skipped (the test exits 77), not as passed.
+if(TARGET studies_test_sweep_mpi)
+  set_tests_properties(studies_test_sweep_mpi PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # The installed package and the out-of-tree example (tests/install/CMakeLists.txt).
 add_subdirectory(install)
 

@@ -4,13 +4,17 @@
 #include <sys/wait.h>
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 #include "lib/scenario/scenario.h"
 #include "../common/concord_cli.h"
+#include "../common/self_contained.h"
 
 namespace fs = std::filesystem;
 
@@ -18,6 +22,7 @@ namespace {
 
 using concord_test::kConcord;
 using concord_test::kPaper;
+using concord_test::ExpectSelfContained;
 using concord_test::Run;
 using concord_test::Slurp;
 
@@ -183,6 +188,33 @@ BOOST_AUTO_TEST_CASE(synth_then_simulate_with_the_synthesised_gains) {
     BOOST_TEST(rb["certificate"]["qmin_admitted"].get<double>() > 3.0);
     for (const auto& b : rb["backends"]) BOOST_TEST(b["relative_difference"].get<double>() < 1e-6, b.dump());
   }
+  // Certified, recomputed here from the P, K and Gamma synth.json wrote (not from its certificate):
+  // the model written out from the masses, M(P) = A^T P + P A - 2 P B B^T P + 3 I negative definite
+  // (--qmin 3), P symmetric positive definite, K = -B^T P, Gamma = P B B^T P (--gain-convention paper).
+  const double mass[] = {0.2, 10, 2, 0.5, 0.5};
+  auto matrix = [](const nlohmann::json& m) {
+    Eigen::MatrixXd M(m.size(), m[0].size());
+    for (int a = 0; a < M.rows(); ++a)
+      for (int b = 0; b < M.cols(); ++b) M(a, b) = m[a][b].get<double>();
+    return M;
+  };
+  for (int i = 0; i < 5; ++i) {
+    const auto& rb = j["robots"][i];
+    BOOST_REQUIRE(rb["robot"] == i + 1);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(4, 4), B = Eigen::MatrixXd::Zero(4, 2);
+    A(0, 2) = A(1, 3) = 1.0;
+    A(2, 2) = A(3, 3) = -1.0 / mass[i];
+    B(2, 0) = B(3, 1) = 1.0 / mass[i];
+    const Eigen::MatrixXd P = matrix(rb["P"]), K = matrix(rb["K"]), G = matrix(rb["Gamma"]);
+    BOOST_TEST((P - P.transpose()).norm() <= 1e-12 * P.norm(), "robot " << i + 1);
+    const Eigen::MatrixXd Ps = 0.5 * (P + P.transpose());
+    BOOST_TEST(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ps).eigenvalues().minCoeff() > 0.0, "robot " << i + 1);
+    const Eigen::MatrixXd M = A.transpose() * Ps + Ps * A - 2.0 * Ps * B * B.transpose() * Ps;
+    const double lmax = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose())).eigenvalues().maxCoeff();
+    BOOST_TEST(lmax + 3.0 < 0.0, "robot " << i + 1 << ": lambda_max(M(P)) + 3 = " << lmax + 3.0);
+    BOOST_TEST((K + B.transpose() * P).norm() <= 1e-12 * std::max(1.0, K.norm()), "robot " << i + 1);
+    BOOST_TEST((G - P * B * B.transpose() * P).norm() <= 1e-12 * std::max(1.0, G.norm()), "robot " << i + 1);
+  }
   BOOST_TEST(j["network"][0]["reading"] == "eigenvalues");
   BOOST_TEST(std::abs(j["network"][0]["r_min"].get<double>() - 1.0) < 1e-12);
   BOOST_TEST(r.out.find("robot 3: optimal") != std::string::npos, r.out);
@@ -242,10 +274,38 @@ BOOST_AUTO_TEST_CASE(verify_writes_the_report_and_strict_fails_on_a_failed_condi
   BOOST_TEST(j["schema"] == "concord.verify/1");
   BOOST_TEST(j["conditions"].size() > 50u);
   BOOST_TEST(fs::exists(out / "report.html"));
+  ExpectSelfContained(Slurp(out / "report.html"), out);
   BOOST_TEST(r.out.find("report.html") != std::string::npos);
   const std::string series = Slurp(out / "series.csv");
   BOOST_TEST(series.rfind("t,V,Vdot,xi_norm2,qmin_xi2_term,phi_term,R,F,Pi0,margin,step14_norm\n", 0) == 0);
   BOOST_TEST(std::count(series.begin(), series.end(), '\n') == 1 + 4001);
+  // Every check the README names, by id, is in report.json; the dynamic ones agree with the series
+  // they summarise, recomputed here from series.csv.
+  std::map<std::string, std::vector<nlohmann::json>> by_id;
+  for (const auto& c : j["conditions"]) by_id[c["id"].get<std::string>()].push_back(c);
+  for (const char* id : {"P_symmetric", "P_positive_definite", "lmi_form8", "lmi_proof_form", "qmin_gt_2", "K_consistent",
+                         "Gamma_consistent", "controllable", "convergence_rate", "spanning_tree", "lemma1_LG_symmetric_pd",
+                         "r_LG_ge_I", "Vdot_nonpositive", "dynamic_margin", "step14_norm", "c_gt_gamma1", "gains_bounded",
+                         "ultimate_bound_xi"})
+    BOOST_TEST(by_id.count(id) == 1u, "no check " << id << " in report.json");
+  double vdot_max = -INFINITY, margin_min = INFINITY, s14_min = INFINITY, s14_max = -INFINITY;
+  std::size_t rows = 0;
+  for (const auto& row : concord_test::ReadCsv(out / "series.csv")) {
+    vdot_max = std::max(vdot_max, std::stod(row.at("Vdot")));
+    margin_min = std::min(margin_min, std::stod(row.at("margin")));
+    s14_min = std::min(s14_min, std::stod(row.at("step14_norm")));
+    s14_max = std::max(s14_max, std::stod(row.at("step14_norm")));
+    ++rows;
+  }
+  BOOST_REQUIRE(rows == 4001u);
+  auto one = [&](const char* id) { return by_id.at(id).at(0); };
+  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)); };
+  BOOST_TEST(one("Vdot_nonpositive")["holds"] == (vdot_max <= 0));
+  BOOST_TEST(same(one("Vdot_nonpositive")["margin"].get<double>(), -vdot_max));
+  BOOST_TEST(one("dynamic_margin")["holds"] == (margin_min > 0));
+  BOOST_TEST(same(one("dynamic_margin")["margin"].get<double>(), margin_min));
+  BOOST_TEST(one("step14_norm")["holds"] == (s14_min > 0 && s14_max < 1));
+  BOOST_TEST(same(one("step14_norm")["margin"].get<double>(), std::min(s14_min, 1.0 - s14_max)));
   // the printed gains fail several conditions: --strict says so with exit 1, and still writes
   const fs::path strict = Scratch("verify_strict");
   r = Concord("verify " + kPaper + " --out " + strict.string() + " --set horizon=40 --strict");

@@ -10,13 +10,17 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <map>
 #include <thread>
+
+#include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
 
 #include "lib/model/graph.h"
 #include "studies/sweep/spec.h"
 #include "../common/concord_cli.h"
+#include "../common/self_contained.h"
 
 namespace fs = std::filesystem;
 
@@ -25,6 +29,7 @@ namespace {
 using concord_test::kConcord;
 using concord_test::kPaper;
 using concord_test::Run;
+using concord_test::ReadCsv;
 using concord_test::Slurp;
 
 const fs::path& Scratch() {
@@ -165,8 +170,7 @@ BOOST_AUTO_TEST_CASE(jobs_1_and_jobs_2_give_identical_results) {
   }
   const std::string html = Slurp(a / "summary.html");
   BOOST_TEST(html.find("<svg") != std::string::npos);
-  BOOST_TEST(html.find("src=\"http") == std::string::npos);
-  BOOST_TEST(html.find("href=\"http") == std::string::npos);
+  concord_test::ExpectSelfContained(html, a);  // README: inline SVG, no request to any other file or host
   // An existing DIR is refused without --force.
   const Run again = Concord("sweep " + spec.string() + " --out " + a.string());
   BOOST_TEST(again.code == 2);
@@ -207,41 +211,50 @@ BOOST_AUTO_TEST_CASE(resume_after_a_kill_gives_the_same_results) {
   const auto before = Lines(Slurp(journal)).size() - 1;
   BOOST_TEST_MESSAGE("killed with " << before << " of 16 points journalled");
   BOOST_TEST(before < 16u);
+  // The journalled points and their wall times: a resume that re-ran them would time them anew.
+  std::map<int, std::string> journalled;
+  {
+    const auto lines = Lines(Slurp(journal));
+    for (std::size_t k = 1; k < lines.size(); ++k) {
+      const auto j = nlohmann::json::parse(lines[k], nullptr, false);
+      if (!j.is_discarded()) journalled[j.at("index").get<int>()] = fmt::format("{:.6f}", j.at("wall_s").get<double>());
+    }
+  }
+  BOOST_REQUIRE(!journalled.empty());
   // A torn last line, as a kill in the middle of a write would leave.
   std::ofstream(journal, std::ios::app) << R"({"index":15,"status":"ok","cells":["15","pro)";
   // Without --resume the interrupted sweep is not silently discarded.
   const Run refused = Concord("sweep " + spec.string() + " --out " + cut.string());
   BOOST_TEST(refused.code == 2);
   BOOST_TEST(refused.err.find("--resume") != std::string::npos, refused.err);
+  // A journal of another sweep is refused (README: exit 2), and left as it was.
+  std::string other_text = kLonger;
+  other_text.replace(other_text.find("horizon: 10"), 11, "horizon: 11");
+  const std::string journal_before = Slurp(journal);
+  const Run other = Concord("sweep " + Spec("longer-other", other_text).string() + " --out " + cut.string() + " --resume");
+  BOOST_TEST(other.code == 2, other.err);
+  BOOST_TEST(other.err.find("is not of this spec") != std::string::npos, other.err);
+  BOOST_TEST(Slurp(journal) == journal_before);
   const Run resumed = Concord("sweep " + spec.string() + " --out " + cut.string() + " --resume --jobs 2");
   BOOST_REQUIRE_MESSAGE(resumed.code == 0, resumed.err);
+  // only the missing points ran: the journalled ones keep their journalled wall times, and the
+  // sweep says how many it ran
+  int kept = 0;
+  for (const auto& row : ReadCsv(cut / "timings.csv")) {
+    const auto it = journalled.find(std::stoi(row.at("index")));
+    if (it == journalled.end()) continue;
+    BOOST_TEST(row.at("wall_s") == it->second, "point " << it->first << " ran again");
+    ++kept;
+  }
+  BOOST_TEST(kept == static_cast<int>(journalled.size()));
+  const std::string said = fmt::format("16 points ({} to run, {} done before)", 16 - journalled.size(), journalled.size());
+  BOOST_TEST(resumed.err.find(said) != std::string::npos, resumed.err << " lacks " << said);
   BOOST_TEST(Slurp(cut / "results.csv") == Slurp(whole / "results.csv"));
   BOOST_TEST(Slurp(cut / "results.jsonl") == Slurp(whole / "results.jsonl"));
   BOOST_TEST(!fs::exists(journal.parent_path()), "the journal folder is removed once the outputs are in place");
 }
 
-BOOST_AUTO_TEST_CASE(mpirun_with_2_ranks_gives_the_local_results) {
-  if (Shell("command -v mpirun").code != 0) {
-    BOOST_TEST_MESSAGE("SKIPPED: mpirun is not installed (scripts/setup.sh installs openmpi-bin)");
-    return;
-  }
-  const Run version = Concord("--version");
-  const fs::path spec = Spec("mpi", kSmall);
-  const fs::path local = Scratch() / "mpi-local", dist = Scratch() / "mpi-2ranks";
-  const Run r1 = Concord("sweep " + spec.string() + " --out " + local.string() + " --no-plots");
-  BOOST_REQUIRE_MESSAGE(r1.code == 0, r1.err);
-  const std::string root = geteuid() == 0 ? " --allow-run-as-root" : "";
-  const Run r2 = Shell("OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun" + root + " --oversubscribe -np 2 " +
-                       kConcord + " sweep " + spec.string() + " --out " + dist.string() + " --no-plots --jobs 1");
-  BOOST_REQUIRE_MESSAGE(r2.code == 0, r2.out + r2.err);
-  BOOST_TEST(Slurp(local / "results.csv") == Slurp(dist / "results.csv"));
-  const auto doc = nlohmann::json::parse(Slurp(dist / "sweep.json"));
-  BOOST_TEST(doc["options"]["ranks"] == 2, "not distributed: " << doc["options"]);
-  // Both ranks computed points.
-  bool rank1 = false;
-  for (const auto& l : Lines(Slurp(dist / "timings.csv"))) rank1 = rank1 || (l.size() > 2 && l.substr(l.size() - 2) == ",1");
-  BOOST_TEST(rank1, "rank 1 ran no point");
-}
+// The MPI run is tests/studies/test_sweep_mpi.cpp (a skip there is reported as a skip).
 
 BOOST_AUTO_TEST_CASE(a_diverging_point_is_recorded_and_the_sweep_goes_on) {
   // Euler at 0.4 s is unstable for the leader's mass 0.1 (|1 - 0.4 / 0.1| = 3): it blows up. A law.phi

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <map>
 
 #include "lib/model/agent.h"
 #include "lib/model/graph.h"
@@ -102,7 +103,8 @@ BOOST_DATA_TEST_CASE(form8_max_qmin_reaches_the_bound, bdata::make(std::vector<s
   const Agent ag = DoubleIntegratorAgent(1, m);
   const AgentResult r = SynthesizeAgent(1, ag.A, ag.B, Opt(backend, "form8", "max-qmin"));
   BOOST_TEST_INFO(r.message << " " << r.evidence);
-  BOOST_TEST((r.status == Status::kOptimal || r.status == Status::kFeasible));
+  // the supremum 2 / (1 + m^2) is reached (README: max-qmin, the supremum of lambda_min(Q)): optimal
+  BOOST_TEST((r.status == Status::kOptimal), ToString(r.status));
   BOOST_TEST(r.certificate.passed);
   BOOST_TEST(r.objective <= 2.0 / (1 + m * m) + 1e-9);
   BOOST_TEST(Rel(r.objective, 2.0 / (1 + m * m)) < 1e-4, backend << ": " << r.objective);
@@ -172,12 +174,20 @@ BOOST_AUTO_TEST_CASE(certificate_rejects_a_perturbed_P) {
 
 BOOST_AUTO_TEST_CASE(every_objective_on_a_paper_robot) {
   const Agent ag = DoubleIntegratorAgent(3, 2.0);
+  // The one status the README states for each (form, objective): feasible is a feasibility problem
+  // (no optimum to claim); proof max-rate is unbounded (eta grows like sqrt(q) along the Riccati
+  // solutions); proof min-cond's infimum 1 is not attained (feasible, with evidence); the rest optimal.
+  const std::map<std::pair<std::string, std::string>, Status> expected = {
+      {{"form8", "feasible"}, Status::kFeasible},  {{"form8", "max-rate"}, Status::kOptimal},
+      {{"form8", "min-trace"}, Status::kOptimal},  {{"form8", "min-cond"}, Status::kOptimal},
+      {{"proof", "feasible"}, Status::kFeasible},  {{"proof", "max-rate"}, Status::kUnbounded},
+      {{"proof", "min-trace"}, Status::kOptimal},  {{"proof", "min-cond"}, Status::kFeasible}};
   for (const std::string form : {"form8", "proof"})
     for (const std::string obj : {"feasible", "max-rate", "min-trace", "min-cond"}) {
       const double q = form == "form8" ? 0.2 : 1.0;  // form8's supremum here is 0.4
       const AgentResult r = SynthesizeAgent(3, ag.A, ag.B, Opt("ipopt", form, obj, q));
       BOOST_TEST_INFO(form << " " << obj << ": " << r.status << " " << r.message << " " << r.evidence);
-      BOOST_TEST((r.status == Status::kOptimal || r.status == Status::kFeasible || r.status == Status::kUnbounded));
+      BOOST_TEST((r.status == expected.at({form, obj})), ToString(r.status) << " vs " << ToString(expected.at({form, obj})));
       if (r.status != Status::kUnbounded) BOOST_TEST(r.certificate.passed);
     }
 }
