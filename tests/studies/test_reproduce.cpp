@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/concord_cli.h"
+#include "../common/linear_robot1.h"
+#include "../common/self_contained.h"
 
 using namespace concord_test;
 
@@ -72,7 +74,9 @@ void CheckAgainstAnswers(const Answers& a, const std::string& stem) {
   if (std::getenv("CONCORD_UPDATE_ANSWERS")) {
     std::ofstream(kAnswers / (stem + ".csv")) << a.values;
     std::ofstream(kAnswers / (stem + "_claims.csv")) << a.claims;
-    BOOST_TEST_MESSAGE("answer files rewritten: " << stem);
+    // rewritten, not compared: the test fails so that an update run can never be green
+    BOOST_ERROR("answer files rewritten (nothing compared): " << stem << "; review the diff, then rerun without "
+                "CONCORD_UPDATE_ANSWERS");
     return;
   }
   CompareValues(a.values, kAnswers / (stem + ".csv"));
@@ -126,13 +130,6 @@ BOOST_AUTO_TEST_CASE(table2_on_a_shortened_horizon_matches_its_answer_file) {
   BOOST_TEST(Slurp(out / "index.html").find("<table class=\"paper-table\" id=\"table2\">") != std::string::npos);
 }
 
-// Nothing in a page is fetched from elsewhere: no external src, href, url() or import (SVG's
-// xmlns attribute names a namespace, it fetches nothing).
-void ExpectSelfContained(const std::string& html) {
-  for (const char* bad : {"src=\"http", "href=\"http", "url(http", "@import", "<script src", "<link "})
-    BOOST_TEST(html.find(bad) == std::string::npos, "found " << bad);
-}
-
 BOOST_AUTO_TEST_CASE(all_on_a_shortened_horizon_matches_its_answer_file) {
   const fs::path out = Scratch("reproduce", "all");
   const Run r = Reproduce("all --set horizon=60 --out " + out.string());
@@ -174,7 +171,9 @@ BOOST_AUTO_TEST_CASE(all_on_a_shortened_horizon_matches_its_answer_file) {
   BOOST_TEST(doc["verification"]["checks"].get<int>() > 0);
   const std::string html = Slurp(out / "index.html");
   BOOST_TEST(html.find("href=\"verify/report.html\"") != std::string::npos);
-  ExpectSelfContained(html);
+  // self-contained (README): nothing fetched, every link to a file inside DIR (tests/common/self_contained.h)
+  ExpectSelfContained(html, out);
+  ExpectSelfContained(Slurp(out / "verify/report.html"), out / "verify");
   BOOST_TEST(html.find("<figure class=\"plot\" id=\"fig13b_vx\"><svg") != std::string::npos);
 
   // The assumptions list the isolation threshold the runs used.
@@ -182,6 +181,76 @@ BOOST_AUTO_TEST_CASE(all_on_a_shortened_horizon_matches_its_answer_file) {
   for (const auto& a : doc["assumptions"])
     if (a["key"] == "isolation.threshold") threshold = a.contains("value_per_run") || a.contains("value");
   BOOST_TEST(threshold);
+}
+
+// One answer row anchored outside concord: table2's "none/low" robot 1 over 0..60 s, a linear
+// closed loop (tests/common/linear_robot1.h): ISE by Van Loan, IAE by the trapezoid rule on the
+// exact states every 1e-4 s (its error is far below the answer's 1e-6). The fault of robot 1 at
+// low severity: (0, 0, 2, -2) on [30, 50), no noise.
+BOOST_AUTO_TEST_CASE(an_answer_row_is_anchored_by_a_closed_form) {
+  const Robot1Integrals x = LinearRobot1(
+      {{0, 30, Eigen::Vector4d::Zero()}, {30, 50, Eigen::Vector4d(0, 0, 2, -2)}, {50, 60, Eigen::Vector4d::Zero()}});
+  bool seen = false;
+  for (const char* file : {"reproduce_table2_h60.csv", "reproduce_all_h60.csv"})
+    for (const auto& row : ReadCsv(kAnswers / file))
+      if (row.at("table") == "table2" && row.at("case") == "none/low" && row.at("robot") == "1") {
+        seen = true;
+        BOOST_TEST(std::abs(std::stod(row.at("ise")) - x.ise_v) <= 1e-6 * x.ise_v,
+                   file << ": ISE " << row.at("ise") << " vs " << x.ise_v);
+        BOOST_TEST(std::abs(std::stod(row.at("iae")) - x.iae_v) <= 1e-6 * x.iae_v,
+                   file << ": IAE " << row.at("iae") << " vs " << x.iae_v);
+      }
+  BOOST_TEST(seen);
+}
+
+// `reproduce table3` alone runs only Table 3's cases (README): its rows are those of the `all` answer
+// file, and neither table2's files nor the verification (all only) are written.
+BOOST_AUTO_TEST_CASE(table3_alone_matches_the_table3_rows_of_all) {
+  const fs::path out = Scratch("reproduce", "table3");
+  const Run r = Reproduce("table3 --no-plots --set horizon=60 --out " + out.string());
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  std::string want = "table,case,robot,ise,iae\n";
+  for (const auto& row : ReadCsv(kAnswers / "reproduce_all_h60.csv"))
+    if (row.at("table") == "table3")
+      want += "table3," + row.at("case") + "," + row.at("robot") + "," + row.at("ise") + "," + row.at("iae") + "\n";
+  const fs::path answer = fs::temp_directory_path() / "concord_test_reproduce" / "table3_of_all.csv";
+  fs::create_directories(answer.parent_path());
+  std::ofstream(answer) << want;
+  CompareValues(Collect(out, {"table3"}).values, answer);
+  for (const char* f : {"table3.csv", "table3.json", "table3.txt", "claims.json", "reproduce.json", "index.html"})
+    BOOST_TEST(fs::exists(out / f), f);
+  for (const char* f : {"table2.csv", "verify"}) BOOST_TEST(!fs::exists(out / f), f);
+  // only Table 3's runs: its "before isolation" row is the proposed law at low severity
+  std::set<std::string> runs;
+  for (const auto& e : fs::directory_iterator(out / "runs")) runs.insert(e.path().filename().string());
+  BOOST_TEST((runs == std::set<std::string>{"proposed-low", "isolation-fig3", "isolation-fig14",
+                                            "isolation-fig3-stopped-broadcast"}));
+  ExpectSelfContained(Slurp(out / "index.html"), out);
+}
+
+// `reproduce figures` alone: every figure with its data and script, no verification.
+BOOST_AUTO_TEST_CASE(figures_alone_writes_every_figure) {
+  const fs::path out = Scratch("reproduce", "figures");
+  const Run r = Reproduce("figures --set horizon=60 --out " + out.string());
+  BOOST_TEST_REQUIRE(r.code == 0, r.err);
+  const auto doc = nlohmann::json::parse(Slurp(out / "reproduce.json"));
+  BOOST_TEST_REQUIRE(doc["figures"].size() >= 13u);
+  for (const auto& f : doc["figures"]) {
+    const std::string name = f["name"];
+    BOOST_TEST(fs::file_size(out / "figures" / (name + ".svg")) > 1000u, name);
+    if (name.find("topology") == std::string::npos && name.find("graph") == std::string::npos)
+      BOOST_TEST((fs::exists(out / "figures" / (name + ".dat")) && fs::exists(out / "figures" / (name + ".gp"))), name);
+  }
+  BOOST_TEST(!fs::exists(out / "verify"));
+  ExpectSelfContained(Slurp(out / "index.html"), out);
+}
+
+// Under ctest the answers are compared, never rewritten: CONCORD_UPDATE_ANSWERS set there would
+// make every comparison pass without comparing (CheckAgainstAnswers fails the test after rewriting).
+BOOST_AUTO_TEST_CASE(update_mode_never_passes) {
+  BOOST_TEST(std::getenv("CONCORD_UPDATE_ANSWERS") == nullptr,
+             "CONCORD_UPDATE_ANSWERS is set: the answer files were rewritten, so this run compared nothing "
+             "(review the diff, then run the suite without it)");
 }
 
 BOOST_AUTO_TEST_CASE(bad_input_exits_2_and_writes_nothing) {
