@@ -32,9 +32,10 @@ MASKS = [
 # (glob, cause): numbers may move within 1e-12 relative. Empty until a change needs one.
 NUMERIC = []
 
-# (path, cause): the file may differ; the difference is printed.
+# (path or glob, cause): the file may differ; the difference is printed.
 CHANGED = [
     ("help/stdout", "concord --list added (issue 9): one more line in the top-level help"),
+    ("*/.concord-output", "the marker names its command and version (issue 11: --force reads it by content)"),
 ]
 
 # (case name, cause): the stderr of this error case may be reworded.
@@ -148,7 +149,7 @@ def main(work):
                     if codes[0] == codes[1] and not lost:
                         covered.append(f"{rel}: reworded ({cause})")
                         continue
-            cause = next((c for g, c in CHANGED if rel == g), None)
+            cause = next((c for g, c in CHANGED if rel == g or fnmatch.fnmatch(rel, g)), None)
             if cause:
                 covered.append(f"{rel}: changed ({cause}): {first_difference(a, b)}")
                 continue

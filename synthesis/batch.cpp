@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "solvers/common/errors.h"
+#include "solvers/common/interrupt.h"
 
 namespace concord::synthesis {
 
@@ -42,6 +43,7 @@ std::vector<std::vector<AgentResult>> SynthesizeAgents(const std::vector<AgentPr
     for (std::size_t d; (d = next.fetch_add(1)) < distinct.size();) {
       const std::size_t k = distinct[d];
       try {
+        ThrowIfInterrupted();  // a signal stops the batch between robots (an Ipopt solve runs to its end)
         SynthOptions so = options;
         for (const auto& b : backends) {
           so.backend = b;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "solvers/common/errors.h"
+#include "solvers/common/interrupt.h"
 #include "solvers/ode/backend_support.h"
 #include "solvers/ode/output_grid.h"
 #include "solvers/ode/root_tracker.h"
@@ -204,6 +205,7 @@ RunLoop::PieceEnd RunLoop::RunSegment(double ta, double tb) {
       return Fail(IntegratorStatus::kTooMuchWork,
                   TooMuchWorkMessage(options_.name, options_.max_steps, t1_, result_.t_reached));
     }
+    ThrowIfInterrupted();  // a signal's stop request unwinds the whole command (Interrupted)
     if (cancel && cancel->load(std::memory_order_relaxed)) {
       return Fail(IntegratorStatus::kCancelled,
                   options_.name + ": cancelled at t = " + FormatTime(result_.t_reached));

@@ -127,7 +127,9 @@ class Driver {
   void AddTimeEvents(const TimeEventSource& source) { sources_.push_back(&source); }
   // Without a handler the run stops, kOk, at the first event (as Integrate does).
   void SetEventHandler(EventHandler* handler) { handler_ = handler; }
-  // Raised (from any thread): the run stops before its next step with kCancelled.
+  // Raised (from any thread): the run stops before its next step with kCancelled. A process-wide
+  // stop request (solvers/common/interrupt.h, raised by SIGINT/SIGTERM) is checked at the same
+  // place and throws Interrupted instead: the command unwinds rather than reporting a result.
   void SetCancelFlag(const std::atomic<bool>* flag) { cancel_ = flag; }
   // At most this many handled events in a run (then kTooMuchWork).
   void SetMaxEvents(long max_events) { max_events_ = max_events; }

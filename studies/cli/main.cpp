@@ -1,5 +1,6 @@
 // concord: parse options, call one Run function per subcommand, map errors to exit codes. The
 // names the help offers (laws, integrators, forms, objectives, backends) come from the registries.
+#include <csignal>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -8,9 +9,12 @@
 
 #include "lib/laws/registry.h"
 #include "solvers/common/errors.h"
+#include "solvers/common/interrupt.h"
 #include "solvers/common/names.h"
 #include "solvers/ode/integrator.h"
 #include "studies/commands/commands.h"
+#include "studies/common/interrupt.h"
+#include "studies/common/output_dir.h"
 #include "synthesis/enums.h"
 #include "synthesis/request.h"
 
@@ -160,6 +164,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  concord::InstallInterruptHandlers();
   try {
     if (version) {
       std::cout << concord::VersionText();
@@ -170,6 +175,13 @@ int main(int argc, char** argv) {
       if (*c.app) return c.run();
     std::cout << app.help();
     return 2;
+  } catch (const concord::Interrupted& e) {  // the stack unwound: no DIR, no temporary folder
+    std::cerr << "concord: stopped by " << (e.signal() == SIGINT ? "SIGINT" : "SIGTERM")
+              << ": no output was written (a sweep keeps its journal: --resume continues it)\n";
+    return e.exit_code();
+  } catch (const concord::IoError& e) {
+    std::cerr << "concord: error: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     const int code = concord::ExitCode(e);
     std::cerr << (code == 2 ? "concord: error: " : "concord: internal error: ") << e.what() << "\n";

@@ -134,7 +134,7 @@ int RunReproduce(const ReproduceOptions& o) {
   // Every run's scenario is validated before anything is written.
   Study st = PlanStudy(ParseStudyScope(o.what), base, o.sets);
   RequireGnuplot(o, st);
-  OutputDir out(o.out, o.force);
+  OutputDir out(o.out, o.force, "reproduce");
   const int failed = RunAndWriteRuns(st, out, o.plots);
   ReproduceIndex x;
   x.study = &st;

@@ -60,7 +60,7 @@ int RunSimulate(const SimulateOptions& o) {
   const Scenario s = LoadCommandScenario(o.scenario, o.sets, o.gains);
   if (o.plots && !GnuplotAvailable())
     throw InputError("--plots", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox); pass --no-plots to skip plots");
-  OutputDir out(o.out, o.force);
+  OutputDir out(o.out, o.force, "simulate");
   for (const auto& w : s.warnings) std::cerr << "concord: warning: " << w << "\n";
   // The trajectory file is written while the run integrates; the rest once it is done.
   StreamedOutputs files(out.path(), s, o.plots);

@@ -136,7 +136,7 @@ int WriteOutputs(const Cluster& cluster, const SweepOptions& o, const SweepPlan&
     entries.push_back(e);
     results.push_back(e.result);
   }
-  OutputDir out(o.out, o.force);
+  OutputDir out(o.out, o.force, "sweep");
   const SweepTotals totals = WriteSweepResults(out.path(), plan.columns, entries);
   const fs::path robots = journal.partial / "robots";
   if (RobotFiles(plan.spec, plan.base.followers()) && fs::exists(robots)) fs::rename(robots, out / "robots");

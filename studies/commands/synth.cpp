@@ -193,7 +193,7 @@ int RunSynth(const SynthCommandOptions& o) {
   const synthesis::ResolvedRequest request = synthesis::ResolveRequest(
       {o.form, o.objective, o.qmin, o.epsilon, o.normalise, o.backend, o.algorithm, o.gain_convention}, {});
   const std::vector<int> robots = CheckedRobots(s, o);
-  OutputDir out(o.out, o.force);
+  OutputDir out(o.out, o.force, "synth");
 
   GainsOut g{s.gains, {}};  // robots not synthesised keep the scenario's gains
   g.gains.convention = o.gain_convention;

@@ -138,7 +138,7 @@ int RunVerify(const VerifyOptions& o) {
   const Scenario s = LoadCommandScenario(o.scenario, o.sets, o.gains);
   if (!GnuplotAvailable())
     throw InputError("verify", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox): the report needs it");
-  OutputDir out(o.out, o.force);
+  OutputDir out(o.out, o.force, "verify");
   std::cout << fmt::format("verify: {} with gains {}\n", o.scenario, s.gains_file);
   const nlohmann::json options = {
       {"strict", o.strict}, {"gains", o.gains.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.gains)}};

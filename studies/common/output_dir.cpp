@@ -1,13 +1,20 @@
 #include "studies/common/output_dir.h"
 
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
-#include <stdexcept>
+#include <regex>
+#include <sstream>
 
 #include <fmt/format.h>
 
 #include "solvers/common/errors.h"
+#include "solvers/common/interrupt.h"
+#include "studies/common/common.h"
 
 namespace concord {
 
@@ -15,13 +22,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Every output folder carries this file, so --force only ever replaces concord's own outputs.
-constexpr const char* kMarker = ".concord-output";
+// The marker's first line, the same in every version; older versions wrote only this line.
+constexpr const char* kMagic = "This folder was written by concord; --force may replace it.";
+// The second line of this version's marker.
+const std::regex kMarkerDetail(R"(concord\.output/1 command=[a-z]* version=[0-9A-Za-z.+-]+)");
+// A temporary folder of a run: ".NAME.tmp-PID" (being written) or ".NAME.old-PID" (a forced DIR
+// moved aside while its replacement is renamed in).
+const std::regex kTemporary(R"(\..+\.(tmp|old)-([0-9]{1,9}))");
 
-// The closest folder on the way to p that exists.
+// The closest path on the way to p that is there (a folder, a file or a link, even dangling).
 fs::path ExistingAncestor(fs::path p) {
   std::error_code ec;
-  while (!p.empty() && !fs::exists(p, ec)) p = p.parent_path();
+  while (!p.empty() && fs::symlink_status(p, ec).type() == fs::file_type::not_found) p = p.parent_path();
   return p.empty() ? fs::current_path() : p;
 }
 
@@ -32,37 +44,110 @@ bool Contains(const fs::path& outer, const fs::path& inner) {
   return true;
 }
 
+// The folder DIR names, without resolving DIR itself: a symbolic link at DIR is refused, not followed.
+fs::path Resolve(const std::string& dir) {
+  fs::path abs = fs::absolute(fs::path(dir)).lexically_normal();
+  if (abs.filename().empty()) abs = abs.parent_path();
+  std::error_code ec;
+  fs::path parent = fs::weakly_canonical(abs.parent_path(), ec);
+  if (ec) parent = abs.parent_path();
+  return abs.filename().empty() ? parent : parent / abs.filename();
+}
+
+std::string LinkTarget(const fs::path& p) {
+  std::error_code ec;
+  const fs::path t = fs::read_symlink(p, ec);
+  const bool there = fs::exists(p, ec);
+  return fmt::format("{}{}", t.string(), there ? "" : ", which does not exist");
+}
+
+// DIR as it is now, refused when --force may not replace it.
+void CheckExisting(const fs::path& dir, const std::string& flag, bool force) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(dir, ec);
+  if (st.type() == fs::file_type::not_found) return;
+  if (st.type() == fs::file_type::symlink)
+    throw InputError(flag, "", fmt::format("{} is a symbolic link (to {}); give the output folder's own path",
+                                           dir.string(), LinkTarget(dir)));
+  if (st.type() != fs::file_type::directory)
+    throw InputError(flag, "", fmt::format("{} exists and is not a folder", dir.string()));
+  if (!force) throw InputError(flag, "", "the folder exists; pass --force to replace it");
+  if (Contains(dir, fs::current_path()))
+    throw InputError(flag, "", "refusing to replace a folder that holds the working folder");
+  if (fs::is_empty(dir, ec)) return;
+  const std::string why = WhyNotConcordOutput(dir);
+  if (!why.empty())
+    throw InputError(flag, "", fmt::format("{} is not a concord output ({}); --force replaces only concord's own "
+                                           "outputs", dir.string(), why));
+}
+
+// Where the temporary folder goes (DIR's parent, or its closest existing ancestor), checked.
+fs::path TemporaryHome(const fs::path& dir, const std::string& flag) {
+  const fs::path home = ExistingAncestor(dir.parent_path());
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(home, ec);
+  if (st.type() == fs::file_type::symlink && !fs::exists(home, ec))
+    throw InputError(flag, "", fmt::format("{} is a symbolic link to {}", home.string(), LinkTarget(home)));
+  if (!fs::is_directory(home, ec)) throw InputError(flag, "", fmt::format("{} is not a folder", home.string()));
+  if (access(home.c_str(), W_OK | X_OK) != 0)
+    throw InputError(flag, "", fmt::format("the folder {} is not writable", home.string()));
+  return home;
+}
+
+bool ProcessIsGone(long pid) { return pid != getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH; }
+
 }  // namespace
 
-OutputDir::OutputDir(const std::string& dir, bool force) : force_(force) {
-  if (dir.empty()) throw InputError("--out", "", "an output folder is required");
-  const std::string flag = "--out " + dir;
+std::string OutputMarkerText(const std::string& command) {
+  return fmt::format("{}\nconcord.output/1 command={} version={}\n", kMagic, command, ConcordVersion());
+}
+
+std::string WhyNotConcordOutput(const fs::path& dir) {
+  const fs::path marker = dir / kOutputMarker;
   std::error_code ec;
-  dir_ = fs::weakly_canonical(fs::absolute(fs::path(dir)), ec).lexically_normal();
-  if (ec) dir_ = fs::absolute(fs::path(dir)).lexically_normal();
-  if (dir_.filename().empty()) dir_ = dir_.parent_path();
-  if (dir_ == dir_.root_path()) throw InputError(flag, "", "refusing to write into the root folder");
-  if (fs::exists(dir_, ec)) {
-    if (!fs::is_directory(dir_, ec)) throw InputError(flag, "", "exists and is not a folder");
-    if (!force) throw InputError(flag, "", "the folder exists; pass --force to replace it");
-    if (Contains(dir_, fs::current_path()))
-      throw InputError(flag, "", "refusing to replace a folder that holds the working folder");
-    const bool empty = fs::is_empty(dir_, ec);
-    if (!empty && !fs::exists(dir_ / kMarker, ec))
-      throw InputError(flag, "", fmt::format("the folder exists and is not a concord output (no {}); "
-                                             "--force replaces only concord's own outputs", kMarker));
+  const fs::file_status st = fs::symlink_status(marker, ec);
+  if (st.type() == fs::file_type::not_found) return fmt::format("no {}", kOutputMarker);
+  if (st.type() != fs::file_type::regular) return fmt::format("its {} is not a regular file", kOutputMarker);
+  if (fs::file_size(marker, ec) > 4096) return fmt::format("its {} is not concord's", kOutputMarker);
+  std::ifstream in(marker, std::ios::binary);
+  std::string magic, detail, rest;
+  const bool has_magic = static_cast<bool>(std::getline(in, magic)) && magic == kMagic && !in.eof();
+  const bool legacy = has_magic && !std::getline(in, detail);
+  const bool current = has_magic && !legacy && !in.eof() && std::regex_match(detail, kMarkerDetail) &&
+                       !std::getline(in, rest);
+  return legacy || current ? "" : fmt::format("its {} is not concord's", kOutputMarker);
+}
+
+void RemoveDeadTemporaries(const fs::path& folder) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (!std::regex_match(name, m, kTemporary)) continue;
+    if (fs::symlink_status(e.path(), ec).type() != fs::file_type::directory) continue;
+    if (!ProcessIsGone(std::stol(m[2].str()))) continue;
+    // Only concord's: one with its marker, or empty (killed before the marker was written).
+    if (!fs::is_empty(e.path(), ec) && !WhyNotConcordOutput(e.path()).empty()) continue;
+    fs::remove_all(e.path(), ec);
   }
+}
+
+OutputDir::OutputDir(const std::string& dir, bool force, const std::string& command) : force_(force) {
+  if (dir.empty()) throw InputError("--out", "", "an output folder is required (the path is empty)");
+  const std::string flag = "--out " + dir;
+  dir_ = Resolve(dir);
+  if (dir_ == dir_.root_path()) throw InputError(flag, "", "refusing to write into the root folder");
+  CheckExisting(dir_, flag, force);
   // The temporary folder sits beside DIR, or in DIR's closest existing ancestor until Commit
   // creates the missing folders: a failed run leaves no new folder behind.
-  const fs::path home = ExistingAncestor(dir_.parent_path());
-  if (!fs::is_directory(home, ec)) throw InputError(flag, "", fmt::format("{} is not a folder", home.string()));
-  if (access(home.c_str(), W_OK) != 0)
-    throw InputError(flag, "", fmt::format("the folder {} is not writable", home.string()));
+  const fs::path home = TemporaryHome(dir_, flag);
+  RemoveDeadTemporaries(home);
   tmp_ = home / fmt::format(".{}.tmp-{}", dir_.filename().string(), getpid());
+  std::error_code ec;
   fs::remove_all(tmp_, ec);
   fs::create_directory(tmp_, ec);
   if (ec) throw InputError(flag, "", fmt::format("cannot create {}: {}", tmp_.string(), ec.message()));
-  std::ofstream(tmp_ / kMarker) << "This folder was written by concord; --force may replace it.\n";
+  WriteText(tmp_ / kOutputMarker, OutputMarkerText(command));
 }
 
 OutputDir::~OutputDir() {
@@ -73,25 +158,36 @@ OutputDir::~OutputDir() {
 }
 
 void OutputDir::Commit() {
+  ThrowIfInterrupted();
   std::error_code ec;
-  if (fs::exists(dir_, ec)) {
-    if (!force_) throw std::runtime_error(dir_.string() + " appeared while running; not replaced");
-    fs::remove_all(dir_, ec);
-    if (ec) throw std::runtime_error("cannot remove " + dir_.string() + ": " + ec.message());
+  // A forced DIR is moved aside, the new one renamed in, then the old removed: DIR is at every
+  // moment either the old output or the new one (a kill in between leaves .NAME.old-PID, which
+  // the next command removes).
+  fs::path aside;
+  if (fs::symlink_status(dir_, ec).type() != fs::file_type::not_found) {
+    if (!force_) throw IoError(dir_.string() + " appeared while running; not replaced");
+    const bool empty = fs::is_directory(fs::symlink_status(dir_, ec)) && fs::is_empty(dir_, ec);
+    if (!empty && !WhyNotConcordOutput(dir_).empty())
+      throw IoError(dir_.string() + " changed while running and is no longer a concord output; not replaced");
+    aside = tmp_.parent_path() / fmt::format(".{}.old-{}", dir_.filename().string(), getpid());
+    fs::remove_all(aside, ec);
+    fs::rename(dir_, aside, ec);
+    if (ec) throw IoError("cannot move " + dir_.string() + " aside: " + ec.message());
   }
   fs::create_directories(dir_.parent_path(), ec);
-  if (ec) throw std::runtime_error("cannot create " + dir_.parent_path().string() + ": " + ec.message());
+  if (ec) throw IoError("cannot create " + dir_.parent_path().string() + ": " + ec.message());
   fs::rename(tmp_, dir_, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp_.string() + " to " + dir_.string() + ": " + ec.message());
+  if (ec) throw IoError("cannot rename " + tmp_.string() + " to " + dir_.string() + ": " + ec.message());
   committed_ = true;
+  if (!aside.empty()) fs::remove_all(aside, ec);
 }
 
 void WriteText(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary);
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  if (!out) throw IoError(fmt::format("cannot write {}: {}", file.string(), std::strerror(errno)));
   out << text;
   out.close();
-  if (!out) throw std::runtime_error("failed writing " + file.string());
+  if (!out) throw IoError(fmt::format("cannot write {}: {}", file.string(), std::strerror(errno)));
 }
 
 }  // namespace concord

@@ -1,16 +1,28 @@
 // Outputs are written to a temporary folder beside DIR and renamed into place when complete, so
-// a failed or interrupted command leaves no half-written DIR.
+// a failed, interrupted or killed command leaves no half-written DIR (docs/design.md, "Outputs").
 #pragma once
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 namespace concord {
 
+// Writing an output failed (a full disk, a file size limit, a vanished folder); the message names
+// the file. Neither the input's fault nor a bug: the CLI exits 1 (studies/cli/main.cpp).
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class OutputDir {
  public:
-  // Throws InputError when DIR exists (without force) or its parent cannot be written.
-  OutputDir(const std::string& dir, bool force);
+  // Checks DIR before any work and prepares the temporary folder; InputError (exit 2) naming the
+  // path when DIR is empty, a symbolic link, a file, an existing folder without force, a folder
+  // that is not concord's own with force, or below a file or an unwritable folder. Missing parent
+  // folders are created by Commit only. Removes the temporary folders of dead runs beside it.
+  // command: named in the folder's marker.
+  OutputDir(const std::string& dir, bool force, const std::string& command = "");
   ~OutputDir();  // removes the temporary folder unless committed
   OutputDir(const OutputDir&) = delete;
   OutputDir& operator=(const OutputDir&) = delete;
@@ -18,6 +30,8 @@ class OutputDir {
   const std::filesystem::path& path() const { return tmp_; }  // write here
   const std::filesystem::path& final_path() const { return dir_; }
   std::filesystem::path operator/(const std::string& name) const { return tmp_ / name; }
+  // Renames the temporary folder into place (replacing a forced DIR). Throws Interrupted when a
+  // signal asked to stop first, so an interrupted run never publishes DIR.
   void Commit();
 
  private:
@@ -25,7 +39,18 @@ class OutputDir {
   bool force_ = false, committed_ = false;
 };
 
-// Writes text to a file; throws std::runtime_error on failure.
+// The marker file every output folder holds, and its text for a command.
+inline constexpr const char* kOutputMarker = ".concord-output";
+std::string OutputMarkerText(const std::string& command);
+// Empty when dir holds concord's marker: a regular file (not a symbolic link) whose text is one
+// concord writes (this version's, or the one line of versions before the marker named its
+// command). Otherwise why not, for the message.
+std::string WhyNotConcordOutput(const std::filesystem::path& dir);
+// Removes, in folder, the temporary folders (".NAME.tmp-PID", ".NAME.old-PID") of concord
+// processes that are no longer running on this machine; a live run's folder is kept.
+void RemoveDeadTemporaries(const std::filesystem::path& folder);
+
+// Writes text to a file; throws IoError (exit 1) naming the file on failure.
 void WriteText(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace concord

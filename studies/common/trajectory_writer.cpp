@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "lib/network/state_layout.h"
+#include "studies/common/output_dir.h"
 #include "studies/common/common.h"
 #include "studies/common/trajectory_hdf5.h"
 
@@ -96,7 +97,7 @@ class CsvWriter final : public TrajectoryWriter {
  public:
   CsvWriter(const std::filesystem::path& file, const Scenario& s)
       : path_(file), s_(s), file_(std::fopen(file.c_str(), "wb")) {
-    if (!file_) throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+    if (!file_) throw IoError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
   }
   ~CsvWriter() override {
     try {
@@ -132,14 +133,14 @@ class CsvWriter final : public TrajectoryWriter {
     const bool failed = std::ferror(file_) != 0;
     const bool closed = std::fclose(file_) == 0;
     file_ = nullptr;
-    if (failed || !closed) throw std::runtime_error("cannot write " + path_.string());
+    if (failed || !closed) throw IoError("cannot write " + path_.string());
   }
 
  private:
   static constexpr std::size_t kFlushBytes = 1 << 20;
   void Flush() {
     if (buf_.size() && std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size())
-      throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+      throw IoError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
     buf_.clear();
   }
 

@@ -1,7 +1,6 @@
 #include "studies/sweep/journal.h"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -41,19 +40,35 @@ std::uint64_t Fnv1a(const std::string& text, std::uint64_t h = 14695981039346656
   return h;
 }
 
-// Temporary output folders of killed runs (".NAME.tmp-PID" with no such process) are garbage.
-void RemoveStaleTemporaries(const fs::path& parent, const std::string& name) {
-  std::error_code ec;
-  const std::string prefix = "." + name + ".tmp-";
-  for (const auto& e : fs::directory_iterator(parent, ec)) {
-    const std::string f = e.path().filename().string();
-    if (f.rfind(prefix, 0) != 0) continue;
-    const std::string pid = f.substr(prefix.size());
-    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    if (pid == std::to_string(getpid())) continue;
-    if (::kill(std::stoi(pid), 0) == 0 || errno == EPERM) continue;  // still running
-    fs::remove_all(e.path(), ec);
+// Takes the lock of the journal folder (PARTIAL/lock): a POSIX record lock, which the kernel
+// releases when the process ends however it ends, so a killed sweep never leaves it stale.
+// InputError naming the journal and the holder's process id when another sweep holds it.
+void TakeLock(const fs::path& partial, const std::string& out, JournalLock& lock) {
+  lock.Release();
+  const fs::path file = partial / "lock";
+  lock.fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock.fd < 0)
+    throw InputError("--out " + out, "", fmt::format("cannot open {}: {}", file.string(), std::strerror(errno)));
+  struct flock fl {};
+  fl.l_type = F_WRLCK;
+  fl.l_whence = SEEK_SET;
+  if (::fcntl(lock.fd, F_SETLK, &fl) == 0) {
+    // The process id, for people reading the folder; the message asks the kernel (F_GETLK).
+    const std::string pid = std::to_string(getpid()) + "\n";
+    if (::ftruncate(lock.fd, 0) == 0) {
+      [[maybe_unused]] const ssize_t written = ::pwrite(lock.fd, pid.data(), pid.size(), 0);
+    }
+    return;
   }
+  struct flock who {};
+  who.l_type = F_WRLCK;
+  who.l_whence = SEEK_SET;
+  const long holder = ::fcntl(lock.fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK ? who.l_pid : -1;
+  lock.Release();
+  throw InputError("--out " + out, "",
+                   fmt::format("the sweep journal {} is in use by a running concord sweep (process {}); wait for it "
+                               "to end, or stop it",
+                               (partial / "journal.jsonl").string(), holder < 0 ? std::string("unknown") : std::to_string(holder)));
 }
 
 // Reads an interrupted sweep's journal into journal.done. False when it holds no complete first
@@ -146,11 +161,19 @@ std::optional<JournalEntry> ParseJournalLine(const std::string& line, std::size_
   }
 }
 
+JournalLock::~JournalLock() { Release(); }
+
+void JournalLock::Release() {
+  if (fd >= 0) ::close(fd);  // closing the descriptor drops the record lock
+  fd = -1;
+}
+
 JournalFile::~JournalFile() { Close(); }
 
 void JournalFile::Open(const fs::path& file) {
+  path_ = file;
   fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error(fmt::format("cannot open {}: {}", file.string(), std::strerror(errno)));
+  if (fd_ < 0) throw IoError(fmt::format("cannot open {}: {}", file.string(), std::strerror(errno)));
 }
 
 void JournalFile::Close() {
@@ -164,7 +187,7 @@ void JournalFile::Append(const std::string& line) {
     const ssize_t w = ::write(fd_, line.data() + off, line.size() - off);
     if (w < 0) {
       if (errno == EINTR) continue;
-      throw std::runtime_error(fmt::format("writing the sweep journal: {}", std::strerror(errno)));
+      throw IoError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
     }
     off += static_cast<std::size_t>(w);
   }
@@ -173,19 +196,22 @@ void JournalFile::Append(const std::string& line) {
 
 void OpenSweepJournal(const SweepJournalRequest& req, SweepJournal& journal) {
   {
-    OutputDir probe(req.out, req.force);  // the checks of every command; removed at once
+    OutputDir probe(req.out, req.force, "sweep");  // the checks of every command; removed at once
     journal.final_dir = probe.final_path();
   }
   const fs::path& dir = journal.final_dir;
   journal.partial = dir.parent_path() / fmt::format(".{}.sweep-partial", dir.filename().string());
   const fs::path file = journal.partial / "journal.jsonl";
   std::error_code ec;
+  // A running sweep's journal is never read, replaced or discarded by another.
+  if (fs::is_directory(journal.partial, ec)) TakeLock(journal.partial, req.out, journal.lock);
   if (fs::exists(journal.partial, ec) && !req.resume) {
     if (!req.force)
       throw InputError("--out " + req.out, "",
                        fmt::format("an interrupted sweep of this folder is in {}: pass --resume to continue it, "
                                    "or --force to start over",
                                    journal.partial.string()));
+    journal.lock.Release();
     fs::remove_all(journal.partial, ec);
   }
   const bool fresh = !(req.resume && fs::exists(file, ec) && ReadJournal(file, req, journal));
@@ -193,7 +219,7 @@ void OpenSweepJournal(const SweepJournalRequest& req, SweepJournal& journal) {
   fs::create_directories(journal.partial, ec);
   if (ec)
     throw InputError("--out " + req.out, "", fmt::format("cannot create {}: {}", journal.partial.string(), ec.message()));
-  RemoveStaleTemporaries(dir.parent_path(), dir.filename().string());
+  if (journal.lock.fd < 0) TakeLock(journal.partial, req.out, journal.lock);
   journal.file.Open(file);
   if (fresh) {
     fs::resize_file(file, 0, ec);

@@ -50,6 +50,17 @@ class JournalFile {
 
  private:
   int fd_ = -1;
+  std::filesystem::path path_;  // named when a write fails
+};
+
+// The journal folder's lock, held while the sweep runs (a second sweep of the same DIR is refused).
+struct JournalLock {
+  JournalLock() = default;
+  ~JournalLock();
+  JournalLock(const JournalLock&) = delete;
+  JournalLock& operator=(const JournalLock&) = delete;
+  void Release();
+  int fd = -1;
 };
 
 // Where a sweep writes, and what an interrupted run of it left.
@@ -63,11 +74,13 @@ struct SweepJournalRequest {
 struct SweepJournal {
   std::filesystem::path final_dir, partial;
   std::map<int, JournalEntry> done;  // point index -> entry (from a resumed journal)
+  JournalLock lock;                  // PARTIAL/lock, taken before the journal is read
   JournalFile file;
 };
 // Checks DIR as every command does, finds (--resume) or starts the journal and opens it for
-// appending. InputError: DIR refused, an interrupted sweep present without --resume or --force,
-// a journal of another sweep.
+// appending, holding its folder's lock. InputError: DIR refused, the journal in use by a running
+// sweep (its process id named), an interrupted sweep present without --resume or --force, a
+// journal of another sweep.
 void OpenSweepJournal(const SweepJournalRequest& req, SweepJournal& journal);
 
 }  // namespace concord

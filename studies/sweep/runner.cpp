@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 
 #include <fmt/format.h>
+
+#include "solvers/common/interrupt.h"
 
 namespace concord {
 
@@ -27,6 +30,7 @@ namespace {
 void ReceiveRemote(const Cluster& cluster, std::size_t remote, std::size_t ncols, std::size_t npoints,
                    std::mutex& mutex, const SweepResultSink& sink) {
   for (std::size_t k = 0; k < remote; ++k) {
+    ThrowIfInterrupted();
     int from = 0;
     const std::string line = cluster.Receive(&from);
     auto e = ParseJournalLine(line, ncols, npoints);
@@ -52,8 +56,20 @@ void RunShare(const Cluster& cluster, SweepContext& ctx, const SweepShare& share
     else outbox.push_back(line);
   };
   std::atomic<std::size_t> next{0};
+  std::exception_ptr stopped;  // the first worker's exception (an interruption, a journal write)
   auto worker = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < share.mine.size();) on_result(RunSweepPoint(ctx, *share.mine[k]));
+    try {
+      for (std::size_t k; (k = next.fetch_add(1)) < share.mine.size();) {
+        ThrowIfInterrupted();
+        SweepPointResult r = RunSweepPoint(ctx, *share.mine[k]);
+        ThrowIfInterrupted();  // a point that ended with the signal is run again on --resume
+        on_result(r);
+      }
+    } catch (...) {
+      next = share.mine.size();  // the other threads take no further point
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!stopped) stopped = std::current_exception();
+    }
   };
   const int threads = std::max(1, std::min<int>(jobs, static_cast<int>(share.mine.size())));
   std::vector<std::thread> pool;
@@ -61,8 +77,17 @@ void RunShare(const Cluster& cluster, SweepContext& ctx, const SweepShare& share
   if (threads == 1 && !(root && cluster.distributed())) worker();
   else
     for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  if (root && cluster.distributed()) ReceiveRemote(cluster, share.remote, ncols, npoints, mutex, sink);
+  if (root && cluster.distributed()) {
+    try {
+      ReceiveRemote(cluster, share.remote, ncols, npoints, mutex, sink);
+    } catch (...) {  // the threads are joined before it goes on
+      next = share.mine.size();
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!stopped) stopped = std::current_exception();
+    }
+  }
   for (auto& t : pool) t.join();
+  if (stopped) std::rethrow_exception(stopped);
   for (const auto& line : outbox) cluster.Send(line, 0);
   cluster.Barrier();
 }

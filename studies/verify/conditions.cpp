@@ -2,6 +2,7 @@
 
 #include <optional>
 
+#include "solvers/common/interrupt.h"
 #include "studies/verify/checks/eq08_lmi.h"
 
 namespace concord {
@@ -29,8 +30,12 @@ std::vector<Block> Blocks(const std::vector<CheckEntry>& entries) {
   return out;
 }
 
+// Each check of each robot starts only when no signal asked to stop (verify at scale runs long).
 void RunBlock(const Block& b, CheckContext ctx, std::vector<ConditionCheck>& out) {
-  for (auto e = b.first; e != b.second; ++e) e->run(ctx, out);
+  for (auto e = b.first; e != b.second; ++e) {
+    ThrowIfInterrupted();
+    e->run(ctx, out);
+  }
 }
 
 }  // namespace
