@@ -193,7 +193,7 @@ BOOST_AUTO_TEST_CASE(a_sweep_killed_at_seeded_moments_then_resumed_gives_the_sam
   int kills = 0;
   for (int attempt = 0; attempt < 3; ++attempt) {
     // A moment: once this many points are journalled (a few more than the last run kept).
-    const std::size_t at = std::min<std::size_t>(journalled + std::uniform_int_distribution<int>(0, 3)(rng), 13);
+    const std::size_t at = std::min<std::size_t>(journalled + std::uniform_int_distribution<int>(1, 4)(rng), 13);
     std::vector<std::string> a = {"sweep", spec.string(), "--out", cut.string(), "--jobs", "2"};
     if (attempt > 0) a.push_back("--resume");
     const pid_t pid = Start(a, "kills");
@@ -206,6 +206,7 @@ BOOST_AUTO_TEST_CASE(a_sweep_killed_at_seeded_moments_then_resumed_gives_the_sam
     BOOST_TEST(!fs::exists(cut), "a killed sweep left " << cut);
     journalled = concord_test::CountLines(JournalOf(cut)) - 1;
     BOOST_TEST_MESSAGE("killed with " << journalled << " of 16 points journalled");
+    BOOST_TEST(journalled >= at);
   }
   BOOST_TEST(kills == 3);
   const Run resumed = Concord("sweep " + spec.string() + " --out " + cut.string() + " --resume --jobs 2");
