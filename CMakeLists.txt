@@ -35,6 +35,23 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Sanitizers for every concord target (libraries, concord, tests, benches), e.g.
+# -DCONCORD_SANITIZE=address,undefined with CMAKE_BUILD_TYPE=RelWithDebInfo (-O2 -g): the CI's
+# second stage (scripts/run.sh test, docs/reliability.md "Sanitizers"). A finding of undefined
+# behaviour aborts (no recovery), so a test that hits one fails. The archives carry the link
+# flag in their interface, so that code linking them from outside (the installed package's
+# tests, examples/) pulls in the same runtimes.
+set(CONCORD_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (empty: none)")
+if(CONCORD_SANITIZE)
+  set(CONCORD_SANITIZE_COMPILE_FLAGS -fsanitize=${CONCORD_SANITIZE} -fno-omit-frame-pointer)
+  if(CONCORD_SANITIZE MATCHES "undefined")
+    list(APPEND CONCORD_SANITIZE_COMPILE_FLAGS -fno-sanitize-recover=undefined)
+  endif()
+  set(CONCORD_SANITIZE_LINK_FLAGS -fsanitize=${CONCORD_SANITIZE})
+  add_compile_options(${CONCORD_SANITIZE_COMPILE_FLAGS})
+  add_link_options(${CONCORD_SANITIZE_LINK_FLAGS})
+  message(STATUS "concord: sanitizers ${CONCORD_SANITIZE} on every target")
+endif()
 include(GNUInstallDirs)
 include(cmake/concord_library.cmake)
 

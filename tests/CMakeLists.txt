@@ -1,16 +1,41 @@
+# ctest labels beyond the part names: "slow" marks long studies and "bench" benchmarks; the
+# sanitizer stage of scripts/run.sh test runs `ctest -LE "^(bench|slow)$"`, the Release stage all.
+# In a CONCORD_SANITIZE build every test runs with the options of tests/sanitizers/sanitizers.cmake.
+if(CONCORD_SANITIZE)
+  include(sanitizers/sanitizers.cmake)
+endif()
+
 # One Boost.Test executable per test file (shared-library Boost.Test), each registered with ctest.
+# SLOW_CASES: the file's cases decorated with the Boost.Test label "slow" run as a second ctest
+# test, NAME_slow (ctest label slow), and NAME runs the others.
 function(concord_test name source)
-  cmake_parse_arguments(T "" "TIMEOUT" "LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "SLOW_CASES" "TIMEOUT" "LIBS;LABELS" ${ARGN})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${T_LIBS} Boost::unit_test_framework)
   target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
     CONCORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CONCORD_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  add_test(NAME ${name} COMMAND ${name} --log_level=test_suite --report_level=short)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  set(args --log_level=test_suite --report_level=short)
+  if(T_SLOW_CASES)
+    add_test(NAME ${name} COMMAND ${name} ${args} --run_test=!@slow)
+    add_test(NAME ${name}_slow COMMAND ${name} ${args} --run_test=@slow)
+    set_tests_properties(${name}_slow PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS};slow")
+    concord_sanitize_test(${name}_slow)
+  else()
+    add_test(NAME ${name} COMMAND ${name} ${args})
+  endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
+  concord_sanitize_test(${name})
 endfunction()
+if(NOT COMMAND concord_sanitize_test)
+  function(concord_sanitize_test name)
+  endfunction()
+endif()
+
+# Test files with cases labelled "slow" (see concord_test).
+set(CONCORD_TESTS_WITH_SLOW_CASES lib_test_simulation)
 
 # Every tests/<part>/test_*.cpp is a test of that part.
 foreach(part solvers lib synthesis studies scenario)
@@ -26,7 +51,11 @@ foreach(part solvers lib synthesis studies scenario)
   endif()
   foreach(src ${sources})
     get_filename_component(stem ${src} NAME_WE)
-    concord_test(${part}_${stem} ${src} LIBS ${libs} LABELS ${part})
+    set(slow)
+    if("${part}_${stem}" IN_LIST CONCORD_TESTS_WITH_SLOW_CASES)
+      set(slow SLOW_CASES)
+    endif()
+    concord_test(${part}_${stem} ${src} LIBS ${libs} LABELS ${part} ${slow})
     if(part STREQUAL "studies" OR part STREQUAL "scenario")
       add_dependencies(${part}_${stem} concord)  # end-to-end tests run the executable
     endif()

@@ -13,7 +13,7 @@ set_tests_properties(install_package PROPERTIES FIXTURES_SETUP concord_package L
 
 foreach(stem test_package test_docs)
   concord_test(install_${stem} ${stem}.cpp LIBS nlohmann_json::nlohmann_json LABELS install TIMEOUT 300)
-  set_tests_properties(install_${stem} PROPERTIES FIXTURES_REQUIRED concord_package)
+  set_property(TEST install_${stem} APPEND PROPERTY FIXTURES_REQUIRED concord_package)
   # What the fixture installs must exist when the tests run.
   add_dependencies(install_${stem} concord concord_solvers concord_core concord_synthesis concord_studies)
   target_compile_definitions(install_${stem} PRIVATE

@@ -209,6 +209,10 @@ BOOST_AUTO_TEST_CASE(convergence_time_per_phase) {
   BOOST_TEST(*c[1].time == 0.0);
 }
 
+// The two studies at rtol 1e-11 on the full paper scenario take most of this file's time: they
+// carry the Boost.Test label "slow", which tests/CMakeLists.txt runs as lib_test_simulation_slow
+// (ctest label slow), left out of the sanitizer stage of scripts/run.sh test.
+BOOST_TEST_DECORATOR(*boost::unit_test::label("slow"))
 BOOST_DATA_TEST_CASE(paper_scenario_tolerance_convergence,
                      bdata::make(std::vector<std::string>{"dopri5", "cvode-bdf"}), name) {
   // Full paper scenario (proposed law, all faults, noise on): ISE converges as rtol shrinks.
@@ -231,7 +235,7 @@ BOOST_DATA_TEST_CASE(paper_scenario_tolerance_convergence,
   }
 }
 
-BOOST_AUTO_TEST_CASE(backends_agree_on_the_paper_scenario) {
+BOOST_AUTO_TEST_CASE(backends_agree_on_the_paper_scenario, *boost::unit_test::label("slow")) {
   // Every backend on the full paper scenario (proposed law, faults and noise) against CVODE BDF at
   // rtol 1e-11; the bound each must meet follows from its tolerance or step.
   const auto ref_s = LoadScenario(kPaper, {"integrator.name=cvode-bdf", "integrator.rtol=1e-11", "integrator.atol=1e-13"});
