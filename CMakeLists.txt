@@ -36,7 +36,7 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # Sanitizers for every concord target (libraries, concord, tests, benches), e.g.
-# -DCONCORD_SANITIZE=address,undefined with CMAKE_BUILD_TYPE=RelWithDebInfo (-O2 -g): the CI's
+# -DCONCORD_SANITIZE=address,undefined with CMAKE_BUILD_TYPE=RelWithDebInfo (run.sh: -O1 -g1): the CI's
 # second stage (scripts/run.sh test, docs/reliability.md "Sanitizers"). A finding of undefined
 # behaviour aborts (no recovery), so a test that hits one fails. The archives carry the link
 # flag in their interface, so that code linking them from outside (the installed package's

@@ -6,7 +6,7 @@
 #   1. set-up and Release build (scripts/setup.sh) in $CONCORD_BUILD_DIR (default build/);
 #   2. the whole test suite there (ctest);
 #   3. an AddressSanitizer + UndefinedBehaviorSanitizer build (-DCONCORD_SANITIZE=address,undefined,
-#      RelWithDebInfo) in $CONCORD_SANITIZE_BUILD_DIR (default: the build folder's name + "-asan");
+#      -O1 -g1) in $CONCORD_SANITIZE_BUILD_DIR (default: the build folder's name + "-asan");
 #   4. the suite there less the tests labelled bench or slow (docs/reliability.md "Sanitizers").
 # A failing suite does not stop the later stages; the job's exit status is non-zero if any stage
 # failed. A failing build ends the job at once. New stages: a function and one line in
@@ -29,8 +29,9 @@ minutes() { awk -v s="$1" -v e="$(date +%s)" 'BEGIN { printf "%.1f", (e - s) / 6
 setup_and_build() { CONCORD_BUILD_DIR="$build" "$root/scripts/setup.sh"; }
 release_suite() { (cd "$build" && ctest --output-on-failure -j"$jobs"); }
 sanitizer_build() {
+  # -O1 -g1 (line tables): file:line in every report, at less build time than -O2 -g.
   cmake -S "$root" -B "$sanitize_build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        -DCONCORD_SANITIZE=address,undefined >/dev/null &&
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCONCORD_SANITIZE=address,undefined >/dev/null &&
     cmake --build "$sanitize_build" -j"$jobs"
 }
 # The options (ASAN_OPTIONS, LSAN_OPTIONS with tests/sanitizers/lsan.supp, UBSAN_OPTIONS) are

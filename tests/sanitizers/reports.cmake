@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)
 # cmake -DREPORTS=DIR -DMODE=reset|check -P reports.cmake (tests/sanitizers/sanitizers.cmake):
 # reset empties DIR; check fails, printing every report, if any sanitizer wrote one into DIR.
 if(MODE STREQUAL "reset")
