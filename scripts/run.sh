@@ -29,7 +29,7 @@ minutes() { awk -v s="$1" -v e="$(date +%s)" 'BEGIN { printf "%.1f", (e - s) / 6
 setup_and_build() { CONCORD_BUILD_DIR="$build" "$root/scripts/setup.sh"; }
 release_suite() { (cd "$build" && ctest --output-on-failure -j"$jobs"); }
 sanitizer_build() {
-  # -O1 -g1 (line tables): file:line in every report, at less build time than -O2 -g.
+  # -O1 -g1: line tables are all a report needs for file:line, and cost less to build than -g.
   cmake -S "$root" -B "$sanitize_build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCONCORD_SANITIZE=address,undefined >/dev/null &&
     cmake --build "$sanitize_build" -j"$jobs"
