@@ -18,5 +18,7 @@ struct LyapunovSeries {
   std::vector<double> t, V, Vdot;
 };
 LyapunovSeries LyapunovAlong(const Scenario& s, const SimulationResult& r);
+// V and V-dot at the sample at() holds, appended to out (LyapunovAlong is this over the samples).
+void AppendLyapunov(const Scenario& s, const ClosedLoopSamples& at, LyapunovSeries& out);
 
 }  // namespace concord

@@ -213,67 +213,97 @@ std::pair<double, double> SparseNorms(Blocks& b, const Eigen::VectorXd& beta, co
 
 }  // namespace
 
+struct BoundStream::State {
+  const Scenario& s;
+  double qbar_min, loose_tolerance;
+  Blocks b;
+  BoundSeries out;
+  Eigen::VectorXd xi, x, f, cw, cg, beta, g2;
+};
+
+BoundStream::BoundStream(const Scenario& s, const ClosedLoopSamples& at, double qbar_min, int dense_up_to,
+                         double loose_tolerance) {
+  const int n = at.layout().n(), N = at.layout().followers();
+  const int m = at.inputs();
+  state_ = std::unique_ptr<State>(new State{s, qbar_min, loose_tolerance, MakeBlocks(s, at.platoon(), n, m, N, dense_up_to),
+                                            {}, Eigen::VectorXd(n * N), Eigen::VectorXd(n * N), Eigen::VectorXd(n * N),
+                                            Eigen::VectorXd(N), Eigen::VectorXd(N), Eigen::VectorXd(N), Eigen::VectorXd(N)});
+  state_->out.iterative = !state_->b.dense;
+  state_->out.loose_tolerance = state_->b.dense ? 0.0 : loose_tolerance;
+}
+
+BoundStream::~BoundStream() = default;
+
+BoundSeries& BoundStream::series() { return state_->out; }
+
+void BoundStream::Add(const ClosedLoopSamples& at) {
+  const Scenario& s = state_->s;
+  Blocks& b = state_->b;
+  BoundSeries& out = state_->out;
+  const double qbar_min = state_->qbar_min, loose_tolerance = state_->loose_tolerance;
+  Eigen::VectorXd &xi = state_->xi, &x = state_->x, &f = state_->f, &cw = state_->cw, &cg = state_->cg,
+                  &beta = state_->beta, &g2 = state_->g2;
+  const Platoon& platoon = at.platoon();
+  const StateLayout& layout = at.layout();
+  const int n = layout.n(), N = layout.followers();
+  const int m = at.inputs();
+  const int ic = at.coupling(), ib = at.feedback();
+  const double* y = at.y();
+  double cg_f = 0.0, c1_f = 0.0, pf2 = 0.0;  // pf2: |Pbar f|^2 on the sparse path
+  for (int i = 1; i <= N; ++i) {
+    const Agent& a = platoon.followers[i - 1];
+    const Eigen::MatrixXd& P = platoon.gains.robots.at(i).P;
+    for (int j = 0; j < n; ++j) {
+      xi(n * (i - 1) + j) = at.Xi(i, j);
+      x(n * (i - 1) + j) = y[layout.Robot(i, j)];
+    }
+    // f_i: the state derivative less its fault-free part
+    const Eigen::VectorXd fi = Eigen::Map<const Eigen::VectorXd>(at.ydot() + layout.RobotOffset(i), n) -
+                               a.A * Eigen::Map<const Eigen::VectorXd>(y + layout.RobotOffset(i), n) -
+                               a.B * Eigen::Map<const Eigen::VectorXd>(at.u() + m * (i - 1), m);
+    f.segment(n * (i - 1), n) = fi;
+    if (!b.dense) pf2 += (P * fi).squaredNorm();
+    const double* z = y + layout.AdaptiveOffset(i);
+    const double c = ic >= 0 ? z[ic] : 1.0;
+    beta(i - 1) = ib >= 0 ? z[ib] : 1.0;
+    const Eigen::VectorXd xii = xi.segment(n * (i - 1), n);
+    cw(i - 1) = c + xii.dot(P * xii);
+    cg(i - 1) = c - s.lyapunov.gamma1.at(i);
+    cg_f += cg(i - 1) * cg(i - 1);
+    c1_f += (c - 1.0) * (c - 1.0);
+    g2(i - 1) = 1.0 - s.lyapunov.gamma2.at(i) / beta(i - 1);
+  }
+  const double xn = xi.norm();
+  const double Ft = 2.0 * xn * (b.dense ? (b.Pbar * f).norm() : std::sqrt(pf2));
+  const double x0n2 = N * Eigen::Map<const Eigen::VectorXd>(y + layout.Leader(0), n).squaredNorm();
+  const double u0n2 = N * platoon.leader_u.squaredNorm();
+  const double Pi0 = b.pa * b.pa * x0n2 + b.pb * b.pb * u0n2;
+  const double qt = qbar_min * xn * xn;
+  const double pt = 2.0 * b.phi_min * std::sqrt(cg_f) * c1_f;
+  const SampleTerms terms{qt, xn, pt, Ft, Pi0, 2.0 * xn * x.norm()};
+  const auto [mr, step14] = b.dense ? DenseNorms(b, beta, g2, cw, cg, n)
+                                    : SparseNorms(b, beta, g2, cw, cg, n, terms, loose_tolerance, out);
+  const double Rt = 2.0 * xn * mr * x.norm();
+  out.t.push_back(at.t());
+  out.xi_norm2.push_back(xn * xn);
+  out.q_term.push_back(qt);
+  out.phi_term.push_back(pt);
+  out.R.push_back(Rt);
+  out.F.push_back(Ft);
+  out.Pi0.push_back(Pi0);
+  out.margin.push_back(-(-qt + 2.0 * xn * xn - pt - Rt + Ft + Pi0));
+  out.step14.push_back(step14);
+}
+
 BoundSeries BoundAlong(const Scenario& s, const SimulationResult& r, double qbar_min, int dense_up_to,
                        double loose_tolerance) {
   ClosedLoopSamples at(s, r);
-  const Platoon& platoon = at.platoon();
-  const StateLayout& layout = at.layout();
-  const int n = r.n, m = r.m, N = r.followers;
-  const int ic = at.coupling(), ib = at.feedback();
-  Blocks b = MakeBlocks(s, platoon, n, m, N, dense_up_to);
-  BoundSeries out;
-  out.iterative = !b.dense;
-  out.loose_tolerance = b.dense ? 0.0 : loose_tolerance;
-  Eigen::VectorXd xi(n * N), x(n * N), f(n * N), cw(N), cg(N), beta(N), g2(N);
+  BoundStream stream(s, at, qbar_min, dense_up_to, loose_tolerance);
   for (std::size_t k = 0; k < at.count(); ++k) {
     at.At(k);
-    const double* y = at.y();
-    double cg_f = 0.0, c1_f = 0.0, pf2 = 0.0;  // pf2: |Pbar f|^2 on the sparse path
-    for (int i = 1; i <= N; ++i) {
-      const Agent& a = platoon.followers[i - 1];
-      const Eigen::MatrixXd& P = platoon.gains.robots.at(i).P;
-      for (int j = 0; j < n; ++j) {
-        xi(n * (i - 1) + j) = at.Xi(i, j);
-        x(n * (i - 1) + j) = y[layout.Robot(i, j)];
-      }
-      // f_i: the state derivative less its fault-free part
-      const Eigen::VectorXd fi = Eigen::Map<const Eigen::VectorXd>(at.ydot() + layout.RobotOffset(i), n) -
-                                 a.A * Eigen::Map<const Eigen::VectorXd>(y + layout.RobotOffset(i), n) -
-                                 a.B * Eigen::Map<const Eigen::VectorXd>(at.u() + m * (i - 1), m);
-      f.segment(n * (i - 1), n) = fi;
-      if (!b.dense) pf2 += (P * fi).squaredNorm();
-      const double* z = y + layout.AdaptiveOffset(i);
-      const double c = ic >= 0 ? z[ic] : 1.0;
-      beta(i - 1) = ib >= 0 ? z[ib] : 1.0;
-      const Eigen::VectorXd xii = xi.segment(n * (i - 1), n);
-      cw(i - 1) = c + xii.dot(P * xii);
-      cg(i - 1) = c - s.lyapunov.gamma1.at(i);
-      cg_f += cg(i - 1) * cg(i - 1);
-      c1_f += (c - 1.0) * (c - 1.0);
-      g2(i - 1) = 1.0 - s.lyapunov.gamma2.at(i) / beta(i - 1);
-    }
-    const double xn = xi.norm();
-    const double Ft = 2.0 * xn * (b.dense ? (b.Pbar * f).norm() : std::sqrt(pf2));
-    const double x0n2 = N * Eigen::Map<const Eigen::VectorXd>(y + layout.Leader(0), n).squaredNorm();
-    const double u0n2 = N * platoon.leader_u.squaredNorm();
-    const double Pi0 = b.pa * b.pa * x0n2 + b.pb * b.pb * u0n2;
-    const double qt = qbar_min * xn * xn;
-    const double pt = 2.0 * b.phi_min * std::sqrt(cg_f) * c1_f;
-    const SampleTerms terms{qt, xn, pt, Ft, Pi0, 2.0 * xn * x.norm()};
-    const auto [mr, step14] = b.dense ? DenseNorms(b, beta, g2, cw, cg, n)
-                                      : SparseNorms(b, beta, g2, cw, cg, n, terms, loose_tolerance, out);
-    const double Rt = 2.0 * xn * mr * x.norm();
-    out.t.push_back(at.t());
-    out.xi_norm2.push_back(xn * xn);
-    out.q_term.push_back(qt);
-    out.phi_term.push_back(pt);
-    out.R.push_back(Rt);
-    out.F.push_back(Ft);
-    out.Pi0.push_back(Pi0);
-    out.margin.push_back(-(-qt + 2.0 * xn * xn - pt - Rt + Ft + Pi0));
-    out.step14.push_back(step14);
+    stream.Add(at);
   }
-  return out;
+  return std::move(stream.series());
 }
 
 }  // namespace concord

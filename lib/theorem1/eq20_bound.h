@@ -9,6 +9,7 @@
 // Along with it the norm of step (14) (eq14_step_norm.h), on the same samples.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "lib/network/simulation.h"
@@ -45,5 +46,23 @@ struct BoundSeries {
 };
 BoundSeries BoundAlong(const Scenario& s, const SimulationResult& r, double qbar_min,
                        int dense_up_to = kDenseBoundUpTo, double loose_tolerance = kBoundLooseTolerance);
+
+// The same, sample by sample as a run produces them (BoundAlong is Add over the samples): the
+// blocks of (20) are built once and the norms warm-start from the previous sample, so a streamed
+// series equals BoundAlong's on the same samples, bit for bit.
+class BoundStream {
+ public:
+  BoundStream(const Scenario& s, const ClosedLoopSamples& at, double qbar_min, int dense_up_to = kDenseBoundUpTo,
+              double loose_tolerance = kBoundLooseTolerance);
+  ~BoundStream();
+  BoundStream(const BoundStream&) = delete;
+  BoundStream& operator=(const BoundStream&) = delete;
+  void Add(const ClosedLoopSamples& at);  // the sample at() holds
+  BoundSeries& series();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace concord

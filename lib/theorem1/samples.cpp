@@ -28,9 +28,13 @@ ClosedLoopSamples::ClosedLoopSamples(const Scenario& s, const SimulationResult& 
 
 void ClosedLoopSamples::At(std::size_t k) {
   const Trajectory& tr = r_.trajectory;
-  t_ = tr.t[k];
-  y_ = tr.y.data() + k * tr.state_size;
-  u_ = tr.u.data() + k * tr.inputs;
+  Set(tr.t[k], tr.y.data() + k * tr.state_size, tr.u.data() + k * tr.inputs);
+}
+
+void ClosedLoopSamples::Set(double t, const double* y, const double* u) {
+  t_ = t;
+  y_ = y;
+  u_ = u;
   const double h = 1e-9 * std::max(1.0, std::abs(t_));
   sys_->BeginSegment(t_, t_ + h);  // the piece just after t
   sys_->Rhs(t_, y_, ydot_.data());

@@ -30,6 +30,9 @@ class ClosedLoopSamples {
   std::size_t count() const { return count_; }
   // Evaluates sample k: t(), y(), ydot() refer to it until the next call.
   void At(std::size_t k);
+  // Evaluates a sample given as it comes (streaming analyses: r's trajectory need not be kept; y
+  // and u must stay valid until the next call).
+  void Set(double t, const double* y, const double* u);
   double t() const { return t_; }
   const double* y() const { return y_; }
   const double* ydot() const { return ydot_.data(); }
@@ -39,6 +42,7 @@ class ClosedLoopSamples {
 
   const Platoon& platoon() const { return platoon_; }
   const StateLayout& layout() const { return layout_; }
+  int inputs() const { return r_.m; }  // m, per robot
   // Index in z_i of c_i and beta_i (AdaptiveRole), -1 when the law has none.
   int coupling() const { return coupling_; }
   int feedback() const { return feedback_; }

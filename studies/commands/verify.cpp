@@ -15,6 +15,7 @@
 #include "studies/common/progress.h"
 #include "studies/common/load_scenario.h"
 #include "studies/verify/conditions.h"
+#include "studies/verify/dynamic_recorder.h"
 #include "studies/common/output_dir.h"
 #include "studies/report/plots.h"
 #include "studies/verify/report_html.h"
@@ -27,6 +28,23 @@ namespace {
 // Above this many followers verify says on stderr what it is doing and how long each part took
 // (the data/ files and the tests stay below it: their stderr is empty).
 constexpr std::size_t kPhasesAbove = kDenseReadingsUpTo;
+
+// The CPU time a sink spends in its samples (the analysis, apart from the integration).
+class TimedSink final : public SampleSink {
+ public:
+  explicit TimedSink(SampleSink& inner) : inner_(inner) {}
+  void Begin(const SimulationResult& r) override { inner_.Begin(r); }
+  void Sample(double t, const double* y, const double* u, const double* q) override {
+    const std::clock_t c0 = std::clock();
+    inner_.Sample(t, y, u, q);
+    cpu_ += std::clock() - c0;
+  }
+  double cpu_seconds() const { return static_cast<double>(cpu_) / CLOCKS_PER_SEC; }
+
+ private:
+  SampleSink& inner_;
+  std::clock_t cpu_ = 0;
+};
 
 class Phases {
  public:
@@ -59,24 +77,29 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
   phases.Start(fmt::format("static checks of {} robots", s.robots.size()));
   std::vector<ConditionCheck> checks = StaticConditions(s);
   phases.Done("static checks");
-  phases.Start("simulating");
+  // The dynamic checks are evaluated sample by sample as the run integrates (the trajectory is
+  // not kept): their cost is inside the simulation's phase, and reported apart from it.
+  phases.Start("simulating, with V (9), (20) and step (14) on each output sample");
   SimulationOptions sim_options;
+  sim_options.keep_trajectory = false;
+  DynamicRecorder recorder(s, ProofQbarMin(s), 1, /*curves=*/true);
+  TimedSink timed(recorder);
+  sim_options.sinks.push_back(&timed);
   RunProgress progress("verify: simulate", s.horizon);
   if (phases.on()) sim_options.sinks.push_back(&progress);
   const SimulationResult sim = Simulate(s, sim_options);
   progress.Finish();
-  phases.Done(fmt::format("simulation ({} right-hand sides, {} steps)", sim.integration.stats.rhs_evals, sim.integration.stats.steps));
-  phases.Start("V and V-dot (9) on the output samples");
-  const LyapunovSeries lyap = LyapunovAlong(s, sim);
-  phases.Done("(9)");
-  phases.Start("(20) and step (14) on the output samples");
-  const BoundSeries bound = BoundAlong(s, sim, ProofQbarMin(s));
-  phases.Done(fmt::format("(20) and (14) on {} samples ({} products; certified by a bracket: {} for (20), {} for "
-                          "(14); strict Lanczos: {} and {})",
-                          bound.t.size(), bound.products, bound.r_certified, bound.step14_certified, bound.r_refined,
-                          bound.step14_refined));
+  const DynamicRecord record = recorder.Finish(sim);
+  const LyapunovSeries& lyap = record.lyapunov;
+  const BoundSeries& bound = record.bound;
+  phases.Done(fmt::format("simulation ({} right-hand sides, {} steps) with the checks' analysis on {} samples "
+                          "({:.2f} s CPU of it; (20) and (14): {} products; certified by a bracket: {} for (20), {} "
+                          "for (14); strict Lanczos: {} and {})",
+                          sim.integration.stats.rhs_evals, sim.integration.stats.steps, record.processed,
+                          timed.cpu_seconds(), bound.products, bound.r_certified, bound.step14_certified,
+                          bound.r_refined, bound.step14_refined));
   phases.Start("dynamic checks");
-  const auto dynamic = DynamicConditions(s, sim, lyap, bound);
+  const auto dynamic = DynamicConditions(s, sim, lyap, bound, &record.ranges);
   checks.insert(checks.end(), dynamic.begin(), dynamic.end());
   phases.Done("dynamic checks");
   phases.Start("report.json, report.html, series.csv");
@@ -121,7 +144,7 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
       {"overrides", s.overrides},
       {"versions", VersionsJson()}};
   WriteText(dir / "report.json", doc.dump(2) + "\n");
-  WriteVerifyHtml(dir, s, sim, checks, lyap, bound);
+  WriteVerifyHtml(dir, s, sim, checks, record);
   // Every series behind the dynamic checks, on the full output grid.
   fmt::memory_buffer csv;
   fmt::format_to(std::back_inserter(csv), "t,V,Vdot,xi_norm2,qmin_xi2_term,phi_term,R,F,Pi0,margin,step14_norm\n");

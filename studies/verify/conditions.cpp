@@ -53,8 +53,8 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s) {
 }
 
 std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L,
-                                              const BoundSeries& B) {
-  const RunInputs in(s, r, L, B);
+                                              const BoundSeries& B, const StreamedRanges* streamed) {
+  const RunInputs in(s, r, L, B, streamed);
   std::vector<ConditionCheck> out;
   const auto entries = EntriesOf(CheckPhase::kDynamic);
   for (const Block& b : Blocks(entries)) {

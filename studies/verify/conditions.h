@@ -22,7 +22,8 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s);
 // Along a simulation r of s, with V of (9) and the bound (20) along it (lambda_min(Qbar) for (20):
 // ProofQbarMin): the dynamic checks in registry order, the kEachAdaptiveState ones adaptive state
 // by adaptive state, robot by robot.
+// streamed: the ranges of a run whose trajectory was not kept (dynamic_recorder.h).
 std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L,
-                                              const BoundSeries& B);
+                                              const BoundSeries& B, const StreamedRanges* streamed = nullptr);
 
 }  // namespace concord

@@ -16,39 +16,10 @@ namespace concord {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// Above this many robots a curve per robot is unreadable and slow to draw (gnuplot spent most of
-// a 1,000-robot verify on them): the figure shows the minimum, mean and maximum over the robots
-// and the first and last robot instead.
-constexpr int kPlotEachRobotUpTo = 50;
-
-void SummariseRobots(std::vector<std::string>& names, std::vector<std::vector<double>>& curves) {
-  const std::size_t robots = curves.size();
-  if (robots <= static_cast<std::size_t>(kPlotEachRobotUpTo)) return;
-  const std::size_t samples = curves.front().size();
-  std::vector<std::vector<double>> out(3, std::vector<double>(samples));
-  for (std::size_t k = 0; k < samples; ++k) {
-    double lo = INFINITY, hi = -INFINITY, sum = 0.0;
-    for (const auto& c : curves) {
-      lo = std::min(lo, c[k]);
-      hi = std::max(hi, c[k]);
-      sum += c[k];
-    }
-    out[0][k] = lo;
-    out[1][k] = sum / static_cast<double>(robots);
-    out[2][k] = hi;
-  }
-  out.push_back(std::move(curves.front()));
-  out.push_back(std::move(curves.back()));
-  names = {fmt::format("min over {} robots", robots), "mean", "max", names.front(), names.back()};
-  curves = std::move(out);
-}
-
-}  // namespace
-
 void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationResult& r,
-                     const std::vector<ConditionCheck>& checks, const LyapunovSeries& L, const BoundSeries& B) {
+                     const std::vector<ConditionCheck>& checks, const DynamicRecord& d) {
+  const LyapunovSeries& L = d.lyapunov;
+  const BoundSeries& B = d.bound;
   const fs::path plots = dir / "plots";
   const auto windows = FaultWindowShades(s);
   std::vector<std::pair<std::string, std::string>> figures;  // (name, caption)
@@ -83,33 +54,10 @@ void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationRes
        {floor(B.q_term), floor([&] { auto v = B.xi_norm2; for (auto& x : v) x *= 2; return v; }()), floor(B.phi_term),
         floor(B.R), floor(B.F), floor(B.Pi0)},
        true);
-  std::vector<std::vector<double>> xin(r.followers, std::vector<double>(L.t.size()));
-  std::vector<std::string> robots;
-  const Trajectory& tr = r.trajectory;
-  for (int i = 1; i <= r.followers; ++i) {
-    robots.push_back(fmt::format("robot {}", i));
-    const Agent& a = s.robots.at(i);
-    for (std::size_t k = 0; k < L.t.size(); ++k) {  // the samples V was evaluated on
-      double sq = 0.0;
-      for (int j = 0; j < r.n; ++j) {
-        const double e = tr.Y(k, StateLayoutOf(r).Robot(i, j)) - tr.Y(k, StateLayoutOf(r).Leader(j)) - a.offset(j);
-        sq += e * e;
-      }
-      xin[i - 1][k] = std::sqrt(sq);
-    }
-  }
-  std::vector<std::string> xi_names = robots;
-  SummariseRobots(xi_names, xin);
-  plot("xi", "Consensus error |xi_i|", "|xi_i|", xi_names, xin, false);
-  const int na = static_cast<int>(r.adaptive_names.size());
-  for (int a = 0; a < na; ++a) {
-    std::vector<std::vector<double>> g(r.followers, std::vector<double>(tr.size()));
-    for (int i = 1; i <= r.followers; ++i)
-      for (std::size_t k = 0; k < tr.size(); ++k) g[i - 1][k] = tr.Y(k, StateLayoutOf(r).Adaptive(i, a));
-    std::vector<std::string> names = robots;
-    SummariseRobots(names, g);
-    plot("gain_" + r.adaptive_names[a], "Adaptive gain " + r.adaptive_names[a], r.adaptive_names[a], names, g, false);
-  }
+  plot("xi", "Consensus error |xi_i|", "|xi_i|", d.xi.names, d.xi.y, false);
+  for (std::size_t a = 0; a < r.adaptive_names.size(); ++a)
+    plot("gain_" + r.adaptive_names[a], "Adaptive gain " + r.adaptive_names[a], r.adaptive_names[a], d.gains[a].names,
+         d.gains[a].y, false);
 
   int failing = 0;
   for (const auto& c : checks) failing += !c.holds;

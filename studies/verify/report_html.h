@@ -11,11 +11,13 @@
 #include "lib/scenario/scenario.h"
 #include "lib/network/simulation.h"
 #include "studies/verify/conditions.h"
+#include "studies/verify/dynamic_recorder.h"
 
 namespace concord {
 
-// Writes report.html into dir, and its plots (with data and .gp scripts) into dir/plots.
+// Writes report.html into dir, and its plots (with data and .gp scripts) into dir/plots: the series
+// and curves d recorded along r (a DynamicRecorder with curves).
 void WriteVerifyHtml(const std::filesystem::path& dir, const Scenario& s, const SimulationResult& r,
-                     const std::vector<ConditionCheck>& checks, const LyapunovSeries& L, const BoundSeries& B);
+                     const std::vector<ConditionCheck>& checks, const DynamicRecord& d);
 
 }  // namespace concord

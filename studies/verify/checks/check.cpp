@@ -54,8 +54,10 @@ CheckEntry MakeCheck(CheckId id, CheckScope scope, CheckPhase phase, CheckLoop l
   return {ToString(id), std::move(summary), id, scope, phase, loop, std::move(run)};
 }
 
-RunInputs::RunInputs(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L, const BoundSeries& B)
-    : run(r), lyapunov(L), bound(B), summary(Summarise(L, B)), layout(r.n, r.followers, 0) {
+RunInputs::RunInputs(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L, const BoundSeries& B,
+                     const StreamedRanges* streamed)
+    : run(r), lyapunov(L), bound(B), summary(Summarise(L, B)), layout(r.n, r.followers, 0), streamed(streamed) {
+  t_last = streamed ? streamed->t_last : r.trajectory.t.empty() ? NAN : r.trajectory.t.back();
   const auto law = MakeLaw(s.law, r.n, r.m);
   adaptive_names = law->AdaptiveNames();
   coupling = law->AdaptiveIndex(AdaptiveRole::kCouplingGain);
@@ -63,6 +65,7 @@ RunInputs::RunInputs(const Scenario& s, const SimulationResult& r, const Lyapuno
 }
 
 AdaptiveRange RangeOf(const RunInputs& in, int i, int a) {
+  if (in.streamed) return in.streamed->ranges.at(static_cast<std::size_t>(a) * in.layout.followers() + (i - 1));
   const Trajectory& tr = in.run.trajectory;
   const int col = in.layout.Adaptive(i, a);
   AdaptiveRange g;

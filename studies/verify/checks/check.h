@@ -74,9 +74,22 @@ struct ConditionCheck {
 ConditionCheck RobotCheck(CheckId id, int i, bool holds, double margin, std::string detail, std::string reading = "");
 ConditionCheck NetworkCheck(CheckId id, bool holds, double margin, std::string detail, std::string reading = "");
 
+// The range of adaptive state a of robot i over the run, and over its last 10 %.
+struct AdaptiveRange {
+  double lo = INFINITY, hi = -INFINITY, late_lo = INFINITY, late_hi = -INFINITY;
+};
+
+// A streamed run (its trajectory not kept, studies/verify/dynamic_recorder.h): the ranges and the
+// last output time, accumulated sample by sample. ranges[a * N + i - 1]: adaptive state a, robot i.
+struct StreamedRanges {
+  std::vector<AdaptiveRange> ranges;
+  double t_last = NAN;
+};
+
 // A run of the scenario and the series of (9) and (20) along it: what dynamic checks read.
 struct RunInputs {
-  RunInputs(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L, const BoundSeries& B);
+  RunInputs(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L, const BoundSeries& B,
+            const StreamedRanges* streamed = nullptr);
   const SimulationResult& run;
   const LyapunovSeries& lyapunov;
   const BoundSeries& bound;
@@ -84,13 +97,11 @@ struct RunInputs {
   StateLayout layout;
   std::vector<std::string> adaptive_names;  // the law's, in the order of z_i
   int coupling = -1;                        // index of c_i in z_i (AdaptiveRole), -1: none
+  const StreamedRanges* streamed = nullptr; // set: read instead of run.trajectory
+  double t_last = NAN;                      // the run's last output time
 };
 
-// The range of adaptive state a of robot i over the run, and over its last 10 %.
-struct AdaptiveRange {
-  double lo = INFINITY, hi = -INFINITY, late_lo = INFINITY, late_hi = -INFINITY;
-};
-AdaptiveRange RangeOf(const RunInputs& in, int i, int a);
+AdaptiveRange RangeOf(const RunInputs& in, int i, int a);  // from the trajectory or streamed
 
 struct CheckContext {
   const Scenario& scenario;

@@ -70,7 +70,7 @@ void UltimateBoundXi(const CheckContext& c, std::vector<ConditionCheck>& out) {
   double ub = 0.0;
   for (std::size_t k = 0; k < B.t.size(); ++k)
     if (B.t[k] >= last_close) ub = std::max(ub, std::sqrt(B.xi_norm2[k]));
-  out.push_back(NetworkCheck(CheckId::kUltimateBoundXi, !permanent && last_close < c.run->run.trajectory.t.back(), ub,
+  out.push_back(NetworkCheck(CheckId::kUltimateBoundXi, !permanent && last_close < c.run->t_last, ub,
                              permanent ? "a permanent fault never ends: no ultimate bound after the last fault"
                                        : fmt::format("max |xi(t)| = {:.6g} over t >= {:.4g} s (after the last fault window)",
                                                      ub, last_close),
