@@ -164,10 +164,12 @@ std::vector<Field> StaticFields() {
       {Repeat::kOnce, p, "static_holds", "1 when every static condition of verify holds", "static/holds",
        [](const View& v) { return Flag(v.statics().failing == 0); },
        [](const View& v) { return nlohmann::json(v.statics().failing == 0); }},
-      // results.csv counts them; results.jsonl lists them
+      // results.csv counts them; results.jsonl lists them (with robot files: counts per id)
       {Repeat::kOnce, p, "static_failing", "number of static checks that do not hold", "static/failing",
        [](const View& v) { return std::to_string(v.statics().failing); },
-       [](const View& v) { return nlohmann::json(v.statics().failing_labels); }},
+       [](const View& v) {
+         return v.statics().failing_counts ? *v.statics().failing_counts : nlohmann::json(v.statics().failing_labels);
+       }},
       {Repeat::kOnce, p, "r_LG_eig_margin", "r min Re lambda(L + G) - 1 (r(L + G) >= I, eigenvalue reading)",
        "static/r_LG_eig_margin", [](const View& v) { return NumIf(v.statics().r_lg_eig_margin); },
        [](const View& v) { return JNumIf(v.statics().r_lg_eig_margin); }},

@@ -32,7 +32,8 @@ struct PointOutcome {
   std::optional<Simulation> simulation;
   struct Statics {  // verify's static checks
     int failing = 0;
-    std::vector<std::string> failing_labels;  // "id (scope, reading)"
+    std::vector<std::string> failing_labels;  // "id (scope, reading)"; empty when counted
+    std::optional<nlohmann::json> failing_counts;  // with robot files: studies/sweep/failing.h
     double lmi_proof_min = INFINITY, lmi_form8_min = INFINITY;
     std::optional<double> r_lg_eig_margin, r_lg_sym_margin;
     std::optional<bool> spanning_tree;

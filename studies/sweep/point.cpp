@@ -12,7 +12,9 @@
 #include "lib/theorem1/eq20_bound.h"
 #include "studies/common/load_scenario.h"
 #include "studies/common/progress.h"
+#include "studies/sweep/failing.h"
 #include "studies/verify/checks/r_lg.h"
+#include "studies/verify/dynamic_recorder.h"
 #include "synthesis/network_r.h"
 #include "synthesis/request.h"
 #include "synthesis/synthesis.h"
@@ -72,49 +74,30 @@ void Resynthesise(const SweepSpec& spec, Scenario& s) {
   s.gains = gains;
 }
 
-// What a point keeps of its run, sample by sample while it integrates: every k-th output sample
-// and the last (the analysis grid, k = round(analysis_dt / output.dt); every sample when k <= 1),
-// and the first sample whose state leaves the divergence threshold. So a point's memory is its
-// analysis grid, not its output grid (a sample is about 1 MB at N = 10,000).
-class AnalysisRecorder final : public SampleSink {
+// The sweep's view of a run while it integrates: the first sample whose state leaves the
+// divergence threshold (or is not finite), and until then the dynamic checks' analysis on the
+// analysis grid (every k-th output sample and the last, k = round(analysis_dt / output.dt)),
+// streamed by a DynamicRecorder: a point keeps no samples of the state, whatever analysis_dt
+// and the horizon (a sample is about 1 MB at N = 10,000).
+class PointRecorder final : public SampleSink {
  public:
-  AnalysisRecorder(double dt, double output_dt, double threshold, double horizon)
-      : k_(output_dt > 0 ? std::max(1L, std::lround(dt / output_dt)) : 1), threshold_(threshold),
-        expected_(output_dt > 0 ? static_cast<std::size_t>(horizon / output_dt) / k_ + 2 : 2) {}
+  PointRecorder(const Scenario& s, double dt, double output_dt, double threshold)
+      : threshold_(threshold),
+        analysis_(s, ProofQbarMin(s), output_dt > 0 ? std::max(1L, std::lround(dt / output_dt)) : 1) {}
   void Begin(const SimulationResult& r) override {
-    kept_.state_size = r.trajectory.state_size;
-    kept_.inputs = r.trajectory.inputs;
-    kept_.quadratures = r.trajectory.quadratures;
-    // Reserved as the in-memory trajectory is: growth by doubling would hold up to twice the grid.
-    kept_.t.reserve(expected_);
-    kept_.y.reserve(expected_ * kept_.state_size);
-    kept_.u.reserve(expected_ * kept_.inputs);
-    kept_.q.reserve(expected_ * kept_.quadratures);
+    state_size_ = r.trajectory.state_size;
+    analysis_.Begin(r);
   }
   void Sample(double t, const double* y, const double* u, const double* q) override {
-    if (!blow_up_)
-      for (int j = 0; j < kept_.state_size; ++j)
-        if (!std::isfinite(y[j]) || std::abs(y[j]) > threshold_) {
-          blow_up_ = {t, j, std::abs(y[j])};
-          break;
-        }
-    Trajectory& into = count_++ % k_ == 0 ? kept_ : last_;
-    if (&into == &last_) last_.t.clear(), last_.y.clear(), last_.u.clear(), last_.q.clear();
-    into.t.push_back(t);
-    into.y.insert(into.y.end(), y, y + kept_.state_size);
-    into.u.insert(into.u.end(), u, u + kept_.inputs);
-    into.q.insert(into.q.end(), q, q + kept_.quadratures);
+    if (blow_up_) return;  // a diverged point has no Lyapunov figures: stop analysing
+    for (int j = 0; j < state_size_; ++j)
+      if (!std::isfinite(y[j]) || std::abs(y[j]) > threshold_) {
+        blow_up_ = {t, j, std::abs(y[j])};
+        return;
+      }
+    analysis_.Sample(t, y, u, q);
   }
-  // The analysis grid: the kept samples, and the last one when it fell between them.
-  Trajectory Take() {
-    if (count_ % k_ != 1 % k_ && !last_.t.empty()) {
-      kept_.t.push_back(last_.t[0]);
-      kept_.y.insert(kept_.y.end(), last_.y.begin(), last_.y.end());
-      kept_.u.insert(kept_.u.end(), last_.u.begin(), last_.u.end());
-      kept_.q.insert(kept_.q.end(), last_.q.begin(), last_.q.end());
-    }
-    return std::move(kept_);
-  }
+  DynamicRecord Analysis(const SimulationResult& r) { return analysis_.Finish(r); }
   struct BlowUp {
     double t;
     int component;
@@ -123,11 +106,9 @@ class AnalysisRecorder final : public SampleSink {
   const std::optional<BlowUp>& blow_up() const { return blow_up_; }
 
  private:
-  long k_;
   double threshold_;
-  std::size_t expected_;  // output samples kept, from the horizon (events may add a few)
-  long count_ = 0;
-  Trajectory kept_, last_;
+  int state_size_ = 0;
+  DynamicRecorder analysis_;
   std::optional<BlowUp> blow_up_;
 };
 
@@ -138,7 +119,7 @@ const ConditionCheck* Find(const std::vector<ConditionCheck>& v, CheckId id, con
 }
 
 // Diverged: the integrator's failure, or a state that leaves the threshold (or is not finite).
-void FindDivergence(const SweepSpec& spec, const SimulationResult& sim, const AnalysisRecorder& rec, PointOutcome& o) {
+void FindDivergence(const SweepSpec& spec, const SimulationResult& sim, const PointRecorder& rec, PointOutcome& o) {
   o.status = PointStatus::kOk;
   if (!sim.ok()) {
     o.status = PointStatus::kDiverged;
@@ -154,12 +135,13 @@ void FindDivergence(const SweepSpec& spec, const SimulationResult& sim, const An
   }
 }
 
-PointOutcome::Statics StaticsOf(const std::vector<ConditionCheck>& checks) {
+// counted: results.jsonl gets a count per check id instead of every label (failing.h).
+PointOutcome::Statics StaticsOf(const std::vector<ConditionCheck>& checks, bool counted) {
   PointOutcome::Statics st;
   for (const auto& c : checks) {
     if (!c.holds) {
       ++st.failing;
-      st.failing_labels.push_back(c.Label());
+      if (!counted) st.failing_labels.push_back(c.Label());
     }
     if (c.id == CheckId::kLmiProofForm) st.lmi_proof_min = std::min(st.lmi_proof_min, c.margin);
     if (c.id == CheckId::kLmiForm8) st.lmi_form8_min = std::min(st.lmi_form8_min, c.margin);
@@ -167,18 +149,19 @@ PointOutcome::Statics StaticsOf(const std::vector<ConditionCheck>& checks) {
   if (const auto* eig = Find(checks, CheckId::kRLgGeI, "eigenvalues")) st.r_lg_eig_margin = eig->margin;
   if (const auto* sym = Find(checks, CheckId::kRLgGeI, "symmetric_part")) st.r_lg_sym_margin = sym->margin;
   if (const auto* tree = Find(checks, CheckId::kSpanningTree)) st.spanning_tree = tree->holds;
+  if (counted) st.failing_counts = FailingCountsJson(CountFailing(checks));
   return st;
 }
 
-// V of (9), the bound (20) and the dynamic checks on the analysis grid (an: AnalysisRecorder's).
-PointOutcome::Lyapunov LyapunovOf(const Scenario& s, const SimulationResult& an) {
-  const LyapunovSeries L = LyapunovAlong(s, an);
-  const BoundSeries B = BoundAlong(s, an, ProofQbarMin(s));
+// V of (9), the bound (20) and the dynamic checks on the analysis grid (d: PointRecorder's).
+PointOutcome::Lyapunov LyapunovOf(const Scenario& s, const SimulationResult& sim, const DynamicRecord& d) {
+  const LyapunovSeries& L = d.lyapunov;
+  const BoundSeries& B = d.bound;
   PointOutcome::Lyapunov ly;
   ly.summary = Summarise(L, B);
   ly.vdot_samples = std::max<double>(1.0, static_cast<double>(L.t.size()));
   ly.bound_samples = std::max<double>(1.0, static_cast<double>(B.t.size()));
-  for (const auto& c : DynamicConditions(s, an, L, B)) {
+  for (const auto& c : DynamicConditions(s, sim, L, B, &d.ranges)) {
     if (c.id == CheckId::kCGtGamma1) ly.c_gt_gamma1_min = std::min(ly.c_gt_gamma1_min, c.margin);
     if (c.id == CheckId::kGainsBounded) ly.gains_bounded = ly.gains_bounded && c.holds;
     if (c.id == CheckId::kUltimateBoundXi) ly.xi_ultimate_bound = c.margin;
@@ -193,7 +176,7 @@ PointOutcome EvaluatePoint(SweepContext& ctx, const SweepPoint& p) {
   try {
     Scenario s = ParseCommandScenario(ctx.base_root, spec.base, p.sets);
     if (spec.gains == GainsPolicy::kResynthesise) Resynthesise(spec, s);
-    AnalysisRecorder rec(spec.analysis_dt, s.integrator.output_dt, spec.divergence_threshold, s.horizon);
+    PointRecorder rec(s, spec.analysis_dt, s.integrator.output_dt, spec.divergence_threshold);
     SimulationOptions so;
     so.keep_trajectory = false;
     so.sinks = {&rec};
@@ -201,12 +184,11 @@ PointOutcome EvaluatePoint(SweepContext& ctx, const SweepPoint& p) {
     if (ctx.run_progress) so.sinks.push_back(&progress.emplace(fmt::format("sweep point {}", p.index), s.horizon));
     SimulationResult sim = Simulate(s, so);
     if (progress) progress->Finish();
-    sim.trajectory = rec.Take();
     FindDivergence(spec, sim, rec, o);
     o.simulation = PointOutcome::Simulation{sim.integration, sim.robots};
     // Static conditions (cached), and the dynamic ones along the run when it did not blow up.
-    o.statics = StaticsOf(ctx.statics.Get(s));
-    if (o.status == PointStatus::kOk) o.lyapunov = LyapunovOf(s, sim);
+    o.statics = StaticsOf(ctx.statics.Get(s), RobotFiles(spec, ctx.followers));
+    if (o.status == PointStatus::kOk) o.lyapunov = LyapunovOf(s, sim, rec.Analysis(sim));
   } catch (const std::exception& e) {  // a bad value, a failed synthesis: the point's failure
     o.status = PointStatus::kFailed;
     o.reason = e.what();
