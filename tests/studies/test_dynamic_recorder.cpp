@@ -4,9 +4,12 @@
 #define BOOST_TEST_MODULE dynamic_recorder
 #include <boost/test/unit_test.hpp>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "tests/common/concord_cli.h"
 #include "tests/common/count_allocations.h"
 
 #include "lib/network/simulation.h"
@@ -166,6 +169,39 @@ BOOST_AUTO_TEST_CASE(failing_static_checks_counted_per_id) {
   BOOST_TEST(j["by_check"].size() == counts.size());
   BOOST_TEST(j.dump().size() < 4000u);  // small, whatever N: the labels would be far longer
   BOOST_TEST(nlohmann::json(failing).dump().size() > 10 * j.dump().size());
+}
+
+// End to end: a sweep with robot files (120 followers) writes the counted form into results.jsonl,
+// whose total is results.csv's static_failing; at the data/ sizes the list stays (compare_outputs).
+BOOST_AUTO_TEST_CASE(sweep_jsonl_counts_failing_checks_with_robot_files) {
+  const auto dir = concord_test::FreshSuiteDir("dynamic_recorder");
+  std::ofstream(dir / "s.yaml") << "base: " << kPlatoon << "\nset: {agents.n: 120, horizon: 1, law.r: 0.5}\n"
+                                << "axes:\n  - {key: law.phi, values: [1]}\n";
+  const auto r = concord_test::Concord("dynamic_recorder", "sweep " + (dir / "s.yaml").string() + " --out " +
+                                                               (dir / "out").string() + " --jobs 1 --no-plots");
+  BOOST_REQUIRE_MESSAGE(r.code == 0, r.err);
+  std::istringstream lines(concord_test::Slurp(dir / "out" / "results.jsonl"));
+  std::string line;
+  std::getline(lines, line);
+  const nlohmann::json j = nlohmann::json::parse(line);
+  const nlohmann::json& f = j["static"]["failing"];
+  BOOST_REQUIRE(f.is_object());
+  std::size_t sum = 0;
+  for (const auto& c : f["by_check"]) {
+    sum += c["count"].get<std::size_t>();
+    BOOST_TEST(c["first"].size() == std::min<std::size_t>(c["count"].get<std::size_t>(), kFailingWitnesses));
+  }
+  BOOST_TEST(sum == f["count"].get<std::size_t>());
+  BOOST_TEST(sum > 0u);
+  std::istringstream csv(concord_test::Slurp(dir / "out" / "results.csv"));
+  std::string header, row, cell;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  std::istringstream h(header), c(row);
+  std::string value;
+  while (std::getline(h, cell, ',') && std::getline(c, value, ','))
+    if (cell == "static_failing") BOOST_TEST(value == std::to_string(sum));
+  BOOST_TEST(header.find("static_failing") != std::string::npos);
 }
 
 }  // namespace
