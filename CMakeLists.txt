@@ -11,6 +11,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CONCORD_BUILD_TESTS "Build the Boost.Test suites" ON)
 option(CONCORD_WITH_MPI "Distributed sweeps over Open MPI ranks, when MPI is found" ON)
+# libFuzzer harnesses of the loaders (tests/fuzz, scripts/fuzz.sh): clang only, a build of its own.
+option(CONCORD_FUZZ "Build the libFuzzer harnesses (clang; every object instrumented)" OFF)
+option(CONCORD_FUZZ_COVERAGE "With CONCORD_FUZZ: source-based coverage instead of sanitizers" OFF)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -35,6 +38,9 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(CONCORD_FUZZ)
+  include(cmake/fuzz.cmake)
+endif()
 include(GNUInstallDirs)
 include(cmake/concord_library.cmake)
 
@@ -45,6 +51,9 @@ add_subdirectory(synthesis)
 add_subdirectory(studies)
 add_subdirectory(bench)
 include(cmake/install.cmake)
+if(CONCORD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(CONCORD_BUILD_TESTS)
   enable_testing()

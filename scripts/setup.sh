@@ -16,6 +16,7 @@ packages=(
   python3-numpy python3-scipy python3-h5py
   libopenmpi-dev openmpi-bin
   chromium
+  clang-14 libclang-rt-14-dev llvm-14
 )
 
 missing=()

@@ -57,7 +57,11 @@ GainSet LoadGains(const std::string& path) {
 
 void CompleteGains(GainSet& gains, const std::map<int, Agent>& agents, const std::string& from) {
   const std::string file = gains.source.empty() ? "gains" : gains.source;
-  for (const auto& [id, agent] : agents) {
+  for (const auto& entry : agents) {
+    // Not a structured binding: the lambda below uses the id, which clang 14 (the fuzz build)
+    // cannot capture from one.
+    const int id = entry.first;
+    const Agent& agent = entry.second;
     auto it = gains.robots.find(id);
     if (it == gains.robots.end())
       throw InputError(file, fmt::format("robots.{}", id),

@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# libFuzzer harnesses of the loaders (tests/fuzz; docs/reliability.md, "Fuzzing").
+#   scripts/fuzz.sh NAME SECONDS [ARGS...]  build if needed, fuzz harness NAME for SECONDS on its
+#                                         corpus (fork mode: a finding is saved, the run goes on)
+#   scripts/fuzz.sh smoke                 each harness: its corpus and regressions replayed, then
+#                                         CONCORD_FUZZ_SMOKE_SECONDS (20) of fuzzing; fails on a finding
+#   scripts/fuzz.sh coverage NAME...      replay the working corpora in a coverage build, print
+#                                         llvm-cov's line coverage of the loaders
+#   scripts/fuzz.sh minimise NAME         merge the working corpus into tests/fuzz/corpus/NAME (-merge=1)
+# NAME: scenario | gains | sweep_spec | set. The corpus grows in a working copy outside the tree
+# ($CONCORD_FUZZ_WORK, default $TMPDIR/concord-fuzz-work/NAME/corpus); findings go to
+# .../NAME/findings/. Build: $CONCORD_FUZZ_BUILD_DIR (default build-fuzz), clang-14;
+# $CONCORD_FUZZ_SYNTHESIS_ARCHIVE (e.g. build/synthesis/libconcord_synthesis.a of the Release
+# build) saves building the synthesis layer again (tests/fuzz/CMakeLists.txt).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${CONCORD_FUZZ_BUILD_DIR:-$root/build-fuzz}"
+work="${CONCORD_FUZZ_WORK:-${TMPDIR:-/tmp}/concord-fuzz-work}"
+harnesses=(scenario gains sweep_spec set)
+cxx="${CONCORD_FUZZ_CXX:-clang++-14}"
+
+usage() { echo "usage: scripts/fuzz.sh NAME SECONDS [libFuzzer args] | smoke | coverage NAME... | minimise NAME" \
+               "(NAME: ${harnesses[*]})" >&2; exit 2; }
+known() { local h; for h in "${harnesses[@]}"; do [ "$h" = "$1" ] && return 0; done; return 1; }
+
+# configure (once) and build the harnesses into $1 with extra cmake options
+# (CONCORD_FUZZ_SKIP_BUILD=1: use what is built, e.g. for several runs started at once)
+build_into() {
+  local dir="$1"; shift
+  [ "${CONCORD_FUZZ_SKIP_BUILD:-0}" = 1 ] && [ -f "$dir/CMakeCache.txt" ] && return 0
+  if [ ! -f "$dir/CMakeCache.txt" ]; then
+    cmake -S "$root" -B "$dir" -DCMAKE_CXX_COMPILER="$cxx" \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONCORD_FUZZ=ON -DCONCORD_BUILD_TESTS=OFF -DCONCORD_WITH_MPI=OFF \
+      -DCONCORD_FUZZ_SYNTHESIS_ARCHIVE="${CONCORD_FUZZ_SYNTHESIS_ARCHIVE:-}" \
+      $(command -v ccache >/dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache) "$@" >/dev/null
+  fi
+  cmake --build "$dir" -j"$(nproc)" --target fuzzers >/dev/null
+}
+
+# -max_len: twice the largest seed, at least 4 KiB (room to grow, not to waste time on megabytes)
+max_len() {
+  local biggest
+  biggest=$(find "$root/tests/fuzz/corpus/$1" -type f -printf '%s\n' | sort -n | tail -1)
+  echo $(( ${biggest:-0} * 2 > 4096 ? ${biggest:-0} * 2 : 4096 ))
+}
+
+common_flags() {
+  echo -max_len="$(max_len "$1")" -rss_limit_mb="${CONCORD_FUZZ_RSS_MB:-2048}" -timeout="${CONCORD_FUZZ_TIMEOUT:-30}" \
+       -dict="$root/tests/fuzz/dict/$1.dict" -print_final_stats=1 -print_funcs=0
+}
+
+run_one() {
+  local name="$1" seconds="$2"; shift 2
+  mkdir -p "$work/$name/corpus" "$work/$name/findings"
+  build_into "$build"
+  # The first folder receives new units; the seed corpus is only read.
+  "$build/fuzz/fuzz_$name" $(common_flags "$name") -max_total_time="$seconds" \
+    -fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1 \
+    -artifact_prefix="$work/$name/findings/" "$@" "$work/$name/corpus" "$root/tests/fuzz/corpus/$name"
+}
+
+smoke() {
+  build_into "$build"
+  local name seconds="${CONCORD_FUZZ_SMOKE_SECONDS:-20}" scratch
+  scratch="$(mktemp -d "${TMPDIR:-/tmp}/concord-fuzz-smoke.XXXXXX")"
+  trap 'rm -rf "$scratch"' EXIT
+  for name in "${harnesses[@]}"; do
+    local regressions=("$root/tests/fuzz/regressions/$name"/*)
+    if [ -e "${regressions[0]}" ]; then
+      "$build/fuzz/fuzz_$name" $(common_flags "$name") "${regressions[@]}" >"$scratch/$name.log" 2>&1 ||
+        { cat "$scratch/$name.log"; echo "fuzz smoke: $name: a regression input fails again" >&2; exit 1; }
+    fi
+    mkdir -p "$scratch/$name"
+    if ! "$build/fuzz/fuzz_$name" $(common_flags "$name") -max_total_time="$seconds" \
+         -artifact_prefix="$scratch/" "$scratch/$name" "$root/tests/fuzz/corpus/$name" >>"$scratch/$name.log" 2>&1; then
+      tail -40 "$scratch/$name.log"
+      echo "fuzz smoke: $name found an input that fails (above); tests/fuzz/regressions/README.md says what to do" >&2
+      exit 1
+    fi
+    echo "fuzz smoke: $name: $(grep -Eo '^#[0-9]+ +DONE +cov: [0-9]+ ft: [0-9]+' "$scratch/$name.log" | tail -1)"
+  done
+}
+
+coverage() {
+  local cov="${build}-cov" name profiles=()
+  build_into "$cov" -DCONCORD_FUZZ_COVERAGE=ON
+  for name in "$@"; do
+    known "$name" || usage
+    rm -f "$cov/$name.profraw"
+    LLVM_PROFILE_FILE="$cov/$name.profraw" "$cov/fuzz/fuzz_$name" -runs=0 -rss_limit_mb=4096 -timeout=60 \
+      "$work/$name/corpus" "$root/tests/fuzz/corpus/$name" >"$cov/$name.replay.log" 2>&1 || true
+    llvm-profdata-14 merge -sparse "$cov/$name.profraw" -o "$cov/$name.profdata"
+    echo "== $name"
+    llvm-cov-14 report "$cov/fuzz/fuzz_$name" -instr-profile="$cov/$name.profdata" \
+      "$root"/lib/scenario/*.cpp "$root/lib/model/gains.cpp" "$root/studies/sweep/spec.cpp"
+  done
+}
+
+minimise() {
+  local name="$1" fresh
+  known "$name" || usage
+  build_into "$build"
+  fresh="$(mktemp -d "${TMPDIR:-/tmp}/concord-fuzz-min.XXXXXX")"
+  "$build/fuzz/fuzz_$name" $(common_flags "$name") -merge=1 "$fresh" \
+    "$root/tests/fuzz/corpus/$name" "$work/$name/corpus" >"$fresh.log" 2>&1
+  rm -rf "$root/tests/fuzz/corpus/$name"
+  mv "$fresh" "$root/tests/fuzz/corpus/$name"
+  echo "minimise: tests/fuzz/corpus/$name: $(ls "$root/tests/fuzz/corpus/$name" | wc -l) files, $(du -sh "$root/tests/fuzz/corpus/$name" | cut -f1)"
+}
+
+case "${1:-}" in
+  smoke) smoke ;;
+  coverage) shift; [ $# -ge 1 ] || usage; coverage "$@" ;;
+  minimise) [ $# -eq 2 ] || usage; minimise "$2" ;;
+  *) [ $# -ge 2 ] && known "$1" && [[ "$2" =~ ^[0-9]+$ ]] || usage
+     name="$1" seconds="$2"; shift 2; run_one "$name" "$seconds" "$@" ;;
+esac
