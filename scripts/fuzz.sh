@@ -6,7 +6,8 @@
 #                                         CONCORD_FUZZ_SMOKE_SECONDS (20) of fuzzing; fails on a finding
 #   scripts/fuzz.sh coverage NAME...      replay the working corpora in a coverage build, print
 #                                         llvm-cov's line coverage of the loaders
-#   scripts/fuzz.sh minimise NAME         merge the working corpus into tests/fuzz/corpus/NAME (-merge=1)
+#   scripts/fuzz.sh minimise NAME         add to tests/fuzz/corpus/NAME the working corpus' inputs that
+#                                         add coverage (-merge=1)
 # NAME: scenario | gains | sweep_spec | set. The corpus grows in a working copy outside the tree
 # ($CONCORD_FUZZ_WORK, default $TMPDIR/concord-fuzz-work/NAME/corpus); findings go to
 # .../NAME/findings/. Build: $CONCORD_FUZZ_BUILD_DIR (default build-fuzz), clang-14;
@@ -90,22 +91,38 @@ coverage() {
     LLVM_PROFILE_FILE="$cov/$name.profraw" "$cov/fuzz/fuzz_$name" -runs=0 -rss_limit_mb=4096 -timeout=60 \
       "$work/$name/corpus" "$root/tests/fuzz/corpus/$name" >"$cov/$name.replay.log" 2>&1 || true
     llvm-profdata-14 merge -sparse "$cov/$name.profraw" -o "$cov/$name.profdata"
-    echo "== $name"
-    llvm-cov-14 report "$cov/fuzz/fuzz_$name" -instr-profile="$cov/$name.profdata" \
-      "$root"/lib/scenario/*.cpp "$root/lib/model/gains.cpp" "$root/studies/sweep/spec.cpp"
+    echo "== $name: $(grep -Eo 'Done [0-9]+ runs' "$cov/$name.replay.log") (file, lines, missed, cover)"
+    # The loaders' lines: lib/scenario/*.cpp, lib/model/gains.cpp, studies/sweep/spec.cpp.
+    llvm-cov-14 report "$cov/fuzz/fuzz_$name" -instr-profile="$cov/$name.profdata" >"$cov/$name.report.txt"
+    awk '$1 ~ /lib\/scenario\/[^\/]*\.cpp$|lib\/model\/gains\.cpp$|studies\/sweep\/spec\.cpp$/ {
+           printf "  %-40s %5d %5d %s\n", $1, $8, $9, $10; lines += $8; missed += $9 }
+         END { printf "  loaders: %d of %d lines covered (%.1f%%)\n", lines - missed, lines, 100 * (lines - missed) / lines }' \
+      "$cov/$name.report.txt"
+    profiles+=("$cov/$name.profraw")
   done
+  if [ $# -gt 1 ]; then  # the union: every harness' binary over every harness' counts
+    local objects=() n
+    for n in "$@"; do objects+=(-object "$cov/fuzz/fuzz_$n"); done
+    llvm-profdata-14 merge -sparse "${profiles[@]}" -o "$cov/all.profdata"
+    echo "== all: $*"
+    llvm-cov-14 report "${objects[@]:1}" -instr-profile="$cov/all.profdata" >"$cov/all.report.txt"
+    awk '$1 ~ /lib\/scenario\/[^\/]*\.cpp$|lib\/model\/gains\.cpp$|studies\/sweep\/spec\.cpp$/ {
+           printf "  %-40s %5d %5d %s\n", $1, $8, $9, $10; lines += $8; missed += $9 }
+         END { printf "  loaders: %d of %d lines covered (%.1f%%)\n", lines - missed, lines, 100 * (lines - missed) / lines }' \
+      "$cov/all.report.txt"
+  fi
 }
 
 minimise() {
-  local name="$1" fresh
+  local name="$1"
   known "$name" || usage
   build_into "$build"
-  fresh="$(mktemp -d "${TMPDIR:-/tmp}/concord-fuzz-min.XXXXXX")"
-  "$build/fuzz/fuzz_$name" $(common_flags "$name") -merge=1 "$fresh" \
-    "$root/tests/fuzz/corpus/$name" "$work/$name/corpus" >"$fresh.log" 2>&1
-  rm -rf "$root/tests/fuzz/corpus/$name"
-  mv "$fresh" "$root/tests/fuzz/corpus/$name"
-  echo "minimise: tests/fuzz/corpus/$name: $(ls "$root/tests/fuzz/corpus/$name" | wc -l) files, $(du -sh "$root/tests/fuzz/corpus/$name" | cut -f1)"
+  # Into the seeds themselves: they stay as named, and only the working corpus' inputs that add
+  # coverage beyond them are added (libFuzzer's -merge=1 writes new units to its first folder).
+  "$build/fuzz/fuzz_$name" $(common_flags "$name") -merge=1 "$root/tests/fuzz/corpus/$name" "$work/$name/corpus" \
+    >"$work/$name/minimise.log" 2>&1
+  echo "minimise: tests/fuzz/corpus/$name: $(ls "$root/tests/fuzz/corpus/$name" | wc -l) files," \
+       "$(cat "$root/tests/fuzz/corpus/$name"/* | wc -c) bytes"
 }
 
 case "${1:-}" in

@@ -11,6 +11,7 @@
 #include "lib/model/generators.h"
 #include "lib/scenario/scenario.h"
 #include "lib/scenario/sections.h"
+#include "lib/scenario/limits.h"
 #include "solvers/common/errors.h"
 
 namespace concord {
@@ -54,6 +55,7 @@ void ReadDesigns(Archive& a, const Scenario& s, GainsFamily& f) {
   f.file = fs::absolute(p).lexically_normal().string();
   if (!fs::exists(f.file))
     a.Fail("file", "no such file: " + f.file + " (relative paths are relative to the scenario file)");
+  if (IsSpecialFile(f.file)) a.Fail("file", f.file + " " + kSpecialFile);
   f.designs = LoadGains(f.file);
   f.design_ids.clear();
   for (const auto& [id, g] : f.designs.robots) f.design_ids.push_back(id);

@@ -1,8 +1,17 @@
 #include "lib/scenario/limits.h"
 
+#include <filesystem>
+
 #include <unistd.h>
 
 namespace concord {
+
+bool IsSpecialFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);  // follows symbolic links
+  return !ec && fs::exists(st) && !fs::is_regular_file(st) && !fs::is_directory(st);
+}
 
 std::uint64_t PhysicalMemoryBytes() {
   const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
+#include <string>
 
 namespace concord {
 
@@ -19,6 +20,13 @@ inline std::uint64_t SaturatingProduct(std::initializer_list<std::uint64_t> fact
   }
   return p;
 }
+
+// A path that exists but is neither a regular file nor a folder: a device (/dev/zero reads for
+// ever, into all of memory), a pipe or a socket (a read waits for a writer). A file a YAML key
+// names is refused at its key with kSpecialFile; LoadYamlFile refuses it for every other path.
+bool IsSpecialFile(const std::string& path);
+inline constexpr const char* kSpecialFile =
+    "is not a regular file (a device, a pipe or a socket, which concord would read for ever): expected a YAML file";
 
 // The machine's physical memory in bytes (sysconf; UINT64_MAX when unknown): a request that
 // needs more than all of it can never run, whatever else is free.

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "lib/model/topologies.h"
+#include "lib/scenario/limits.h"
 #include "lib/scenario/sections.h"
 #include "lib/scenario/yaml_reader.h"
 #include "solvers/ode/backend.h"
@@ -173,6 +174,22 @@ void SerializeRobots(Archive& a, Scenario& s) {
   });
 }
 
+// random (random:SEED) draws every ordered pair of followers and keeps a quarter: N + N (N - 1) / 4
+// edges expected, checked before any is drawn as the generators' edges are (CheckGeneratedEdges):
+// the network indexes edges with an int, and each holds at least an int and a double. (10^5
+// robots drew for minutes towards 2.5 10^9 edges.)
+void CheckDenseRandomEdges(YamlReader& top, const std::string& name, int followers) {
+  const std::uint64_t n = static_cast<std::uint64_t>(followers);
+  const std::uint64_t edges = n + n * (n - 1) / 4;  // n <= 10^7: no wrap-around
+  const std::uint64_t max = static_cast<std::uint64_t>(std::numeric_limits<int>::max());
+  const std::uint64_t bytes = SaturatingProduct({edges, sizeof(int) + sizeof(double)}), memory = PhysicalMemoryBytes();
+  if (edges > max || bytes > memory)
+    top.Fail("topology", fmt::format("'{}' over {} robots expects {} edges (a quarter of the ordered pairs), {}; "
+                                     "{{generator: random, k}} draws a sparse random graph", name, followers, edges,
+                                     edges > max ? fmt::format("the network indexes at most {} (an int)", max)
+                                                 : fmt::format("at least {} bytes; this machine has {}", bytes, memory)));
+}
+
 // topology: a registered name (random:SEED for a seeded one), or inline {pinning, edges}.
 Graph ReadNamedTopology(YamlReader& top, int N, std::string& name) {
   std::uint64_t seed = 1;
@@ -192,6 +209,7 @@ Graph ReadNamedTopology(YamlReader& top, int N, std::string& name) {
   const TopologyPlugin& p = Topologies().Get(base);
   if (p.followers > 0 && p.followers != N)
     top.Fail("topology", fmt::format("'{}' is a graph of {} followers; the scenario has {}", name, p.followers, N));
+  if (base == "random") CheckDenseRandomEdges(top, name, N);
   return p.make(N, seed);
 }
 
@@ -304,6 +322,10 @@ void SerializeGainsFile(Archive& a, Scenario& s, const LoadOptions& options) {
       return;
     }
     a.Fail("gains", "no such file: " + s.gains_file + " (relative paths are relative to the scenario file)");
+  }
+  if (IsSpecialFile(s.gains_file)) {
+    if (!gains_override.empty()) throw InputError("--gains " + gains_override, "", kSpecialFile);
+    a.Fail("gains", s.gains_file + " " + kSpecialFile);
   }
 }
 

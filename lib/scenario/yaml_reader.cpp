@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/scenario/limits.h"
 #include "lib/scenario/yaml_strict.h"
 #include "solvers/common/errors.h"
 
@@ -35,6 +36,7 @@ YAML::Node LoadYamlFile(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "", "no such file");
   if (fs::is_directory(path, ec)) throw InputError(path, "", "is a folder, expected a YAML file");
+  if (IsSpecialFile(path)) throw InputError(path, "", kSpecialFile);
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot be read (permissions?)");
   std::stringstream buffer;

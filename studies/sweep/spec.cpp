@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -173,6 +174,7 @@ void ReadHeader(YamlReader& top, SweepSpec& spec) {
   if (bp.is_relative()) bp = fs::absolute(fs::path(spec.file)).parent_path() / bp;
   spec.base = bp.lexically_normal().string();
   if (!fs::exists(spec.base)) top.Fail("base", fmt::format("no such scenario file: {} (relative to the spec)", spec.base));
+  if (IsSpecialFile(spec.base)) top.Fail("base", spec.base + " " + kSpecialFile);
 }
 
 void ReadLaws(YamlReader& top, SweepSpec& spec) {
@@ -284,7 +286,10 @@ void CheckPointCount(const SweepSpec& spec) {
   }
   if (sampled) points = SaturatingProduct({points, static_cast<std::uint64_t>(spec.samples.n)});
   const std::uint64_t per_point = sizeof(SweepPoint) + (spec.sets.size() + 1 + 2 * spec.axes.size()) * sizeof(std::string);
-  const std::string where = MarkString(spec.file, spec.yaml["axes"].Mark());
+  // A spec without axes is one point per law: the const lookup then gives an invalid node,
+  // whose Mark() throws yaml-cpp's InvalidNode (it escaped as exit 3).
+  const YAML::Node axes = std::as_const(spec.yaml)["axes"];
+  const std::string where = axes.IsDefined() ? MarkString(spec.file, axes.Mark()) : spec.file;
   const std::string count = points == UINT64_MAX ? "more than 1.8e19" : std::to_string(points);
   const int max = std::numeric_limits<int>::max();
   if (points > static_cast<std::uint64_t>(max))

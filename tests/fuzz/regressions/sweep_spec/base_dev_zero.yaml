@@ -1,0 +1,3 @@
+base: /dev/zero
+axes:
+  - {key: law.r, values: [1, 2]}
