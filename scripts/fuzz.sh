@@ -62,8 +62,8 @@ run_one() {
 
 smoke() {
   build_into "$build"
-  local name seconds="${CONCORD_FUZZ_SMOKE_SECONDS:-20}" scratch
-  scratch="$(mktemp -d "${TMPDIR:-/tmp}/concord-fuzz-smoke.XXXXXX")"
+  local name seconds="${CONCORD_FUZZ_SMOKE_SECONDS:-20}"
+  scratch="$(mktemp -d "${TMPDIR:-/tmp}/concord-fuzz-smoke.XXXXXX")"  # global: the EXIT trap reads it
   trap 'rm -rf "$scratch"' EXIT
   for name in "${harnesses[@]}"; do
     local regressions=("$root/tests/fuzz/regressions/$name"/*)
@@ -78,7 +78,7 @@ smoke() {
       echo "fuzz smoke: $name found an input that fails (above); tests/fuzz/regressions/README.md says what to do" >&2
       exit 1
     fi
-    echo "fuzz smoke: $name: $(grep -Eo '^#[0-9]+ +DONE +cov: [0-9]+ ft: [0-9]+' "$scratch/$name.log" | tail -1)"
+    echo "fuzz smoke: $name: $(grep -Eo '^#[0-9]+[[:space:]]+DONE[[:space:]]+cov: [0-9]+ ft: [0-9]+' "$scratch/$name.log" | tail -1)"
   done
 }
 
