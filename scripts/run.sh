@@ -5,9 +5,11 @@
 # scripts/run.sh test: the CI job (.ci/run), in stages, each timed:
 #   1. set-up and Release build (scripts/setup.sh) in $CONCORD_BUILD_DIR (default build/);
 #   2. the whole test suite there (ctest);
-#   3. an AddressSanitizer + UndefinedBehaviorSanitizer build (-DCONCORD_SANITIZE=address,undefined,
+#   3. the fuzz smoke: the loaders' libFuzzer harnesses in a clang-14 build of their own, each run
+#      briefly on its corpus and its regressions (scripts/fuzz.sh smoke, docs/reliability.md "Fuzzing");
+#   4. an AddressSanitizer + UndefinedBehaviorSanitizer build (-DCONCORD_SANITIZE=address,undefined,
 #      -O1 -g1) in $CONCORD_SANITIZE_BUILD_DIR (default: the build folder's name + "-asan");
-#   4. the suite there less the tests labelled bench or slow (docs/reliability.md "Sanitizers").
+#   5. the suite there less the tests labelled bench or slow (docs/reliability.md "Sanitizers").
 # A failing suite does not stop the later stages; the job's exit status is non-zero if any stage
 # failed. A failing build ends the job at once. New stages: a function and one line in
 # test_stages (below).
@@ -36,6 +38,10 @@ sanitizer_build() {
 }
 # The options (ASAN_OPTIONS, LSAN_OPTIONS with tests/sanitizers/lsan.supp, UBSAN_OPTIONS) are
 # ctest's, set per test by tests/sanitizers/sanitizers.cmake.
+fuzz_smoke() {
+  CONCORD_FUZZ_BUILD_DIR="$build-fuzz" CONCORD_FUZZ_SYNTHESIS_ARCHIVE="$build/synthesis/libconcord_synthesis.a" \
+    "$root/scripts/fuzz.sh" smoke
+}
 sanitizer_suite() { (cd "$sanitize_build" && ctest --output-on-failure -j"$jobs" -LE '^(bench|slow)$'); }
 
 # "name|kind|function": kind build ends the job when it fails, kind suite is recorded and the job
@@ -43,6 +49,7 @@ sanitizer_suite() { (cd "$sanitize_build" && ctest --output-on-failure -j"$jobs"
 test_stages=(
   "set-up and build|build|setup_and_build"
   "suite|suite|release_suite"
+  "fuzz smoke|suite|fuzz_smoke"
   "sanitizer build|build|sanitizer_build"
   "sanitizer suite|suite|sanitizer_suite"
 )
