@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "solvers/common/errors.h"
+#include "lib/scenario/limits.h"
 #include "lib/scenario/yaml_reader.h"
 
 namespace concord {
@@ -23,6 +24,20 @@ Eigen::MatrixXd GainGamma(const Eigen::MatrixXd& P, const Eigen::MatrixXd& B,
   return P * B * B.transpose() * P;
 }
 
+namespace {
+
+// Every entry within the magnitudes the closed loop can multiply (lib/scenario/limits.h).
+Eigen::MatrixXd BoundedMatrix(YamlReader& r, const std::string& key) {
+  Eigen::MatrixXd M = r.Matrix(key, -1, -1);
+  for (Eigen::Index i = 0; i < M.rows(); ++i)
+    for (Eigen::Index j = 0; j < M.cols(); ++j)
+      if (const std::string what = MagnitudeProblem(M(i, j)); !what.empty())
+        r.Fail(key, fmt::format("entry ({}, {}): {}", i + 1, j + 1, what));
+  return M;
+}
+
+}  // namespace
+
 GainSet LoadGains(const std::string& path) {
   auto source = std::make_shared<YamlSource>();
   source->file = path;
@@ -40,13 +55,13 @@ GainSet LoadGains(const std::string& path) {
     if (id < 1) robots.Fail(key, "robot ids are integers 1..N (written without sign or leading zero)");
     YamlReader r = robots.Map(key);
     AgentGains g;
-    g.P = r.Matrix("P", -1, -1);
+    g.P = BoundedMatrix(r, "P");
     if (g.P.rows() != g.P.cols())
       r.Fail("P", fmt::format("expected a square matrix, found {}x{}", g.P.rows(), g.P.cols()));
     // Sizes against the robot are checked by CompleteGains, P first.
-    if (r.Has("K")) g.K_file = r.Matrix("K", -1, -1);
-    if (r.Has("Gamma")) g.Gamma_file = r.Matrix("Gamma", -1, -1);
-    if (r.Has("Q")) g.Q = r.Matrix("Q", -1, -1);
+    if (r.Has("K")) g.K_file = BoundedMatrix(r, "K");
+    if (r.Has("Gamma")) g.Gamma_file = BoundedMatrix(r, "Gamma");
+    if (r.Has("Q")) g.Q = BoundedMatrix(r, "Q");
     r.Finish();
     set.robots[id] = std::move(g);
   }

@@ -31,6 +31,10 @@ struct TopologyPlugin {
   bool takes_k = false;    // the generator form takes k
   int default_k = 0;       // k when none is given (0: it depends on N)
   bool uses_seed = false;  // the generator form draws from seed
+  // The edges (and pinnings) the generator draws, at least, for N followers and k (0: its
+  // default), counted in 64 bits before any is drawn (lib/scenario/generated.cpp refuses counts
+  // beyond an int or memory). Empty: not a generator.
+  std::function<std::uint64_t(std::uint64_t followers, std::uint64_t k)> edges = {};
 };
 
 Registry<TopologyPlugin>& Topologies();

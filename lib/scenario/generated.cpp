@@ -51,23 +51,39 @@ std::vector<std::string> GeneratorNames() {
   return names;
 }
 
-// The edges a generator with k draws, counted before any is drawn: knearest gives robot i its
-// min(k, i) predecessors, random a parent and min(k, N - 2) more (at least). The network's
-// compressed rows index edges with an int, and each edge holds at least an int and a double.
+// The edges a generator with k draws, counted by its registry entry before any is drawn. The
+// network's compressed rows index edges with an int, and each edge holds at least an int and a
+// double.
 void CheckGeneratedEdges(Archive& a, const TopologyGenerator& g, int followers) {
-  const std::uint64_t n = static_cast<std::uint64_t>(followers), k = static_cast<std::uint64_t>(g.k);
-  std::uint64_t edges = 0;
-  if (g.generator == "knearest") edges = k >= n ? n * (n + 1) / 2 : k * (k + 1) / 2 + (n - k) * k;
-  else if (g.generator == "random") edges = n * (1 + std::min(k, n >= 2 ? n - 2 : 0));
-  else return;  // n <= 10^7 and k < 2^31: no product above wraps
+  const auto& count = Topologies().Get(g.generator).edges;
+  if (!count) return;
+  const std::uint64_t edges = count(static_cast<std::uint64_t>(followers), static_cast<std::uint64_t>(std::max(g.k, 0)));
   const std::uint64_t max = static_cast<std::uint64_t>(std::numeric_limits<int>::max());
-  const std::uint64_t bytes = SaturatingProduct({edges, sizeof(int) + sizeof(double)}), memory = PhysicalMemoryBytes();
+  const std::uint64_t bytes = SaturatingProduct({edges, sizeof(int) + sizeof(double)}),
+                      memory = static_cast<std::uint64_t>(std::min<double>(static_cast<double>(PhysicalMemoryBytes()),
+                                                                           GetLoadMemoryLimit().bytes));
   if (edges > max)
     a.Fail("k", fmt::format("k = {} gives {} edges over {} robots; the network indexes at most {} (an int)", g.k, edges,
                             followers, max));
   if (bytes > memory)
-    a.Fail("k", fmt::format("k = {} gives {} edges over {} robots, at least {} bytes; this machine has {}", g.k, edges,
+    a.Fail("k", fmt::format("k = {} gives {} edges over {} robots, at least {} bytes; the memory limit is {} (the machine's, or --max-memory)", g.k, edges,
                             followers, bytes, memory));
+}
+
+// A lower bound of what every command takes per robot (loading alone: about 0.6 KiB, a run about
+// 16 KiB; docs/errors.md "Memory"), checked before the robots are built, so that 10^7 robots are
+// refused here instead of allocating until std::bad_alloc.
+constexpr double kLoadBytesPerRobot = 4096;
+
+// The memory the robots' tables need, against the request's limit and the machine.
+void CheckRobotTablesFit(YamlReader& g, long n) {
+  const LoadMemoryLimit limit = GetLoadMemoryLimit();
+  const double physical = static_cast<double>(PhysicalMemoryBytes()), bytes = static_cast<double>(n) * kLoadBytesPerRobot;
+  const bool by_limit = limit.bytes < physical;
+  if (bytes > std::min(limit.bytes, physical))
+    g.Fail("n", fmt::format("{} robots need at least {:.3g} bytes ({:.0f} each, a lower bound for every command); the limit is {:.3g} bytes ({})",
+                            n, bytes, kLoadBytesPerRobot, by_limit ? limit.bytes : physical,
+                            by_limit ? limit.source + "; --max-memory overrides it" : "this machine's physical memory"));
 }
 
 }  // namespace
@@ -79,6 +95,7 @@ int GeneratedFollowers(YamlReader& top) {
   const long n = g.Integer("n", 0);
   if (n < 1 || n > kMaxFollowers)
     g.Fail("n", fmt::format("expected a number of robots 1..{}, found {}", kMaxFollowers, n));
+  CheckRobotTablesFit(g, n);
   return static_cast<int>(n);
 }
 

@@ -564,6 +564,12 @@ void SerializeOutput(Archive& a, Scenario& s) {
   a.Number("dt", s.integrator.output_dt, Positive());
   if (a.reading() && s.integrator.output_dt > s.horizon)
     a.Fail("dt", fmt::format("the output step {} is longer than the horizon {}", s.integrator.output_dt, s.horizon));
+  // The event driver indexes grid points with a long and refuses more than 10^15 of them (past
+  // that, origin + k dt no longer resolves dt): refused here, at the key, before any work.
+  if (a.reading() && s.horizon / s.integrator.output_dt > 1e15)
+    a.Fail("dt", fmt::format("{} s gives {:.3g} grid points over the horizon {} s; at most 1e15 (the event driver's "
+                             "bound); expected at least {:.17g} s",
+                             s.integrator.output_dt, s.horizon / s.integrator.output_dt, s.horizon, s.horizon / 1e15));
   if (a.reading()) {
     if (a.Has("robots")) o.robots = ReadRobotRanges(a, a.reader()->Node("robots"));
   } else if (VisitOutputKey(a, o.robots.empty())) {

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/scenario/limits.h"
 #include "solvers/common/errors.h"
 
 namespace concord {
@@ -74,10 +75,32 @@ void YamlReadArchive::Apply(const Check& check, const std::string& key, double v
   if (!what.empty()) Fail(key, what);
 }
 
+// Physical values (lib/scenario/limits.h) also keep to the magnitudes the closed loop can
+// multiply; times, tolerances and steps have their own derived limits.
+Check YamlReadArchive::Bounded(const std::string& key, const Check& check) const {
+  if (!IsMagnitudeField(Field(key))) return check;
+  return [check](double v) {
+    std::string what = check ? check(v) : std::string();
+    return what.empty() ? MagnitudeProblem(v) : what;
+  };
+}
+
+void YamlReadArchive::BoundEntries(const std::string& key, const double* v, Eigen::Index size, Eigen::Index cols) const {
+  if (!IsMagnitudeField(Field(key))) return;
+  for (Eigen::Index k = 0; k < size; ++k) {
+    const std::string what = MagnitudeProblem(v[k]);
+    if (what.empty()) continue;
+    // Eigen stores columns first: entry k is row k % rows, column k / rows.
+    const Eigen::Index rows = cols > 0 ? size / cols : size;
+    Fail(key, cols > 0 ? fmt::format("entry ({}, {}): {}", k % rows + 1, k / rows + 1, what)
+                       : fmt::format("entry {}: {}", k + 1, what));
+  }
+}
+
 void YamlReadArchive::Number(const std::string& key, double& v, const Check& check) {
   if (!top().Has(key)) return;
   v = top().Number(key);
-  Apply(check, key, v);
+  Apply(Bounded(key, check), key, v);
 }
 
 void YamlReadArchive::Integer(const std::string& key, long& v, const Check& check) {
@@ -96,7 +119,8 @@ void YamlReadArchive::Choice(const std::string& key, std::string& v, const std::
   v = top().Choice(key, v, allowed);
 }
 
-void YamlReadArchive::Robots(const std::string& key, PerRobot& p, const Check& check) {
+void YamlReadArchive::Robots(const std::string& key, PerRobot& p, const Check& unbounded) {
+  const Check check = Bounded(key, unbounded);
   YamlReader& r = top();
   if (!r.Has(key)) return;
   if (r.Node(key).IsScalar()) {
@@ -124,7 +148,8 @@ void YamlReadArchive::Robots(const std::string& key, PerRobot& p, const Check& c
   }
 }
 
-void YamlReadArchive::IdMap(const std::string& key, std::map<int, double>& v, const Check& check) {
+void YamlReadArchive::IdMap(const std::string& key, std::map<int, double>& v, const Check& unbounded) {
+  const Check check = Bounded(key, unbounded);
   YamlReader m = top().Map(key);
   for (const auto& k : m.Keys()) {
     const int id = RobotId(m, k, followers());
@@ -139,11 +164,15 @@ void YamlReadArchive::IdMap(const std::string& key, std::map<int, double>& v, co
 }
 
 void YamlReadArchive::Vector(const std::string& key, Eigen::VectorXd& v, int size) {
-  if (top().Has(key)) v = top().Vector(key, size);
+  if (!top().Has(key)) return;
+  v = top().Vector(key, size);
+  BoundEntries(key, v.data(), v.size(), 0);
 }
 
 void YamlReadArchive::Matrix(const std::string& key, Eigen::MatrixXd& v, int rows, int cols) {
-  if (top().Has(key)) v = top().Matrix(key, rows, cols);
+  if (!top().Has(key)) return;
+  v = top().Matrix(key, rows, cols);
+  BoundEntries(key, v.data(), v.size(), v.cols());
 }
 
 void YamlReadArchive::Edges(const std::string& key, std::vector<EdgeSpec>& out, const EdgeRules& rules) {

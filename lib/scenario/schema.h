@@ -157,6 +157,8 @@ class YamlReadArchive final : public Archive {
   const YamlReader& top() const { return stack_.back(); }
   YamlReader& top() { return stack_.back(); }
   void Apply(const Check& check, const std::string& key, double v) const;
+  Check Bounded(const std::string& key, const Check& check) const;
+  void BoundEntries(const std::string& key, const double* v, Eigen::Index size, Eigen::Index cols) const;
   std::deque<YamlReader> stack_;  // a deque: reader() stays valid while sections come and go
 };
 

@@ -1,5 +1,7 @@
 #include "lib/scenario/yaml_reader.h"
 
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -210,14 +212,75 @@ double YamlReader::Positive(const std::string& key, double fallback) {
   return v;
 }
 
+namespace {
+
+// The integer a decimal text [-]D[.D][e[+]E] names, as digits ("1.5e3" -> "1500"); "" when it
+// is not of that form or not an integer.
+std::string DecimalInteger(const std::string& text) {
+  std::size_t k = 0;
+  std::string sign, digits;
+  if (k < text.size() && (text[k] == '-' || text[k] == '+')) sign = text[k++] == '-' ? "-" : "";
+  long point = -1;
+  for (; k < text.size() && (std::isdigit(static_cast<unsigned char>(text[k])) || text[k] == '.'); ++k) {
+    if (text[k] == '.') {
+      if (point >= 0) return "";
+      point = static_cast<long>(digits.size());
+    } else {
+      digits += text[k];
+    }
+  }
+  long exponent = 0;
+  if (k < text.size() && (text[k] == 'e' || text[k] == 'E')) {
+    const auto [end, ec] = std::from_chars(text.data() + k + 1 + (k + 1 < text.size() && text[k + 1] == '+'),
+                                           text.data() + text.size(), exponent);
+    if (ec != std::errc() || end != text.data() + text.size() || exponent > 400 || exponent < -400) return "";
+  } else if (k != text.size()) {
+    return "";
+  }
+  if (digits.empty()) return "";
+  const long fraction = point < 0 ? 0 : static_cast<long>(digits.size()) - point;
+  const long shift = exponent - fraction;  // digits x 10^shift
+  if (shift >= 0) {
+    digits.append(static_cast<std::size_t>(shift), '0');
+  } else {
+    const std::size_t cut = static_cast<std::size_t>(-shift);
+    if (cut > digits.size() || digits.find_first_not_of('0', digits.size() - cut) != std::string::npos) return "";
+    digits.resize(digits.size() - cut);
+  }
+  digits.erase(0, std::min(digits.find_first_not_of('0'), digits.size() - 1));
+  return digits == "0" ? digits : sign + digits;
+}
+
+}  // namespace
+
 long YamlReader::Integer(const std::string& key, long fallback) {
+  const auto range = [&](const std::string& found) {
+    Fail(key, fmt::format("expected an integer in {}..{}, found {}", std::numeric_limits<long>::min(),
+                          std::numeric_limits<long>::max(), found));
+  };
+  // Written with its digits: read exactly (through a double, 2^53 + 1 became 2^53).
+  if (Has(key) && At(key).IsScalar()) {
+    const std::string text = At(key).Scalar();
+    const std::size_t digits = text.find_first_not_of("0123456789", text[0] == '-' || text[0] == '+' ? 1 : 0);
+    if (!text.empty() && digits == std::string::npos && text.find_first_of("0123456789") != std::string::npos) {
+      long v = 0;
+      const char* begin = text.data() + (text[0] == '+' ? 1 : 0);
+      const auto [end, ec] = std::from_chars(begin, text.data() + text.size(), v);
+      if (ec != std::errc() || end != text.data() + text.size()) range(text);
+      return v;
+    }
+  }
   const double v = Number(key, static_cast<double>(fallback));
   if (std::floor(v) != v) Fail(key, fmt::format("expected an integer, found {}", v));
   // The conversion of a double outside long's range is undefined (it gave LONG_MIN).
   constexpr double kLongEnd = 9223372036854775808.0;  // 2^63
-  if (!(v >= -kLongEnd && v < kLongEnd))
-    Fail(key, fmt::format("expected an integer in {}..{}, found {}", std::numeric_limits<long>::min(),
-                          std::numeric_limits<long>::max(), v));
+  if (!(v >= -kLongEnd && v < kLongEnd)) range(fmt::format("{}", v));
+  // Above 2^53 a number in a double's form ("9.007199254740993e15") may name an integer the
+  // double rounded: kept only when the double is exactly what the text says.
+  constexpr double kExact = 9007199254740992.0;  // 2^53
+  if (std::fabs(v) > kExact && DecimalInteger(At(key).Scalar()) != fmt::format("{:.0f}", v))
+    Fail(key, fmt::format("{} is above 2^53 = 9007199254740992, where '{}' is not exactly a double; expected "
+                          "the integer written with its digits", v, At(key).Scalar()));
   return static_cast<long>(v);
 }
 

@@ -20,6 +20,13 @@ std::string Alternatives(const std::vector<std::string>& names) { return concord
 
 constexpr const char* kOutHelp = "Output folder (must not exist, unless --force)";
 
+// Every command refuses a request whose estimated peak memory is above the limit (exit 2).
+void AddMaxMemory(CLI::App* c, std::string& max_memory) {
+  c->add_option("--max-memory", max_memory,
+                "Memory limit for the request's estimated peak: SIZE (e.g. 512M, 4G) or none (default: half of the "
+                "available memory)");
+}
+
 // A subcommand and what runs it once the command line is parsed.
 struct Command {
   CLI::App* app = nullptr;
@@ -57,6 +64,7 @@ Command AddSimulate(CLI::App& app) {
   c->add_option("--out", o->out, kOutHelp)->required();
   c->add_option("--gains", o->gains, "Gains file replacing the scenario's");
   c->add_flag("--force", o->force, "Replace an existing output folder");
+  AddMaxMemory(c, o->max_memory);
   c->add_flag("--no-plots", *no_plots, "Skip the SVG plots");
   flags->Add(c, o->sets);
   return {c, [=] {
@@ -76,6 +84,7 @@ Command AddReproduce(CLI::App& app) {
   c->add_option("--scenario", o->scenario, "Base scenario (default: data/paper/scenario.yaml)");
   c->add_option("--set", o->sets, "Override a scenario key in every run: KEY=VALUE");
   c->add_flag("--force", o->force, "Replace an existing output folder");
+  AddMaxMemory(c, o->max_memory);
   c->add_flag("--no-plots", *no_plots, "Skip the SVG plots");
   return {c, [=] {
             o->plots = !*no_plots;
@@ -104,6 +113,7 @@ Command AddSynth(CLI::App& app) {
       ->check(CLI::Range(1, 256));
   c->add_option("--set", o->sets, "Override a scenario key: KEY=VALUE");
   c->add_flag("--force", o->force, "Replace an existing output folder");
+  AddMaxMemory(c, o->max_memory);
   return {c, [=] { return concord::RunSynth(*o); }};
 }
 
@@ -119,6 +129,7 @@ Command AddVerify(CLI::App& app) {
   c->add_option("--set", o->sets, "Override a scenario key: KEY=VALUE");
   c->add_flag("--strict", o->strict, "Exit 1 when a condition fails");
   c->add_flag("--force", o->force, "Replace an existing output folder");
+  AddMaxMemory(c, o->max_memory);
   return {c, [=] {
             if (!law->empty()) o->sets.push_back("law.name=" + *law);
             return concord::RunVerify(*o);
@@ -135,6 +146,7 @@ Command AddSweep(CLI::App& app) {
   c->add_option("--jobs,-j", o->jobs, "Points in parallel threads (per MPI rank)");
   c->add_flag("--resume", o->resume, "Continue the interrupted sweep of --out (its journal beside it)");
   c->add_flag("--force", o->force, "Replace an existing output folder; without --resume, discard an interrupted sweep");
+  AddMaxMemory(c, o->max_memory);
   c->add_flag("--no-plots", *no_plots, "Skip the SVG heat maps");
   c->add_flag("--quiet", o->quiet, "No progress and no summary line");
   return {c, [=] {

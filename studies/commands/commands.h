@@ -16,6 +16,7 @@ struct SimulateOptions {
   bool force = false;
   bool plots = true;
   bool quiet = false;
+  std::string max_memory;  // --max-memory: "" half the available memory, SIZE, or none
 };
 int RunSimulate(const SimulateOptions& o);
 
@@ -26,6 +27,7 @@ struct ReproduceOptions {
   std::vector<std::string> sets;
   bool force = false;
   bool plots = true;
+  std::string max_memory;  // --max-memory: "" half the available memory, SIZE, or none
 };
 int RunReproduce(const ReproduceOptions& o);
 
@@ -44,6 +46,7 @@ struct SynthCommandOptions {
   std::vector<int> robots;  // empty: all
   bool force = false;
   int jobs = 1;  // threads for the per-robot solves (outputs do not depend on it)
+  std::string max_memory;  // --max-memory: "" half the available memory, SIZE, or none
 };
 int RunSynth(const SynthCommandOptions& o);
 
@@ -54,6 +57,7 @@ struct VerifyOptions {
   std::string gains;
   bool strict = false;  // exit 1 when a condition fails
   bool force = false;
+  std::string max_memory;  // --max-memory: "" half the available memory, SIZE, or none
 };
 int RunVerify(const VerifyOptions& o);
 
@@ -65,6 +69,7 @@ struct SweepOptions {
   bool force = false;   // replace DIR; discard an interrupted sweep's journal (without --resume)
   bool plots = true;    // heat maps (SVG through gnuplot)
   bool quiet = false;   // no progress
+  std::string max_memory;  // --max-memory: "" half the available memory, SIZE, or none
 };
 int RunSweep(const SweepOptions& o);
 

@@ -10,6 +10,7 @@
 #include "studies/common/common.h"
 #include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
+#include "studies/common/resources.h"
 #include "studies/common/simulate_outputs.h"
 #include "studies/paper/claims.h"
 #include "studies/paper/study.h"
@@ -126,13 +127,29 @@ void PrintSummary(const ReproduceIndex& x, const fs::path& final_dir) {
   std::cout << "index: " << (final_dir / "index.html").string() << "\n";
 }
 
+// Every run's trajectory stays in memory until the tables, claims and figures are written; verify
+// (reproduce all) runs the base scenario once more beside them.
+MemoryEstimate EstimateReproduce(const Study& st) {
+  MemoryEstimate e;
+  e.Add("process", kProcessBaseBytes);
+  for (const auto& r : st.runs) e.Add(EstimateSimulation(r.scenario, TrajectoryHeld::kInMemory), "run " + r.id.str() + ": ");
+  if (st.verify && !st.runs.empty()) {
+    MemoryEstimate v = EstimateVerifyCommand(st.runs.front().scenario);
+    v.items.erase(v.items.begin());  // the process, counted once
+    e.Add(v, "verify: ");
+  }
+  return e;
+}
+
 }  // namespace
 
 int RunReproduce(const ReproduceOptions& o) {
   const std::string base =
       o.scenario.empty() ? (fs::path(SourceDir()) / "data/paper/scenario.yaml").string() : o.scenario;
   // Every run's scenario is validated before anything is written.
+  const MemoryLimit limit = UseMaxMemory(o.max_memory);
   Study st = PlanStudy(ParseStudyScope(o.what), base, o.sets);
+  CheckMemory("reproduce", EstimateReproduce(st), limit);
   RequireGnuplot(o, st);
   OutputDir out(o.out, o.force);
   const int failed = RunAndWriteRuns(st, out, o.plots);

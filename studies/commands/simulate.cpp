@@ -10,6 +10,7 @@
 #include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
 #include "studies/common/progress.h"
+#include "studies/common/resources.h"
 #include "studies/report/plots.h"
 #include "studies/common/simulate_outputs.h"
 
@@ -57,7 +58,11 @@ void PrintEvents(const EventLog& ev) {
 
 int RunSimulate(const SimulateOptions& o) {
   // Validate everything the user gave before any output exists.
-  const Scenario s = LoadCommandScenario(o.scenario, o.sets, o.gains);
+  // The memory the request implies is checked before the gains are designed (the first work).
+  const MemoryLimit limit = UseMaxMemory(o.max_memory);
+  Scenario s = LoadScenario(o.scenario, o.sets, LoadOptions{o.gains, false});
+  CheckMemory("simulate", EstimateSimulateCommand(s), limit);
+  SynthesiseScenarioGains(s);
   if (o.plots && !GnuplotAvailable())
     throw InputError("--plots", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox); pass --no-plots to skip plots");
   OutputDir out(o.out, o.force);

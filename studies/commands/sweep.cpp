@@ -18,6 +18,7 @@
 #include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
 #include "studies/common/progress.h"
+#include "studies/common/resources.h"
 #include "studies/report/plots.h"
 #include "studies/sweep/cluster.h"
 #include "studies/sweep/columns.h"
@@ -76,6 +77,25 @@ SweepPlan PlanSweep(const SweepOptions& o) {
     throw InputError("sweep", "heatmaps", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox); "
                                           "remove the heat maps or pass --no-plots");
   return plan;
+}
+
+// The heaviest of the base, the first and the last point (axes vary the sizes monotonically in
+// practice: agents.n, output.dt, horizon), with o.jobs of them at once. A point that does not
+// load is that point's failure later, not the spec's.
+MemoryEstimate EstimateSweep(const SweepPlan& plan, int jobs) {
+  MemoryEstimate heaviest;
+  const auto consider = [&](const Scenario& s) {
+    MemoryEstimate e = EstimateSweepCommand(s, plan.points.size(), jobs, plan.spec.analysis_dt);
+    if (e.bytes() > heaviest.bytes()) heaviest = std::move(e);
+  };
+  consider(plan.base);
+  for (const SweepPoint* p : {&plan.points.front(), &plan.points.back()}) {
+    try {
+      consider(ParseScenario(plan.base_root, plan.spec.base, p->sets));
+    } catch (const InputError&) {
+    }
+  }
+  return heaviest;
 }
 
 // The file the base's gains come from (a gains file, or a gains family's designs): in the fingerprint.
@@ -157,7 +177,9 @@ int WriteOutputs(const Cluster& cluster, const SweepOptions& o, const SweepPlan&
 }
 
 int RunSweepOn(const Cluster& cluster, const SweepOptions& o) {
+  const MemoryLimit limit = UseMaxMemory(o.max_memory);
   const SweepPlan plan = PlanSweep(o);
+  CheckMemory("sweep", EstimateSweep(plan, o.jobs), limit);
   SweepContext ctx;
   ctx.spec = &plan.spec;
   ctx.base_root = plan.base_root;

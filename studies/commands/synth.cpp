@@ -11,6 +11,7 @@
 #include "studies/common/common.h"
 #include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
+#include "studies/common/resources.h"
 #include "synthesis/batch.h"
 #include "synthesis/network_r.h"
 #include "synthesis/request.h"
@@ -188,11 +189,13 @@ struct GainsOut {
 
 int RunSynth(const SynthCommandOptions& o) {
   // No gains are needed: synth designs them (robots it does not design keep the scenario's).
+  const MemoryLimit limit = UseMaxMemory(o.max_memory);
   const Scenario s = LoadCommandScenario(o.scenario, o.sets, "", /*gains_optional=*/true);
   // Validate the request before any output exists.
   const synthesis::ResolvedRequest request = synthesis::ResolveRequest(
       {o.form, o.objective, o.qmin, o.epsilon, o.normalise, o.backend, o.algorithm, o.gain_convention}, {});
   const std::vector<int> robots = CheckedRobots(s, o);
+  CheckMemory("synth", EstimateSynthCommand(s, robots.size(), o.jobs), limit);
   OutputDir out(o.out, o.force);
 
   GainsOut g{s.gains, {}};  // robots not synthesised keep the scenario's gains

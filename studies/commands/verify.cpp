@@ -16,6 +16,7 @@
 #include "studies/common/load_scenario.h"
 #include "studies/verify/conditions.h"
 #include "studies/common/output_dir.h"
+#include "studies/common/resources.h"
 #include "studies/report/plots.h"
 #include "studies/verify/report_html.h"
 #include "studies/verify/verification.h"
@@ -135,7 +136,10 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
 }
 
 int RunVerify(const VerifyOptions& o) {
-  const Scenario s = LoadCommandScenario(o.scenario, o.sets, o.gains);
+  const MemoryLimit limit = UseMaxMemory(o.max_memory);
+  Scenario s = LoadScenario(o.scenario, o.sets, LoadOptions{o.gains, false});
+  CheckMemory("verify", EstimateVerifyCommand(s), limit);
+  SynthesiseScenarioGains(s);
   if (!GnuplotAvailable())
     throw InputError("verify", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox): the report needs it");
   OutputDir out(o.out, o.force);

@@ -79,7 +79,7 @@ void Resynthesise(const SweepSpec& spec, Scenario& s) {
 class AnalysisRecorder final : public SampleSink {
  public:
   AnalysisRecorder(double dt, double output_dt, double threshold, double horizon)
-      : k_(output_dt > 0 ? std::max(1L, std::lround(dt / output_dt)) : 1), threshold_(threshold),
+      : k_(output_dt > 0 ? std::max(1L, std::lround(std::min(dt / output_dt, 1e15))) : 1), threshold_(threshold),
         expected_(output_dt > 0 ? static_cast<std::size_t>(horizon / output_dt) / k_ + 2 : 2) {}
   void Begin(const SimulationResult& r) override {
     kept_.state_size = r.trajectory.state_size;

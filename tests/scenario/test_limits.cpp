@@ -3,9 +3,12 @@
 #define BOOST_TEST_MODULE limits
 #include <boost/test/unit_test.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "../common/concord_cli.h"
 #include "lib/laws/options.h"
@@ -189,15 +192,78 @@ struct HasGnuplot {
 };
 }  // namespace
 
-// A run whose values are all non-finite (it stopped at t = 0) was exit 3: gnuplot refused the
-// plot ("all points y value undefined"). It is the run's own failure (exit 1), its plots empty frames.
-BOOST_AUTO_TEST_CASE(a_run_without_finite_values_still_plots, *boost::unit_test::precondition(HasGnuplot())) {
+// A run whose values were all non-finite (leader.x0 = 1e300: it stopped at t = 0) was exit 3:
+// gnuplot refused the plot ("all points y value undefined"). That input is refused now (exit 2,
+// physical magnitudes); the largest values still allowed give a first sample that is finite and
+// a run that stops at once: the run's own failure (exit 1), its plots drawn from that sample.
+BOOST_AUTO_TEST_CASE(a_run_that_stops_at_once_still_plots, *boost::unit_test::precondition(HasGnuplot())) {
   const fs::path out = concord_test::SuiteDir("limits") / "nan_plots";
   fs::remove_all(out);
-  const concord_test::Run r = concord_test::Concord(
+  const concord_test::Run refused = concord_test::Concord(
       "limits", "simulate " + kPaper + " --set horizon=1 --set 'leader.x0=[1e300,0,0,0]' --out " + out.string());
+  BOOST_TEST(refused.code == 2, refused.err);
+  BOOST_TEST(Has(refused.err, "leader.x0: entry 1: 1e+300 is larger than the closed loop can multiply"), refused.err);
+  BOOST_TEST(!fs::exists(out));
+  const concord_test::Run r = concord_test::Concord(
+      "limits", "simulate " + kPaper + " --set horizon=1 --set 'leader.x0=[1e38,0,0,0]' --set law.r=1e38 --out " + out.string());
   BOOST_TEST(r.code == 1, r.err);
   BOOST_TEST(Has(r.err, "simulation stopped early"), r.err);
   BOOST_TEST(fs::exists(out / "plots" / "ux.svg"));
-  BOOST_TEST(Has(concord_test::Slurp(out / "plots" / "ux.gp"), "no finite values to plot"));
+}
+
+// Physical values keep to 2^-126..2^127 (or 0), so that no product of the closed loop's terms
+// overflows or divides by a subnormal from the values alone (lib/scenario/limits.h).
+BOOST_AUTO_TEST_CASE(physical_magnitudes_are_bounded_at_their_edges) {
+  const std::string max = fmt::format("{}", kMagnitudeMax), above = fmt::format("{}", std::nextafter(kMagnitudeMax, INFINITY));
+  const std::string min = fmt::format("{}", kMagnitudeMin), below = fmt::format("{}", std::nextafter(kMagnitudeMin, 0.0));
+  BOOST_TEST(max == "1.7014118346046923e+38");
+  BOOST_TEST(min == "1.1754943508222875e-38");
+  for (const std::string key : {"law.r", "law.phi", "robots.2.mass", "leader.mass", "faults.scale", "lyapunov.gamma1"}) {
+    BOOST_CHECK_NO_THROW(Load({key + "=" + max}));
+    BOOST_CHECK_NO_THROW(Load({key + "=" + min}));
+    const std::string e = Refusal([&] { Load({key + "=" + above}); });
+    BOOST_TEST(Has(e, key + ": " + above + " is larger than the closed loop can multiply: expected 0 or a magnitude in "
+                                           "2^-126..2^127 (1.1754943508222875e-38..1.7014118346046923e+38)"),
+               key + " " + e);
+    BOOST_TEST(Has(Refusal([&] { Load({key + "=" + below}); }), key + ": " + below + " is smaller than"), key);
+  }
+  // Subnormal and per-robot values, vector and list entries, a fault term.
+  BOOST_TEST(Has(Refusal([] { Load({"robots.2.mass=5e-324"}); }), "robots.2.mass: 5e-324 is smaller"));
+  BOOST_TEST(Has(Refusal([] { Load({"law.r={all: 5, 3: 1e39}"}); }), "law.r.3: 1e+39 is larger"));
+  BOOST_TEST(Has(Refusal([] { Load({"leader.x0=[0, 0, 1e300, 0]"}); }), "leader.x0: entry 3: 1e+300 is larger"));
+  BOOST_TEST(Has(Refusal([] { Load({"robots.1.offset=[1e-300, 0, 0, 0]"}); }), "robots.1.offset: entry 1: 1e-300 is smaller"));
+  BOOST_TEST(Has(Refusal([] { Load({"faults.signals=[{robot: 1, component: vx, window: [1, 2], constant: 1e39}]"}); }),
+                 "faults.signals[1].constant: 1e+39 is larger"));
+  // 0 stays a value (no fault, a zero initial state); times and tolerances have their own limits.
+  BOOST_CHECK_NO_THROW(Load({"leader.x0=[0, 0, 0, 0]", "faults.scale=0", "integrator.rtol=1e-300"}));
+  // A gains file's entries.
+  const fs::path dir = concord_test::SuiteDir("limits");
+  fs::create_directories(dir);
+  const fs::path gains = dir / "huge_gains.yaml";
+  std::ofstream(gains) << "robots:\n  1: {P: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1e39, 0], [0, 0, 0, 1]]}\n";
+  const std::string g = Refusal([&] { LoadScenario(kPaper, {}, gains.string()); });
+  BOOST_TEST(Has(g, "robots.1.P: entry (3, 3): 1e+39 is larger"), g);
+}
+
+BOOST_AUTO_TEST_CASE(integers_above_2_pow_53_are_read_exactly_or_refused) {
+  // Written with digits: exact (it was rounded to 2^53 through a double).
+  BOOST_TEST(Load({"integrator.max_steps=9007199254740993"}).integrator.max_steps == 9007199254740993L);
+  BOOST_TEST(Load({"integrator.max_steps=9223372036854775807"}).integrator.max_steps == 9223372036854775807L);
+  // In a double's form above 2^53: not an exact integer, refused.
+  // In a double's form above 2^53: kept when the double is exactly the text (1e18 is), refused
+  // when the double rounded it (9.007199254740995e15 reads as ...996).
+  const std::string e = Refusal([] { Load({"integrator.max_steps=9.007199254740995e15"}); });
+  BOOST_TEST(Has(e, "is above 2^53 = 9007199254740992, where '9.007199254740995e15' is not exactly a double"), e);
+  BOOST_TEST(Has(e, "integrator.max_steps: "), e);
+  BOOST_TEST(Load({"integrator.max_steps=1e18"}).integrator.max_steps == 1000000000000000000L);
+  BOOST_TEST(Load({"integrator.max_steps=1.5e18"}).integrator.max_steps == 1500000000000000000L);
+  BOOST_CHECK_NO_THROW(Load({"integrator.max_steps=9.007199254740992e15"}));  // 2^53 itself
+}
+
+BOOST_AUTO_TEST_CASE(the_output_grid_is_bounded_at_the_key) {
+  // horizon 1: output.dt 1e-15 is 10^15 points (kept for the memory check to judge), 1e-16 is 10^16.
+  const std::string e = Refusal([] { Load({"horizon=1", "output.dt=1e-16"}); });
+  BOOST_TEST(Has(e, "output.dt: 1e-16 s gives 1e+16 grid points over the horizon 1 s; at most 1e15 (the event driver's bound)"), e);
+  BOOST_TEST((Has(e, "scenario.yaml") || Has(e, "--set")), e);
+  BOOST_CHECK_NO_THROW(Load({"horizon=1", "output.dt=1e-15"}));
 }
