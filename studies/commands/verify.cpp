@@ -17,6 +17,7 @@
 #include "studies/verify/conditions.h"
 #include "studies/verify/dynamic_recorder.h"
 #include "studies/common/output_dir.h"
+#include "studies/common/resources.h"
 #include "studies/report/plots.h"
 #include "studies/verify/report_html.h"
 #include "studies/verify/verification.h"
@@ -158,7 +159,10 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
 }
 
 int RunVerify(const VerifyOptions& o) {
-  const Scenario s = LoadCommandScenario(o.scenario, o.sets, o.gains);
+  const MemoryLimit limit = UseMaxMemory(o.max_memory);
+  Scenario s = LoadScenario(o.scenario, o.sets, LoadOptions{o.gains, false});
+  CheckMemory("verify", EstimateVerifyCommand(s), limit);
+  SynthesiseScenarioGains(s);
   if (!GnuplotAvailable())
     throw InputError("verify", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox): the report needs it");
   OutputDir out(o.out, o.force, "verify");

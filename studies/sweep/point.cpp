@@ -83,7 +83,7 @@ class PointRecorder final : public SampleSink {
  public:
   PointRecorder(const Scenario& s, double dt, double output_dt, double threshold)
       : threshold_(threshold),
-        analysis_(s, ProofQbarMin(s), output_dt > 0 ? std::max(1L, std::lround(dt / output_dt)) : 1) {}
+        analysis_(s, ProofQbarMin(s), output_dt > 0 ? std::max(1L, std::lround(std::min(dt / output_dt, 1e15))) : 1) {}
   void Begin(const SimulationResult& r) override {
     state_size_ = r.trajectory.state_size;
     analysis_.Begin(r);
