@@ -37,6 +37,9 @@ struct FaultClass {
   // |v_xi - v_x0| stays inside the band; else permanent when the monitored signal reached the
   // isolation threshold, intermittent when it stayed below; undetermined without a convergence.
   std::string steady_state = "undetermined";
+  // Set when steady_state is undetermined because the run cannot judge it (the robot's faults
+  // all start after the run's last sample); empty otherwise (metrics.json writes it only then).
+  std::string reason;
   std::optional<double> from;         // start of the steady state (first convergence)
   double peak_signal = 0.0;           // monitored signal's max after it (output grid and events)
   double peak_error = 0.0;            // max |v_xi - v_x0| after it (output grid)

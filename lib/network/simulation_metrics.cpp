@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "lib/network/network.h"
 #include "solvers/common/errors.h"
 
@@ -166,12 +168,20 @@ RobotMetrics OnlineMetrics::Robot(int i, const SimulationResult& r, const std::v
   }
   // Section II.C: the fault windows as written, and the steady-state criterion on the run.
   FaultClass& fc = rm.fault;
+  double first_on = kInf;
   for (const auto& sig : p_.faults.signals()) {
     if (sig.robot != i || sig.severity == 0.0) continue;
     if (std::isinf(sig.t_off)) fc.windows = "permanent";
     else if (fc.windows == "none") fc.windows = "intermittent";
+    first_on = std::min(first_on, sig.t_on);
   }
   fc.from = steady_from;
+  // A fault that starts after the run's last sample left no trace to classify: "none" would say
+  // the steady state stayed clean of a fault the run never saw.
+  if (fc.windows != "none" && !(first_on < t_end)) {
+    fc.reason = fmt::format("the robot's first fault starts at t = {} s, not before the run ends (t = {} s)", first_on, t_end);
+    return rm;
+  }
   if (!steady_from) return rm;
   CONCORD_THROW_UNLESS(acc_from_ == steady_from, "online metrics: the steady state's start changed after the run");
   fc.peak_signal = peak_signal_[i - 1];

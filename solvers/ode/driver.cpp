@@ -379,6 +379,14 @@ RunLoop::PieceEnd RunLoop::Fail(IntegratorStatus status, std::string message) {
 }
 
 IntegrationResult RunLoop::Finish() {
+  // "ok" claims the run reached t1, or stopped at an event it reports: anything else is a failure
+  // that says where it stopped, never an ok short of the horizon.
+  const bool at_event = result_.event.has_value() || result_.time_event.has_value();
+  if (result_.ok() && !at_event && !(result_.t_reached >= t1_ - detail::TimeTolerance(t0_, t1_))) {
+    result_.status = IntegratorStatus::kFailed;
+    result_.message = options_.name + ": stopped at t = " + FormatTime(result_.t_reached) + " without an event, before t1 = " +
+                      FormatTime(t1_);
+  }
   result_.stats = Stats();
   return std::move(result_);
 }

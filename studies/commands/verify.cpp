@@ -66,17 +66,25 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
   const SimulationResult sim = Simulate(s, sim_options);
   progress.Finish();
   phases.Done(fmt::format("simulation ({} right-hand sides, {} steps)", sim.integration.stats.rhs_evals, sim.integration.stats.steps));
-  phases.Start("V and V-dot (9) on the output samples");
-  const LyapunovSeries lyap = LyapunovAlong(s, sim);
-  phases.Done("(9)");
-  phases.Start("(20) and step (14) on the output samples");
-  const BoundSeries bound = BoundAlong(s, sim, ProofQbarMin(s));
-  phases.Done(fmt::format("(20) and (14) on {} samples ({} products; certified by a bracket: {} for (20), {} for "
-                          "(14); strict Lanczos: {} and {})",
-                          bound.t.size(), bound.products, bound.r_certified, bound.step14_certified, bound.r_refined,
-                          bound.step14_refined));
+  // A run that failed before its horizon (diverged, too much work) covers only part of the run the
+  // dynamic checks speak of, and its last states may not be finite: every one is not decided.
+  const std::string failure = RunFailureReason(s, sim);
+  LyapunovSeries lyap;
+  BoundSeries bound;
+  if (failure.empty()) {
+    phases.Start("V and V-dot (9) on the output samples");
+    lyap = LyapunovAlong(s, sim);
+    phases.Done("(9)");
+    phases.Start("(20) and step (14) on the output samples");
+    bound = BoundAlong(s, sim, ProofQbarMin(s));
+    phases.Done(fmt::format("(20) and (14) on {} samples ({} products; certified by a bracket: {} for (20), {} for "
+                            "(14); strict Lanczos: {} and {})",
+                            bound.t.size(), bound.products, bound.r_certified, bound.step14_certified, bound.r_refined,
+                            bound.step14_refined));
+  }
   phases.Start("dynamic checks");
-  const auto dynamic = DynamicConditions(s, sim, lyap, bound);
+  const auto dynamic = failure.empty() ? DynamicConditions(s, sim, lyap, bound)
+                                       : UndecidedDynamicConditions(s, sim, failure);
   checks.insert(checks.end(), dynamic.begin(), dynamic.end());
   phases.Done("dynamic checks");
   phases.Start("report.json, report.html, series.csv");
@@ -84,22 +92,28 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
   VerificationSummary summary;
   summary.checks = checks.size();
   summary.simulation_ok = sim.ok();
+  summary.failure = failure;
   if (table && !std::isinf(FixedNetworkUntil(sim)))
     *table << fmt::format("  dynamic checks over [0, {:.6g}) s: the network changes then (withdrawal or graph edit)\n",
                           FixedNetworkUntil(sim));
   if (table)
     *table << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", "check", "scope", "holds", "margin", "reading");
   for (const auto& c : checks) {
-    conditions.push_back({{"id", ToString(c.id)}, {"scope", c.scope()}, {"holds", c.holds}, {"margin", c.margin},
+    // A check not decided has neither holds nor margin (null).
+    conditions.push_back({{"id", ToString(c.id)}, {"scope", c.scope()},
+                          {"holds", c.decided ? nlohmann::json(c.holds) : nlohmann::json(nullptr)},
+                          {"margin", c.decided ? nlohmann::json(c.margin) : nlohmann::json(nullptr)},
                           {"detail", c.detail}, {"reading", c.reading}});
-    if (!c.holds)
-      summary.failing.push_back(c.Label());
-    if (table)
+    if (c.fails()) summary.failing.push_back(c.Label());
+    if (!c.decided) summary.not_decided.push_back(c.Label());
+    if (table && c.decided)
       *table << fmt::format("  {:<24} {:<9} {:<6} {:>13.6g}  {}\n", ToString(c.id), c.scope(), c.holds ? "yes" : "NO", c.margin,
                             c.reading);
+    if (table && !c.decided)
+      *table << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", ToString(c.id), c.scope(), "n/d", "-", c.reading);
   }
-  summary.holding = checks.size() - summary.failing.size();
-  const nlohmann::json doc = {
+  summary.holding = checks.size() - summary.failing.size() - summary.not_decided.size();
+  nlohmann::json doc = {
       {"schema", "concord.verify/1"},
       {"summary",
        {{"checks", checks.size()}, {"holding", summary.holding}, {"failing", summary.failing},
@@ -120,6 +134,13 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
       {"scenario", ToJson(s)},
       {"overrides", s.overrides},
       {"versions", VersionsJson()}};
+  // Only a report with checks not decided lists them (the others' report.json stays as it was).
+  if (!summary.not_decided.empty()) {
+    doc["summary"]["not_decided"] = summary.not_decided;
+    doc["summary"]["verdict"] = summary.failing.empty() ? "no condition fails, but some are not decided"
+                                                        : "some conditions of Theorem 1 do not hold";
+    doc["summary"]["why_not_decided"] = failure;
+  }
   WriteText(dir / "report.json", doc.dump(2) + "\n");
   WriteVerifyHtml(dir, s, sim, checks, lyap, bound);
   // Every series behind the dynamic checks, on the full output grid.
@@ -144,8 +165,14 @@ int RunVerify(const VerifyOptions& o) {
       {"strict", o.strict}, {"gains", o.gains.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.gains)}};
   const VerificationSummary v = WriteVerification(out.path(), s, options, &std::cout);
   out.Commit();
-  std::cout << fmt::format("{} of {} checks hold\nreport: {}\n", v.holding, v.checks,
+  std::cout << fmt::format("{} of {} checks hold{}\nreport: {}\n", v.holding, v.checks,
+                           v.not_decided.empty() ? "" : fmt::format(", {} not decided", v.not_decided.size()),
                            (out.final_path() / "report.html").string());
+  // The report is written, but the run it verifies did not do its work: a run failure (exit 1).
+  if (!v.simulation_ok) {
+    std::cerr << "concord: verify: " << v.failure << "; the dynamic checks are not decided\n";
+    return 1;
+  }
   return (o.strict && !v.failing.empty()) ? 1 : 0;
 }
 

@@ -247,6 +247,7 @@ nlohmann::json MetricsJson(const Scenario& s, const SimulationResult& r, const s
                        {{"windows", m.fault.windows}, {"steady_state", m.fault.steady_state},
                         {"steady_state_from", Optional(m.fault.from)}, {"peak_signal", m.fault.peak_signal},
                         {"peak_error", m.fault.peak_error}}}});
+    if (!m.fault.reason.empty()) robots.back()["fault_class"]["steady_state_reason"] = "undetermined: " + m.fault.reason;
   }
   std::vector<std::string> warnings = s.warnings;
   warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());

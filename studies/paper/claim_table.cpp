@@ -3,6 +3,8 @@
 // adjusted to the outcome.
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -27,9 +29,72 @@ std::string T(double t) { return std::isinf(t) ? std::string("never") : fmt::for
 nlohmann::json TimeJson(double t) { return std::isinf(t) ? nlohmann::json(nullptr) : nlohmann::json(t); }
 std::string Key(int robot) { return std::to_string(robot); }
 
+// ---- Windows: a claim speaks of a window of its runs; evidence that does not cover it decides nothing.
+
+ClaimOutcome NotDecided(std::string why) {
+  ClaimOutcome o;
+  o.evidence = "not decided: " + std::move(why);
+  return o;
+}
+
+// The end of the run's evidence: its last output sample (the horizon when there are none).
+double EvidenceEnd(const StudyRun& run) {
+  const auto& t = run.result.trajectory.t;
+  return t.empty() ? run.scenario.horizon : std::min(run.scenario.horizon, t.back());
+}
+
+// Faults are written but none starts before the horizon: a window "before / after the fault"
+// does not exist in this run. robot 0: any robot's fault.
+std::optional<std::string> FaultAfterHorizon(const StudyRun& run, int robot = 0) {
+  double first = kNever;
+  for (const auto& f : run.scenario.faults.signals)
+    if (robot == 0 || f.robot == robot) first = std::min(first, f.t_on);
+  if (std::isinf(first) || first < run.scenario.horizon) return std::nullopt;
+  return fmt::format("run '{}': the horizon {} s ends before {} starts at {} s", run.id.str(), run.scenario.horizon,
+                     robot ? fmt::format("f_{}", robot) : std::string("the first fault"), first);
+}
+
+// Robot `robot`'s fault window is written but does not close before the horizon.
+std::optional<std::string> WindowOpenAtHorizon(const StudyRun& run, int robot) {
+  if (auto why = FaultAfterHorizon(run, robot)) return why;
+  double close = -kNever;
+  for (const auto& f : run.scenario.faults.signals)
+    if (f.robot == robot) close = std::max(close, f.t_off);
+  if (!(close >= run.scenario.horizon)) return std::nullopt;
+  return fmt::format("run '{}': f_{}'s window closes at {} s, not before the horizon {} s: nothing after it can be "
+                     "judged", run.id.str(), robot, close, run.scenario.horizon);
+}
+
+// The run's evidence ends before t (the window [.., t] is cut).
+std::optional<std::string> EndsBefore(const StudyRun& run, double t, const std::string& window) {
+  const double end = EvidenceEnd(run);
+  if (end >= t - 1e-9) return std::nullopt;
+  return fmt::format("run '{}' ends at {} s, before the window {} it speaks of is over", run.id.str(), end, window);
+}
+
+// The first of the runs' reasons, if any.
+std::optional<std::string> FirstReason(const ClaimRuns& r,
+                                       const std::function<std::optional<std::string>(const StudyRun&)>& why) {
+  for (const StudyRun* run : r)
+    if (auto w = why(*run)) return w;
+  return std::nullopt;
+}
+
+// Why robot 2 did not withdraw when that is no evidence against isolation: the rule was never
+// armed, or its fault starts after the horizon. Empty when it did withdraw, or should have.
+std::optional<std::string> NoWithdrawalReason(const StudyRun& run) {
+  if (Withdrew(run, 2)) return std::nullopt;
+  if (auto why = FaultAfterHorizon(run, 2)) return why;
+  if (run.scenario.isolation.enabled && !run.result.events.armed_at)
+    return fmt::format("run '{}': isolation was never armed (the followers never stayed inside the band for the "
+                       "dwell), so robot 2 could not withdraw", run.id.str());
+  return std::nullopt;
+}
+
 // ---- Convergence times ----------------------------------------------------------------------
 
 ClaimOutcome NoAdaptationMisses30s(const ClaimRuns& r) {
+  if (auto why = FaultAfterHorizon(*r[0])) return NotDecided(*why + ": the window before it is not whole");
   ClaimOutcome o;
   bool all = true;
   for (int i : Followers(*r[0])) {
@@ -47,6 +112,8 @@ ClaimOutcome NoAdaptationMisses30s(const ClaimRuns& r) {
 // the first entry into the band is listed beside it as context.
 std::function<ClaimOutcome(const ClaimRuns&)> LvSlowerThan(std::vector<PaperLaw> others) {
   return [others](const ClaimRuns& r) {
+    if (auto why = FirstReason(r, [](const StudyRun& run) { return FaultAfterHorizon(run); }))
+      return NotDecided(*why + ": the first phase is not whole");
     ClaimOutcome o;
     Tally tally;
     const double end = FirstFault(*r[0]);
@@ -78,6 +145,7 @@ struct Named {
 };
 ClaimOutcome AfterF2Window(const ClaimRuns& r, std::size_t window_run, int from, const Named& a, const Named& b,
                            const std::function<Decision(double, double)>& judge) {
+  if (auto why = FirstReason(r, [](const StudyRun& run) { return WindowOpenAtHorizon(run, 2); })) return NotDecided(*why);
   ClaimOutcome o;
   const double t0 = FaultWindowClose(*r[window_run], 2);
   Tally tally;
@@ -113,6 +181,8 @@ ClaimOutcome ProposedSameConvergenceTime(const ClaimRuns& r) {
 // Law a (runs[0]) has a lower ISE than law b (runs[1]) for every follower from `from` on.
 std::function<ClaimOutcome(const ClaimRuns&)> LowerIse(PaperLaw a, PaperLaw b, int from) {
   return [=](const ClaimRuns& r) {
+    if (auto why = FirstReason(r, [](const StudyRun& run) { return FaultAfterHorizon(run); }))
+      return NotDecided(*why + ": the ISE does not see the fault");
     ClaimOutcome o;
     const std::string an = ToString(a), bn = ToString(b);
     bool all = true;
@@ -129,6 +199,8 @@ std::function<ClaimOutcome(const ClaimRuns&)> LowerIse(PaperLaw a, PaperLaw b, i
 
 // Robot 1's ISE is the same at both severities under the proposed law (runs 0, 1) and Hu's (2, 3).
 ClaimOutcome Robot1UnaffectedByF2(const ClaimRuns& r) {
+  if (auto why = FirstReason(r, [](const StudyRun& run) { return FaultAfterHorizon(run, 2); }))
+    return NotDecided(*why + ": robot 1's ISE cannot show f_2's effect");
   ClaimOutcome o;
   const double p0 = MetricsOf(*r[0], 1)->ise, p1 = MetricsOf(*r[1], 1)->ise;
   const double h0 = MetricsOf(*r[2], 1)->ise, h1 = MetricsOf(*r[3], 1)->ise;
@@ -141,11 +213,12 @@ ClaimOutcome Robot1UnaffectedByF2(const ClaimRuns& r) {
 // ---- Adaptive gains and control effort ------------------------------------------------------
 
 ClaimOutcome AdaptiveGainsSettle(const ClaimRuns& r) {
-  ClaimOutcome o;
   const StudyRun& run = *r[0];
+  const double T1 = run.result.trajectory.t.back(), T0 = 0.9 * T1;
+  if (auto why = FaultAfterHorizon(run)) return NotDecided(*why + ": no new value after a fault to settle to");
+  ClaimOutcome o;
   const int N = run.result.followers;
   const int na = static_cast<int>(run.result.adaptive_names.size());
-  const double T1 = run.result.trajectory.t.back(), T0 = 0.9 * T1;
   bool all = true;
   for (int i = 1; i <= N; ++i)
     for (int a = 0; a < na; ++a) {
@@ -168,6 +241,8 @@ ClaimOutcome AdaptiveGainsSettle(const ClaimRuns& r) {
 // change between output samples); the total variation and the peak, which at t = 50 s is the
 // compensation of f_2's end under every law, are listed beside it. Runs: Hu, Lv, proposed.
 ClaimOutcome HuEffortNotSmoothAt50s(const ClaimRuns& r) {
+  if (auto why = FirstReason(r, [](const StudyRun& run) { return EndsBefore(run, 55.0, "[45, 55] s"); }))
+    return NotDecided(*why);
   ClaimOutcome o;
   double tv[3], steep[3], peak[3];
   for (int k = 0; k < 3; ++k) {
@@ -188,6 +263,8 @@ ClaimOutcome HuEffortNotSmoothAt50s(const ClaimRuns& r) {
 
 // Runs: Hu, Lv, proposed.
 ClaimOutcome OvershootAtStart(const ClaimRuns& r) {
+  if (auto why = FirstReason(r, [](const StudyRun& run) { return EndsBefore(run, 5.0, "[0, 5] s"); }))
+    return NotDecided(*why);
   ClaimOutcome o;
   double peak[3] = {0, 0, 0};
   for (int k = 0; k < 3; ++k)
@@ -202,6 +279,7 @@ ClaimOutcome OvershootAtStart(const ClaimRuns& r) {
 // ---- Isolation (Figs 13-15, Table 3) --------------------------------------------------------
 
 ClaimOutcome IsolatedRobotStops(const ClaimRuns& r) {
+  if (auto why = FirstReason(r, NoWithdrawalReason)) return NotDecided(*why);
   ClaimOutcome o;
   bool all = true;
   for (const StudyRun* run : r) {
@@ -223,8 +301,12 @@ ClaimOutcome IsolatedRobotStops(const ClaimRuns& r) {
 // withdrawing (within_band) or outside it or withdrawn (!within_band). `withdrew_at` adds a
 // withdrawal's time to the evidence.
 ClaimOutcome OthersAfterIsolation(const StudyRun& run, bool within_band, bool withdrew_at) {
+  // The claim is about what follows robot 2's withdrawal: without one there is nothing to judge.
+  if (!Withdrew(run, 2))
+    return NotDecided(NoWithdrawalReason(run).value_or(
+        fmt::format("run '{}': robot 2 never withdrew, so what follows its withdrawal cannot be judged", run.id.str())));
   ClaimOutcome o;
-  bool all = Withdrew(run, 2);
+  bool all = true;
   for (int i : Followers(run, 3)) {
     const bool withdrew = Withdrew(run, i);
     const double error = FinalSpeedError(run, i);
@@ -246,6 +328,10 @@ ClaimOutcome AddedLinkSparesTheOthers(const ClaimRuns& r) { return OthersAfterIs
 // Robots 3.. in the Fig. 14 isolation run (runs[0], to the horizon) against the run without
 // isolation (runs[1]).
 ClaimOutcome IsolationWithAddedLinkBeatsBefore(const ClaimRuns& r) {
+  if (!Withdrew(*r[0], 2))
+    return NotDecided(NoWithdrawalReason(*r[0]).value_or(
+        fmt::format("run '{}': robot 2 never withdrew: there is no 'after isolation' to compare", r[0]->id.str())));
+  if (auto why = FaultAfterHorizon(*r[1])) return NotDecided(*why + ": the ISE does not see the fault");
   ClaimOutcome o;
   bool all = true;
   for (int i : Followers(*r[0], 3)) {

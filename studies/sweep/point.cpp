@@ -157,7 +157,7 @@ void FindDivergence(const SweepSpec& spec, const SimulationResult& sim, const An
 PointOutcome::Statics StaticsOf(const std::vector<ConditionCheck>& checks) {
   PointOutcome::Statics st;
   for (const auto& c : checks) {
-    if (!c.holds) {
+    if (c.fails()) {
       ++st.failing;
       st.failing_labels.push_back(c.Label());
     }
@@ -181,7 +181,8 @@ PointOutcome::Lyapunov LyapunovOf(const Scenario& s, const SimulationResult& an)
   for (const auto& c : DynamicConditions(s, an, L, B)) {
     if (c.id == CheckId::kCGtGamma1) ly.c_gt_gamma1_min = std::min(ly.c_gt_gamma1_min, c.margin);
     if (c.id == CheckId::kGainsBounded) ly.gains_bounded = ly.gains_bounded && c.holds;
-    if (c.id == CheckId::kUltimateBoundXi) ly.xi_ultimate_bound = c.margin;
+    // Not decided (the run ends before the last fault window closes): no bound, an empty cell.
+    if (c.id == CheckId::kUltimateBoundXi) ly.xi_ultimate_bound = c.decided ? c.margin : NAN;
   }
   return ly;
 }

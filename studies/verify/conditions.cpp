@@ -1,6 +1,10 @@
 #include "studies/verify/conditions.h"
 
+#include <cmath>
 #include <optional>
+
+#include <fmt/format.h>
+
 
 #include "studies/verify/checks/eq08_lmi.h"
 
@@ -70,6 +74,46 @@ std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const Simulatio
     }
   }
   return out;
+}
+
+std::vector<ConditionCheck> UndecidedDynamicConditions(const Scenario& s, const SimulationResult& r,
+                                                       const std::string& why) {
+  std::vector<ConditionCheck> out;
+  const int na = static_cast<int>(r.adaptive_names.size());
+  for (const auto& e : EntriesOf(CheckPhase::kDynamic)) {
+    if (e.scope == CheckScope::kNetwork) {
+      out.push_back(NotDecidedCheck(e.id, 0, why));
+      continue;
+    }
+    const int variants = e.loop == CheckLoop::kEachAdaptiveState ? na : 1;
+    for (int a = 0; a < variants; ++a)
+      for (int i = 1; i <= r.followers; ++i) out.push_back(NotDecidedCheck(e.id, i, why));
+  }
+  return out;
+}
+
+std::string RunFailureReason(const Scenario& s, const SimulationResult& r) {
+  if (r.ok()) return "";
+  std::string where;
+  const Trajectory& tr = r.trajectory;
+  if (tr.size() > 0) {
+    const std::size_t k = tr.size() - 1;
+    const StateLayout layout = StateLayoutOf(r);
+    int worst = 0;
+    double size = -1.0;
+    for (int i = 0; i <= r.followers; ++i)
+      for (int j = 0; j < r.n; ++j) {
+        const double v = std::abs(tr.Y(k, i == 0 ? layout.Leader(j) : layout.Robot(i, j)));
+        if (!(v <= size)) {  // NaN counts as the largest
+          size = v;
+          worst = i;
+        }
+      }
+    where = fmt::format("; at the last output sample (t = {:.6g} s) the largest state is {}'s (|x| = {:.3g})", tr.t[k],
+                        worst == 0 ? std::string("the leader") : fmt::format("robot {}", worst), size);
+  }
+  return fmt::format("the simulation stopped at t = {:.6g} s of {:.6g} s ({}: {}){}", r.integration.t_reached, s.horizon,
+                     ode::ToString(r.integration.status), r.integration.message, where);
 }
 
 }  // namespace concord

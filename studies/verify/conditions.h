@@ -25,4 +25,13 @@ std::vector<ConditionCheck> StaticConditions(const Scenario& s);
 std::vector<ConditionCheck> DynamicConditions(const Scenario& s, const SimulationResult& r, const LyapunovSeries& L,
                                               const BoundSeries& B);
 
+// The rows DynamicConditions would give, each not decided for `why` (a run that failed before its
+// horizon: its series do not cover the run the checks speak of).
+std::vector<ConditionCheck> UndecidedDynamicConditions(const Scenario& s, const SimulationResult& r,
+                                                       const std::string& why);
+
+// Why a failed run decides no dynamic check: where it stopped, the integrator's message and the
+// robot whose state is largest at the last output sample. Empty when r is ok.
+std::string RunFailureReason(const Scenario& s, const SimulationResult& r);
+
 }  // namespace concord

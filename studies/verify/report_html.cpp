@@ -112,13 +112,20 @@ void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationRes
   }
 
   int failing = 0;
-  for (const auto& c : checks) failing += !c.holds;
+  int undecided = 0;
+  for (const auto& c : checks) {
+    failing += c.fails();
+    undecided += !c.decided;
+  }
   std::string h;
   h += HtmlHead("concord verify: " + s.file);
   h += "<h1>Verification of Theorem 1's conditions</h1>\n";
   h += fmt::format("<p id=\"verdict\" class=\"{}\"><strong>Verdict:</strong> {} of {} checks hold; {}.</p>\n",
-                   failing ? "fail" : "pass", checks.size() - failing, checks.size(),
+                   failing ? "fail" : "pass", checks.size() - failing - undecided, checks.size(),
                    failing ? fmt::format("{} do not", failing) : std::string("every condition holds"));
+  if (undecided)
+    h += fmt::format("<p id=\"not-decided\" class=\"fail\"><strong>{} checks are not decided:</strong> the evidence "
+                     "does not cover what they speak of (each row says why).</p>\n", undecided);
   h += "<p>Scenario <code>" + HtmlEscape(s.file) + "</code>, gains <code>" + HtmlEscape(s.gains_file) + "</code>, law <code>" +
        HtmlEscape(s.law.name) + "</code>, integrator <code>" + HtmlEscape(r.integration.options.name) + "</code> (" +
        HtmlEscape(ode::ToString(r.integration.status)) + fmt::format(" at t = {}", r.integration.t_reached) +
@@ -129,7 +136,8 @@ void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationRes
   h += "<tr><th>check</th><th>scope</th><th>holds</th><th>margin</th><th>detail</th><th>reading</th></tr>\n";
   for (const auto& c : checks)
     h += fmt::format("<tr class=\"check {}\" data-id=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}</td><td>{}</td></tr>\n",
-                     c.holds ? "pass" : "fail", HtmlEscape(ToString(c.id)), HtmlEscape(ToString(c.id)), HtmlEscape(c.scope()), c.holds ? "yes" : "NO",
+                     !c.decided ? "undecided" : c.holds ? "pass" : "fail", HtmlEscape(ToString(c.id)), HtmlEscape(ToString(c.id)),
+                     HtmlEscape(c.scope()), !c.decided ? "not decided" : c.holds ? "yes" : "NO",
                      c.margin, HtmlEscape(c.detail), HtmlEscape(c.reading));
   h += "</table>\n<h2>Along the trajectory</h2>\n<p>Shaded: fault windows (labelled with the faulty robots).";
   if (!std::isinf(FixedNetworkUntil(r)))

@@ -15,7 +15,9 @@ namespace concord {
 struct VerificationSummary {
   std::size_t checks = 0, holding = 0;
   std::vector<std::string> failing;  // "id (scope, reading)"
+  std::vector<std::string> not_decided;  // "id (scope, reading)": evidence does not cover them
   bool simulation_ok = true;
+  std::string failure;  // why the simulation decides nothing (RunFailureReason), empty when ok
 };
 
 // Runs every static and dynamic check of s and writes report.json, report.html, series.csv and

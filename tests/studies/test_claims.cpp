@@ -143,8 +143,9 @@ BOOST_AUTO_TEST_CASE(the_added_link_claim_wants_every_other_robot_inside_the_ban
 
   st.runs[0] = IsolationRun({1.0, 0.0, 1.0, 1.0, 1.0}, {2, 5});  // robot 5 withdraws too
   BOOST_TEST((CheckClaim(spec, st).decision == Decision::kNotSupported));
-  st.runs[0] = IsolationRun({1.0, 1.0, 1.0, 1.0, 1.0}, {});  // robot 2 never withdraws
-  BOOST_TEST((CheckClaim(spec, st).decision == Decision::kNotSupported));
+  // Robot 2 never withdraws: the claim is about what follows a withdrawal (test_not_decided.cpp).
+  st.runs[0] = IsolationRun({1.0, 1.0, 1.0, 1.0, 1.0}, {});
+  BOOST_TEST((CheckClaim(spec, st).decision == Decision::kNotDecided));
 }
 
 BOOST_AUTO_TEST_CASE(the_chain_claim_wants_every_other_robot_outside_or_withdrawn) {

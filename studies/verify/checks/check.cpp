@@ -49,6 +49,12 @@ ConditionCheck NetworkCheck(CheckId id, bool holds, double margin, std::string d
   return {id, 0, holds, margin, std::move(detail), std::move(reading)};
 }
 
+ConditionCheck NotDecidedCheck(CheckId id, int robot, const std::string& why, std::string reading) {
+  ConditionCheck c{id, robot, false, 0.0, "not decided: " + why, std::move(reading)};
+  c.decided = false;
+  return c;
+}
+
 CheckEntry MakeCheck(CheckId id, CheckScope scope, CheckPhase phase, CheckLoop loop, std::string summary,
                      CheckFunction run) {
   return {ToString(id), std::move(summary), id, scope, phase, loop, std::move(run)};

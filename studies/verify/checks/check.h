@@ -68,11 +68,17 @@ struct ConditionCheck {
   double margin = 0.0;  // > 0 where it holds
   std::string detail;
   std::string reading;  // which interpretation of the paper, where there is more than one
+  // False: the evidence does not cover what the check speaks of (a run that failed before its
+  // horizon, a window after the horizon); holds is then false and detail says why, "not decided: ...".
+  bool decided = true;
+  bool fails() const { return decided && !holds; }
   std::string scope() const;  // "robot 3" or "network"
   std::string Label() const;  // "id (scope, reading)": how summaries list a failing check
 };
 ConditionCheck RobotCheck(CheckId id, int i, bool holds, double margin, std::string detail, std::string reading = "");
 ConditionCheck NetworkCheck(CheckId id, bool holds, double margin, std::string detail, std::string reading = "");
+// A row that is neither yes nor no; detail becomes "not decided: why".
+ConditionCheck NotDecidedCheck(CheckId id, int robot, const std::string& why, std::string reading = "");
 
 // A run of the scenario and the series of (9) and (20) along it: what dynamic checks read.
 struct RunInputs {

@@ -66,6 +66,15 @@ void UltimateBoundXi(const CheckContext& c, std::vector<ConditionCheck>& out) {
     if (std::isinf(f.t_off)) permanent = true;
     else last_close = std::max(last_close, f.t_off);
   }
+  const double t_end = c.run->run.trajectory.t.empty() ? 0.0 : c.run->run.trajectory.t.back();
+  if (!permanent && last_close >= t_end) {
+    out.push_back(NotDecidedCheck(CheckId::kUltimateBoundXi, 0,
+                                  fmt::format("the run ends at t = {:.6g} s, before the last fault window closes at "
+                                              "{:.6g} s: there is no 'after the last fault' to bound",
+                                              t_end, last_close),
+                                  "margin: the bound itself, max |xi| after the last fault (a size, not a pass/fail)"));
+    return;
+  }
   const BoundSeries& B = c.run->bound;
   double ub = 0.0;
   for (std::size_t k = 0; k < B.t.size(); ++k)
