@@ -13,7 +13,6 @@
 #include <fmt/format.h>
 
 #include "lib/model/topologies.h"
-#include "lib/scenario/option_use.h"
 #include "lib/scenario/sections.h"
 #include "lib/scenario/yaml_reader.h"
 #include "solvers/ode/backend.h"
@@ -646,7 +645,6 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file, const std::vecto
   s.overrides = overrides;
   SerializeScenario(a, s, options);
   a.Finish();
-  CheckOptionUse(s, root, overrides);  // every key given is used, refused, or warned about
   if (s.gains_family) {
     s.gains = FamilyGains(s);  // now that law.gains_from is known
     return s;

@@ -51,6 +51,22 @@ class Phases {
   std::clock_t cpu_ = 0;
 };
 
+// One check's row of report.json (a check not decided has neither holds nor margin: null), its
+// line of the table, and its place in the summary.
+nlohmann::json ConditionRow(const ConditionCheck& c, VerificationSummary& summary, std::ostream* table) {
+  if (c.fails()) summary.failing.push_back(c.Label());
+  if (!c.decided) summary.not_decided.push_back(c.Label());
+  if (table && c.decided)
+    *table << fmt::format("  {:<24} {:<9} {:<6} {:>13.6g}  {}\n", ToString(c.id), c.scope(), c.holds ? "yes" : "NO", c.margin,
+                          c.reading);
+  if (table && !c.decided)
+    *table << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", ToString(c.id), c.scope(), "n/d", "-", c.reading);
+  return {{"id", ToString(c.id)}, {"scope", c.scope()},
+          {"holds", c.decided ? nlohmann::json(c.holds) : nlohmann::json(nullptr)},
+          {"margin", c.decided ? nlohmann::json(c.margin) : nlohmann::json(nullptr)},
+          {"detail", c.detail}, {"reading", c.reading}};
+}
+
 }  // namespace
 
 VerificationSummary WriteVerification(const std::filesystem::path& dir, const Scenario& s,
@@ -98,20 +114,7 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
                           FixedNetworkUntil(sim));
   if (table)
     *table << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", "check", "scope", "holds", "margin", "reading");
-  for (const auto& c : checks) {
-    // A check not decided has neither holds nor margin (null).
-    conditions.push_back({{"id", ToString(c.id)}, {"scope", c.scope()},
-                          {"holds", c.decided ? nlohmann::json(c.holds) : nlohmann::json(nullptr)},
-                          {"margin", c.decided ? nlohmann::json(c.margin) : nlohmann::json(nullptr)},
-                          {"detail", c.detail}, {"reading", c.reading}});
-    if (c.fails()) summary.failing.push_back(c.Label());
-    if (!c.decided) summary.not_decided.push_back(c.Label());
-    if (table && c.decided)
-      *table << fmt::format("  {:<24} {:<9} {:<6} {:>13.6g}  {}\n", ToString(c.id), c.scope(), c.holds ? "yes" : "NO", c.margin,
-                            c.reading);
-    if (table && !c.decided)
-      *table << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", ToString(c.id), c.scope(), "n/d", "-", c.reading);
-  }
+  for (const auto& c : checks) conditions.push_back(ConditionRow(c, summary, table));
   summary.holding = checks.size() - summary.failing.size() - summary.not_decided.size();
   nlohmann::json doc = {
       {"schema", "concord.verify/1"},
