@@ -70,6 +70,22 @@ class Phases {
   std::clock_t cpu_ = 0;
 };
 
+// One check's row of report.json (a check not decided has neither holds nor margin: null), its
+// line of the table, and its place in the summary.
+nlohmann::json ConditionRow(const ConditionCheck& c, VerificationSummary& summary, std::ostream* table) {
+  if (c.fails()) summary.failing.push_back(c.Label());
+  if (!c.decided) summary.not_decided.push_back(c.Label());
+  if (table && c.decided)
+    *table << fmt::format("  {:<24} {:<9} {:<6} {:>13.6g}  {}\n", ToString(c.id), c.scope(), c.holds ? "yes" : "NO", c.margin,
+                          c.reading);
+  if (table && !c.decided)
+    *table << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", ToString(c.id), c.scope(), "n/d", "-", c.reading);
+  return {{"id", ToString(c.id)}, {"scope", c.scope()},
+          {"holds", c.decided ? nlohmann::json(c.holds) : nlohmann::json(nullptr)},
+          {"margin", c.decided ? nlohmann::json(c.margin) : nlohmann::json(nullptr)},
+          {"detail", c.detail}, {"reading", c.reading}};
+}
+
 }  // namespace
 
 VerificationSummary WriteVerification(const std::filesystem::path& dir, const Scenario& s,
@@ -90,7 +106,10 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
   if (phases.on()) sim_options.sinks.push_back(&progress);
   const SimulationResult sim = Simulate(s, sim_options);
   progress.Finish();
-  const DynamicRecord record = recorder.Finish(sim);
+  // A run that failed before its horizon (diverged, too much work) covers only part of the run the
+  // dynamic checks speak of, and its last states may not be finite: every one is not decided.
+  const std::string failure = RunFailureReason(s, sim);
+  const DynamicRecord record = failure.empty() ? recorder.Finish(sim) : recorder.Discard();
   const LyapunovSeries& lyap = record.lyapunov;
   const BoundSeries& bound = record.bound;
   phases.Done(fmt::format("simulation ({} right-hand sides, {} steps) with the checks' analysis on {} samples "
@@ -100,7 +119,8 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
                           timed.cpu_seconds(), bound.products, bound.r_certified, bound.step14_certified,
                           bound.r_refined, bound.step14_refined));
   phases.Start("dynamic checks");
-  const auto dynamic = DynamicConditions(s, sim, lyap, bound, &record.ranges);
+  const auto dynamic = failure.empty() ? DynamicConditions(s, sim, lyap, bound, &record.ranges)
+                                       : UndecidedDynamicConditions(s, sim, failure);
   checks.insert(checks.end(), dynamic.begin(), dynamic.end());
   phases.Done("dynamic checks");
   phases.Start("report.json, report.html, series.csv");
@@ -108,22 +128,15 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
   VerificationSummary summary;
   summary.checks = checks.size();
   summary.simulation_ok = sim.ok();
+  summary.failure = failure;
   if (table && !std::isinf(FixedNetworkUntil(sim)))
     *table << fmt::format("  dynamic checks over [0, {:.6g}) s: the network changes then (withdrawal or graph edit)\n",
                           FixedNetworkUntil(sim));
   if (table)
     *table << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", "check", "scope", "holds", "margin", "reading");
-  for (const auto& c : checks) {
-    conditions.push_back({{"id", ToString(c.id)}, {"scope", c.scope()}, {"holds", c.holds}, {"margin", c.margin},
-                          {"detail", c.detail}, {"reading", c.reading}});
-    if (!c.holds)
-      summary.failing.push_back(c.Label());
-    if (table)
-      *table << fmt::format("  {:<24} {:<9} {:<6} {:>13.6g}  {}\n", ToString(c.id), c.scope(), c.holds ? "yes" : "NO", c.margin,
-                            c.reading);
-  }
-  summary.holding = checks.size() - summary.failing.size();
-  const nlohmann::json doc = {
+  for (const auto& c : checks) conditions.push_back(ConditionRow(c, summary, table));
+  summary.holding = checks.size() - summary.failing.size() - summary.not_decided.size();
+  nlohmann::json doc = {
       {"schema", "concord.verify/1"},
       {"summary",
        {{"checks", checks.size()}, {"holding", summary.holding}, {"failing", summary.failing},
@@ -144,6 +157,13 @@ VerificationSummary WriteVerification(const std::filesystem::path& dir, const Sc
       {"scenario", ToJson(s)},
       {"overrides", s.overrides},
       {"versions", VersionsJson()}};
+  // Only a report with checks not decided lists them (the others' report.json stays as it was).
+  if (!summary.not_decided.empty()) {
+    doc["summary"]["not_decided"] = summary.not_decided;
+    doc["summary"]["verdict"] = summary.failing.empty() ? "no condition fails, but some are not decided"
+                                                        : "some conditions of Theorem 1 do not hold";
+    doc["summary"]["why_not_decided"] = failure;
+  }
   WriteText(dir / "report.json", doc.dump(2) + "\n");
   WriteVerifyHtml(dir, s, sim, checks, record);
   // Every series behind the dynamic checks, on the full output grid.
@@ -171,8 +191,14 @@ int RunVerify(const VerifyOptions& o) {
       {"strict", o.strict}, {"gains", o.gains.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.gains)}};
   const VerificationSummary v = WriteVerification(out.path(), s, options, &std::cout);
   out.Commit();
-  std::cout << fmt::format("{} of {} checks hold\nreport: {}\n", v.holding, v.checks,
+  std::cout << fmt::format("{} of {} checks hold{}\nreport: {}\n", v.holding, v.checks,
+                           v.not_decided.empty() ? "" : fmt::format(", {} not decided", v.not_decided.size()),
                            (out.final_path() / "report.html").string());
+  // The report is written, but the run it verifies did not do its work: a run failure (exit 1).
+  if (!v.simulation_ok) {
+    std::cerr << "concord: verify: " << v.failure << "; the dynamic checks are not decided\n";
+    return 1;
+  }
   return (o.strict && !v.failing.empty()) ? 1 : 0;
 }
 

@@ -144,6 +144,16 @@ void DynamicRecorder::Curves(bool analysed, const double* y) {
   }
 }
 
+DynamicRecord DynamicRecorder::Discard() {
+  DynamicRecord d;
+  d.processed = rec_.processed;
+  d.stored_peak = rec_.stored_peak;
+  auto names_only = [](const RobotCurves& c) { return RobotCurves{c.names, std::vector<std::vector<double>>(c.names.size())}; };
+  d.xi = names_only(rec_.xi);
+  for (const auto& g : rec_.gains) d.gains.push_back(names_only(g));
+  return d;
+}
+
 DynamicRecord DynamicRecorder::Finish(const SimulationResult& r) {
   CONCORD_THROW_UNLESS(at_ != nullptr, "DynamicRecorder::Finish before the run began");
   if (pending_) Analyse(pending_t_, pending_y_.data(), pending_u_.data());

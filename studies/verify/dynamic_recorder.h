@@ -54,6 +54,10 @@ class DynamicRecorder final : public SampleSink {
   // After the run (r: its result, with its events): the last sample if it fell between the
   // stride's, the series cut at FixedNetworkUntil(r). Rethrows an analysis' failure.
   DynamicRecord Finish(const SimulationResult& r);
+  // After a run that failed before its horizon (its last states may not be finite): no series
+  // and empty curves (their names kept), so nothing is judged or drawn from such states; an
+  // analysis' failure is dropped with them.
+  DynamicRecord Discard();
 
  private:
   void Analyse(double t, const double* y, const double* u);
