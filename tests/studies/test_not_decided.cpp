@@ -172,10 +172,11 @@ BOOST_AUTO_TEST_CASE(every_dynamic_check_of_a_failed_run_is_not_decided) {
   BOOST_TEST(RunFailureReason(s, r).empty());
 }
 
+// leader.x0 = 1e38 is inside the magnitudes (1e300 is refused up front); the run fails at t = 0.
 BOOST_AUTO_TEST_CASE(verify_on_a_diverged_run_says_it_diverged_and_exits_1) {
   const fs::path out = Scratch("not_decided", "diverged");
   const concord_test::Run run = Shell("not_decided", kConcord + " verify " + kPaper + " --out " + out.string() +
-                                           " --set 'leader.x0=[1e300, 0, 0, 0]'");
+                                           " --set 'leader.x0=[1e38, 0, 0, 0]'");
   BOOST_TEST(run.code == 1, run.err);
   BOOST_TEST(!Contains(run.err, "SpectralNorm"), run.err);
   BOOST_TEST(Contains(run.err, "concord: verify: the simulation stopped at t = "), run.err);

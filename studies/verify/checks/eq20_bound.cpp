@@ -66,7 +66,7 @@ void UltimateBoundXi(const CheckContext& c, std::vector<ConditionCheck>& out) {
     if (std::isinf(f.t_off)) permanent = true;
     else last_close = std::max(last_close, f.t_off);
   }
-  const double t_end = c.run->run.trajectory.t.empty() ? 0.0 : c.run->run.trajectory.t.back();
+  const double t_end = std::isnan(c.run->t_last) ? 0.0 : c.run->t_last;  // streamed or kept, the run's last sample
   if (!permanent && last_close >= t_end) {
     out.push_back(NotDecidedCheck(CheckId::kUltimateBoundXi, 0,
                                   fmt::format("the run ends at t = {:.6g} s, before the last fault window closes at "
