@@ -36,6 +36,10 @@ NUMERIC = []
 CHANGED = [
     ("help/stdout", "concord --list added (issue 9): one more line in the top-level help"),
     ("*/.concord-output", "the marker names its command and version (issue 11: --force reads it by content)"),
+    ("sweep_mass_resynthesise/results.csv",
+     "xi_ultimate_bound 0 -> nan: the horizon (60 s) ends before the last fault window closes (80 s), so "
+     "the bound is not decided (issue 11); the old 0 was a maximum over no samples"),
+    ("sweep_mass_resynthesise/results.jsonl", "xi_ultimate_bound 0 -> null, as in results.csv"),
 ]
 
 # (case name, cause): the stderr of this error case may be reworded.
