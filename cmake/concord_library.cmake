@@ -15,8 +15,11 @@ function(concord_add_library name)
   target_sources(concord_${name} PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES ${headers})
   # Position-independent code: a Python module (a shared object) can link the archives.
   set_target_properties(concord_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
-  # A sanitized archive needs the sanitizer runtimes wherever it is linked (CONCORD_SANITIZE).
+  # A sanitized archive needs the sanitizer runtimes wherever it is linked (CONCORD_SANITIZE),
+  # and code that includes its headers must be compiled the same way: Eigen allocates by hand
+  # under __SANITIZE_ADDRESS__, so an unsanitized caller would free what it did not allocate.
   if(CONCORD_SANITIZE_LINK_FLAGS)
+    target_compile_options(concord_${name} INTERFACE ${CONCORD_SANITIZE_COMPILE_FLAGS})
     target_link_options(concord_${name} INTERFACE ${CONCORD_SANITIZE_LINK_FLAGS})
   endif()
 endfunction()

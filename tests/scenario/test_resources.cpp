@@ -185,7 +185,20 @@ BOOST_AUTO_TEST_CASE(every_command_refuses_with_exit_2_and_writes_nothing) {
 
 // The estimate against the peak RSS of the run, within a factor of 2 either way, on cases where
 // one part dominates (the trajectory kept by verify, a dense Jacobian) and where none does.
-BOOST_AUTO_TEST_CASE(the_estimate_is_within_a_factor_of_2_of_the_measured_peak) {
+// AddressSanitizer's shadow memory and redzones multiply the resident size (2-3x here): the
+// estimate is of the Release binary, so under ASan this case is reported skipped.
+boost::test_tools::assertion_result NotUnderAddressSanitizer(boost::unit_test::test_unit_id) {
+#ifdef __SANITIZE_ADDRESS__
+  boost::test_tools::assertion_result r(false);
+  r.message() << "peak RSS under AddressSanitizer is not the Release binary's";
+  return r;
+#else
+  return true;
+#endif
+}
+
+BOOST_AUTO_TEST_CASE(the_estimate_is_within_a_factor_of_2_of_the_measured_peak,
+                     *boost::unit_test::precondition(NotUnderAddressSanitizer)) {
   struct Case {
     std::string command;
     std::string scenario;

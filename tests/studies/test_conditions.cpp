@@ -148,7 +148,8 @@ BOOST_AUTO_TEST_CASE(inconsistent_K_fails) {
   Eigen::MatrixXd K = -a.B.transpose() * P;
   BOOST_TEST(Find(StaticConditions(Make(P, kChain, K)), CheckId::kKConsistent, "robot 1").holds);
   K(0, 0) *= 1.01;
-  const auto& k = Find(StaticConditions(Make(P, kChain, K)), CheckId::kKConsistent, "robot 1");
+  const auto checks = StaticConditions(Make(P, kChain, K));  // Find returns a reference into it
+  const auto& k = Find(checks, CheckId::kKConsistent, "robot 1");
   BOOST_TEST(!k.holds);
   BOOST_TEST(k.margin < 0);
 }
