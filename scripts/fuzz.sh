@@ -3,7 +3,8 @@
 #   scripts/fuzz.sh NAME SECONDS [ARGS...]  build if needed, fuzz harness NAME for SECONDS on its
 #                                         corpus (fork mode: a finding is saved, the run goes on)
 #   scripts/fuzz.sh smoke                 each harness: its corpus and regressions replayed, then
-#                                         CONCORD_FUZZ_SMOKE_SECONDS (20) of fuzzing; fails on a finding
+#                                         CONCORD_FUZZ_SMOKE_RUNS (4000) mutations from a fixed seed
+#                                         (the same inputs on every machine); fails on a finding
 #   scripts/fuzz.sh coverage NAME...      replay the working corpora in a coverage build, print
 #                                         llvm-cov's line coverage of the loaders
 #   scripts/fuzz.sh minimise NAME         add to tests/fuzz/corpus/NAME the working corpus' inputs that
@@ -62,7 +63,9 @@ run_one() {
 
 smoke() {
   build_into "$build"
-  local name seconds="${CONCORD_FUZZ_SMOKE_SECONDS:-20}"
+  # A fixed seed and a count, not a time: CI must not pass or fail by how fast its machine is,
+  # nor find today what it did not find yesterday (that is the campaigns' job).
+  local name runs="${CONCORD_FUZZ_SMOKE_RUNS:-4000}"
   scratch="$(mktemp -d "${TMPDIR:-/tmp}/concord-fuzz-smoke.XXXXXX")"  # global: the EXIT trap reads it
   trap 'rm -rf "$scratch"' EXIT
   for name in "${harnesses[@]}"; do
@@ -72,7 +75,7 @@ smoke() {
         { cat "$scratch/$name.log"; echo "fuzz smoke: $name: a regression input fails again" >&2; exit 1; }
     fi
     mkdir -p "$scratch/$name"
-    if ! "$build/fuzz/fuzz_$name" $(common_flags "$name") -max_total_time="$seconds" \
+    if ! "$build/fuzz/fuzz_$name" $(common_flags "$name") -seed=1 -runs="$runs" \
          -artifact_prefix="$scratch/" "$scratch/$name" "$root/tests/fuzz/corpus/$name" >>"$scratch/$name.log" 2>&1; then
       tail -40 "$scratch/$name.log"
       echo "fuzz smoke: $name found an input that fails (above); tests/fuzz/regressions/README.md says what to do" >&2

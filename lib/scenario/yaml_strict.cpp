@@ -278,9 +278,49 @@ bool NeedsEvents(const std::string& text) {
   return false;
 }
 
+// The length of the well-formed UTF-8 sequence at text[at] (RFC 3629: no overlong forms, no
+// surrogates, nothing above U+10FFFF), 0 when there is none.
+std::size_t Utf8Length(const std::string& text, std::size_t at) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(text[at + k]); };
+  const unsigned char c = b(0);
+  if (c < 0x80) return 1;
+  std::size_t n = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+  if (n == 0 || at + n > text.size()) return 0;
+  unsigned char lo = 0x80, hi = 0xBF;  // the second byte's range
+  if (c == 0xE0) lo = 0xA0;
+  if (c == 0xED) hi = 0x9F;
+  if (c == 0xF0) lo = 0x90;
+  if (c == 0xF4) hi = 0x8F;
+  if (b(1) < lo || b(1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k)
+    if (b(k) < 0x80 || b(k) > 0xBF) return 0;
+  return n;
+}
+
+// YAML texts are Unicode; concord reads them as UTF-8 and writes their strings into JSON, which
+// must be UTF-8 too: any other byte sequence (Latin-1, a binary file) is refused where it is.
+void CheckUtf8(const std::string& text, const YamlTextSource& where) {
+  int line = 0, column = 0;
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t n = Utf8Length(text, at);
+    if (n == 0) {
+      YAML::Mark mark;
+      mark.line = line;
+      mark.column = column;
+      FailAt(where, mark, where.field,
+             fmt::format("byte 0x{:02X} is not UTF-8: expected a UTF-8 text (convert the file, e.g. with iconv)",
+                         static_cast<unsigned char>(text[at])));
+    }
+    if (text[at] == '\n') line++, column = 0;
+    else column++;
+    at += n;
+  }
+}
+
 }  // namespace
 
 YAML::Node LoadYamlText(const std::string& text, const YamlTextSource& where) {
+  CheckUtf8(text, where);
   if (NeedsEvents(text)) {
     CheckYamlText(text, where);
     return YAML::Load(text);
@@ -291,6 +331,7 @@ YAML::Node LoadYamlText(const std::string& text, const YamlTextSource& where) {
 }
 
 void CheckYamlText(const std::string& text, const YamlTextSource& where) {
+  CheckUtf8(text, where);
   std::istringstream in(text);
   YAML::Parser parser(in);
   StrictHandler handler(text, where);

@@ -262,3 +262,21 @@ BOOST_AUTO_TEST_CASE(the_tree_walk_and_the_events_agree) {
   BOOST_TEST(!Refusal([&] { LoadYamlText(text, {"t", "", true, 9}); }).empty());
   BOOST_TEST(!Refusal([&] { CheckYamlText(text, {"t", "", true, 9}); }).empty());
 }
+
+// Found by the scenario harness' smoke: a byte that is not UTF-8 in a string reached the JSON
+// writer (nlohmann throws type_error 316: exit 3). Every YAML text is now checked first.
+BOOST_AUTO_TEST_CASE(a_text_that_is_not_utf8_is_refused_where_the_byte_is) {
+  const std::string f =
+      Write("latin1.yaml", Replace(PaperText(), "description: \"Heterogeneous", "description: \"H\xE9terogeneous"));
+  const std::string e = Refusal([&] { LoadScenario(f); });
+  BOOST_TEST(Has(e, f + ":4:16: byte 0xE9 is not UTF-8: expected a UTF-8 text"), e);
+  // overlong forms, surrogates, code points beyond U+10FFFF and cut sequences are refused
+  for (const std::string bad : {"\xC0\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80", "\xE2\x82", "\x82"}) {
+    const std::string g = Write("bad_utf8.yaml", Replace(PaperText(), "name: paper", "name: p" + bad));
+    BOOST_TEST(Has(Refusal([&] { LoadScenario(g); }), "is not UTF-8"), bad.size());
+  }
+  // what UTF-8 allows (two-, three- and four-byte forms) loads, in every file kind's reader
+  const std::string ok = Write("utf8.yaml", Replace(PaperText(), "name: paper", "name: \"p \xCE\x93 \xE2\x82\xAC \xF0\x9F\x9A\x97\""));
+  BOOST_TEST(LoadScenario(ok).name == "p \xCE\x93 \xE2\x82\xAC \xF0\x9F\x9A\x97");
+  BOOST_TEST(Has(Refusal([&] { LoadScenario(kPaper, {"description=d\xFF"}); }), "description: byte 0xFF is not UTF-8"));
+}
