@@ -1,4 +1,4 @@
-// Expect f to throw concord's InputError whose message holds every fragment.
+// Expect f to throw concord's InputError whose message holds every fragment; or read its message.
 #pragma once
 
 #include <functional>
@@ -22,5 +22,17 @@ inline void ExpectInputError(const std::function<void()>& f, const std::vector<s
   }
   BOOST_FAIL("no InputError");
 }
+
+// The InputError's message, or "" when f does not throw one.
+inline std::string Refusal(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const concord::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+inline bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 }  // namespace concord_test

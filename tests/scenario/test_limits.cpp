@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "../common/concord_cli.h"
+#include "../common/expect_input_error.h"
 #include "lib/laws/options.h"
 #include "lib/network/simulation.h"
 #include "lib/scenario/limits.h"
@@ -25,16 +26,8 @@ namespace {
 
 const std::string kPaper = std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml";
 
-std::string Refusal(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using concord_test::Has;
+using concord_test::Refusal;
 
 Scenario Load(std::vector<std::string> sets) { return LoadScenario(kPaper, sets); }
 

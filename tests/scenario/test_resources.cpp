@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../common/concord_cli.h"
+#include "../common/expect_input_error.h"
 #include "lib/scenario/limits.h"
 #include "lib/scenario/scenario.h"
 #include "solvers/common/errors.h"
@@ -29,16 +30,8 @@ const std::string kPaper = std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenar
 const std::string kPlatoon = std::string(CONCORD_SOURCE_DIR) + "/data/scenarios/platoon.yaml";
 constexpr double kGiB = 1024.0 * 1024 * 1024;
 
-std::string Refusal(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using concord_test::Has;
+using concord_test::Refusal;
 
 double Item(const MemoryEstimate& e, const std::string& prefix) {
   for (const auto& i : e.items)

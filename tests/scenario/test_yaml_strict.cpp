@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "../common/concord_cli.h"
+#include "../common/expect_input_error.h"
 #include "lib/laws/options.h"
 #include "lib/model/gains.h"
 #include "lib/scenario/scenario.h"
@@ -62,17 +63,8 @@ std::string SpecText(const std::string& extra = "") {
          "axes:\n  - key: law.phi\n    values: [1, 2]\n";
 }
 
-// The InputError's message, or "" when fn does not throw one.
-std::string Refusal(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using concord_test::Has;
+using concord_test::Refusal;
 
 // A billion laughs: nine levels of ten aliases each stand for 10^9 nodes in ten lines.
 std::string Laughs(const std::string& indent = "") {
