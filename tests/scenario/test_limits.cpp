@@ -6,6 +6,8 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
+#include <set>
 #include <string>
 
 #include <fmt/format.h>
@@ -16,6 +18,7 @@
 #include "lib/network/simulation.h"
 #include "lib/scenario/limits.h"
 #include "lib/scenario/scenario.h"
+#include "lib/scenario/schema.h"
 #include "solvers/common/errors.h"
 #include "studies/sweep/spec.h"
 
@@ -259,4 +262,145 @@ BOOST_AUTO_TEST_CASE(the_output_grid_is_bounded_at_the_key) {
   BOOST_TEST(Has(e, "output.dt: 1e-16 s gives 1e+16 grid points over the horizon 1 s; at most 1e15 (the event driver's bound)"), e);
   BOOST_TEST((Has(e, "scenario.yaml") || Has(e, "--set")), e);
   BOOST_CHECK_NO_THROW(Load({"horizon=1", "output.dt=1e-15"}));
+}
+
+namespace {
+
+// Every numeric field a scenario's description visits, named as the reader names it for
+// IsMagnitudeField ("robots.2.mass", "faults.signals[1].constant"): Number, Robots, IdMap, Vector
+// and Matrix are the values the reader bounds (lib/scenario/schema.cpp, Bounded/BoundEntries).
+class NumericFields final : public Archive {
+ public:
+  std::set<std::string> fields;
+  void Number(const std::string& key, double&, const Check&) override { Add(key); }
+  using Archive::Integer;
+  void Integer(const std::string&, long&, const Check&) override {}
+  void Unsigned(const std::string&, std::uint64_t&) override {}
+  void Bool(const std::string&, bool&) override {}
+  void Text(const std::string&, std::string&) override {}
+  void Choice(const std::string&, std::string&, const std::vector<std::string>&) override {}
+  void Robots(const std::string& key, PerRobot&, const Check&) override { Add(key); }
+  void IdMap(const std::string& key, std::map<int, double>&, const Check&) override { Add(key); }
+  void Vector(const std::string& key, Eigen::VectorXd&, int) override { Add(key); }
+  void Matrix(const std::string& key, Eigen::MatrixXd&, int, int) override { Add(key); }
+  void Edges(const std::string&, std::vector<EdgeSpec>&, const EdgeRules&) override {}
+  void List(const std::string& key, std::size_t& count, const std::function<void(Archive&, std::size_t)>& fn, Style,
+            const std::string&) override {
+    for (std::size_t k = 0; k < count; ++k) {
+      path_.push_back(fmt::format("{}[{}]", key, k + 1));
+      fn(*this, k);
+      path_.pop_back();
+    }
+  }
+
+ protected:
+  bool Enter(const std::string& key, Style) override {
+    path_.push_back(key);
+    return true;
+  }
+  void Leave() override { path_.pop_back(); }
+
+ private:
+  void Add(const std::string& key) {
+    std::string name;
+    for (const auto& p : path_) name += p + ".";
+    fields.insert(name + key);
+  }
+  std::vector<std::string> path_;
+};
+
+}  // namespace
+
+// The set of fields bounded as physical magnitudes, pinned: every numeric field of the schema
+// (over scenarios that visit each optional section) with the classification it must have, so a
+// rewrite of IsMagnitudeField cannot move a field in or out, and a new numeric field must be
+// classified here. Then the pattern edges: ids are digits, "law." and "lyapunov." take any rest
+// without a line break, and nothing matches a prefix or an extension of a field.
+BOOST_AUTO_TEST_CASE(the_magnitude_fields_are_exactly_the_physical_values) {
+  const std::string src = CONCORD_SOURCE_DIR, family = src + "/data/scenarios/three_robots_gains.yaml";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> variants = {
+      {kPaper, {}},
+      {kPaper, {"law.name=lv"}},
+      {kPaper, {"law.name=hu"}},
+      {kPaper, {"law.name=none"}},
+      {kPaper, {"faults.robot_scale={2: 10}", "isolation.threshold={all: 1, 2: 3}"}},
+      {kPaper, {"gains={family: {file: " + family + ", draw: by-mass, masses: [1, 3, 0.8], perturb: {relative: 0.1}}}"}},
+      {src + "/data/scenarios/platoon.yaml",
+       {"faults.placement=[{count: 2, seed: 1, type: ramp, window: [30, 50]}]", "gains.synthesise.backend=care"}},
+      {src + "/data/scenarios/platoon.yaml",
+       {"topology={generator: random, k: 2, weights: {distribution: uniform, min: 0.5, max: 2}}"}},
+      {src + "/data/scenarios/three_robots.yaml", {}},
+  };
+  NumericFields seen;
+  for (const auto& [file, sets] : variants) {
+    Scenario s = LoadScenario(file, sets);
+    s.Serialize(seen);
+  }
+  // true: a physical value, bounded to 2^-126..2^127; false: a time, a tolerance, a step, a
+  // design parameter with its own limits.
+  const std::map<std::string, bool> expected = {
+      {"agents.mass.max", true}, {"agents.mass.min", true},
+      {"faults.noise_sigma", true}, {"faults.robot_scale", true}, {"faults.sample_period", false},
+      {"faults.scale", true},
+      {"faults.signals[1].constant", true}, {"faults.signals[1].window", false},
+      {"faults.signals[2].constant", true}, {"faults.signals[2].window", false},
+      {"faults.signals[3].ramp", true}, {"faults.signals[3].window", false},
+      {"faults.signals[4].ramp", true}, {"faults.signals[4].window", false},
+      {"faults.signals[5].constant", true}, {"faults.signals[5].window", false},
+      {"faults.signals[5].noise.mean", true}, {"faults.signals[5].noise.sigma", true},
+      {"faults.signals[6].constant", true}, {"faults.signals[6].window", false},
+      {"faults.signals[6].noise.mean", true}, {"faults.signals[6].noise.sigma", true},
+      {"faults.placement[1].magnitude", true}, {"faults.placement[1].slope", true},
+      {"faults.placement[1].window", false},
+      {"gains.family.masses", false}, {"gains.family.perturb.relative", false},
+      {"gains.synthesise.epsilon", false}, {"gains.synthesise.qmin", false},
+      {"horizon", false},
+      {"integrator.atol", false}, {"integrator.max_step", false}, {"integrator.rtol", false},
+      {"integrator.step", false},
+      {"isolation.dwell", false}, {"isolation.threshold", true},
+      {"law.beta0", true}, {"law.c0", true}, {"law.hu_feedforward", true}, {"law.phi", true}, {"law.r", true},
+      {"leader.mass", true}, {"leader.u", true}, {"leader.x0", true},
+      {"lyapunov.gamma1", true}, {"lyapunov.gamma2", true},
+      {"metrics.band", false},
+      {"output.dt", false},
+      {"robots.1.mass", true}, {"robots.1.offset", true}, {"robots.1.x0", true},
+      {"robots.2.mass", true}, {"robots.2.offset", true}, {"robots.2.x0", true},
+      {"robots.3.mass", true}, {"robots.3.offset", true}, {"robots.3.x0", true},
+      {"robots.4.mass", true}, {"robots.4.offset", true}, {"robots.4.x0", true},
+      {"robots.5.mass", true}, {"robots.5.offset", true}, {"robots.5.x0", true},
+      {"topology.pinning", false}, {"topology.weights", true}, {"topology.weights.max", true},
+      {"topology.weights.min", true},
+  };
+  for (const std::string& f : seen.fields) {
+    const auto it = expected.find(f);
+    if (it == expected.end()) {
+      BOOST_ERROR("the schema's numeric field " << f << " (IsMagnitudeField: " << IsMagnitudeField(f)
+                                                 << ") is not classified in this test");
+      continue;
+    }
+    BOOST_TEST(IsMagnitudeField(f) == it->second, f);
+  }
+  for (const auto& [f, magnitude] : expected) {
+    BOOST_TEST(seen.fields.count(f) == 1u, f << " is not a numeric field of the variants any more");
+    BOOST_TEST(IsMagnitudeField(f) == magnitude, f);
+  }
+  // Fields the variants above do not reach (matrices given by A and B, per-key forms, long ids).
+  for (const std::string f :
+       {"leader.A", "leader.B", "robots.12.A", "robots.3.B", "robots.0.u", "robots.123456789012345678901234567890.mass",
+        "agents.mass", "law.", "law.anything.at.all", "lyapunov.", "lyapunov.x.y",
+        "faults.robot_scale.", "faults.robot_scale.2", "faults.robot_scale.a b", "isolation.threshold.2",
+        "isolation.threshold.", "faults.signals[12].noise.sigma", "faults.signals[0].noise.mean",
+        "faults.signals[1].ramp", "faults.placement[99].slope", "law.\xff\x01"})
+    BOOST_TEST(IsMagnitudeField(f), f);
+  for (const std::string f :
+       {"", "law", "lyapunov", "Law.r", "xlaw.r", " law.r", "law\n.r", "law.a\nb", "law.r\r", "lyapunov.\n",
+        "faults.robot_scale.\n", "isolation.threshold.x\r", "robots.x.mass", "robots..mass", "robots.1", "robots.1.",
+        "robots.-1.mass", "robots.+1.mass", "robots.1.mass.min", "robots.1.massx", "robots.1.P", "robots.\xd9\xa1.mass",
+        "leader", "leader.", "leader.mass.", "leader.x", "agents.mass.", "agents.mass.mid", "agents.massmin",
+        "agents.n", "faults.scal", "faults.scale.", "faults.scalex", "faults.robot_scalex", "faults.noise",
+        "faults.signals[].constant", "faults.signals[x].constant", "faults.signals[1]constant",
+        "faults.signals.1.constant", "faults.signals[1].noise", "faults.signals[1].noise.", "faults.signals[1].noise.sd",
+        "faults.signals[1].window", "faults.placement[1].magnitudes", "faults.placement[1]", "topology.weights.",
+        "topology.weights.mid", "topology.k", "isolation.thresholds", "isolation.dwell", "horizon", "output.dt"})
+    BOOST_TEST(!IsMagnitudeField(f), f);
 }
