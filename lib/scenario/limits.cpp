@@ -5,7 +5,7 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <regex>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -18,12 +18,50 @@ bool IsSpecialFile(const std::string& path) {
   return !ec && fs::exists(st) && !fs::is_regular_file(st) && !fs::is_directory(st);
 }
 
+namespace {
+
+// The physical fields as patterns over the dotted name: '#' stands for one or more ASCII digits
+// (a robot id, a list index), a final '*' for any rest without a line break ('\n', '\r'), every
+// other character for itself. The table replaces a std::regex that ran for every numeric field
+// a loader read; test_limits pins the set (the_magnitude_fields_are_exactly_the_physical_values).
+constexpr std::string_view kMagnitudeFields[] = {
+    "leader.mass", "leader.x0", "leader.offset", "leader.u", "leader.A", "leader.B",
+    "robots.#.mass", "robots.#.x0", "robots.#.offset", "robots.#.u", "robots.#.A", "robots.#.B",
+    "agents.mass", "agents.mass.min", "agents.mass.max",
+    "law.*", "lyapunov.*",
+    "faults.scale", "faults.noise_sigma", "faults.robot_scale", "faults.robot_scale.*",
+    "faults.signals[#].constant", "faults.signals[#].ramp", "faults.signals[#].noise.sigma",
+    "faults.signals[#].noise.mean",
+    "faults.placement[#].magnitude", "faults.placement[#].slope",
+    "topology.weights", "topology.weights.min", "topology.weights.max",
+    "isolation.threshold", "isolation.threshold.*",
+};
+
+bool IsDigit(char c) { return c >= '0' && c <= '9'; }
+
+bool MatchesField(std::string_view pattern, std::string_view field) {
+  std::size_t f = 0;
+  for (const char p : pattern) {
+    if (p == '*') return field.find_first_of("\n\r", f) == std::string_view::npos;
+    if (p == '#') {
+      const std::size_t start = f;
+      while (f < field.size() && IsDigit(field[f])) ++f;
+      if (f == start) return false;
+    } else if (f < field.size() && field[f] == p) {
+      ++f;
+    } else {
+      return false;
+    }
+  }
+  return f == field.size();
+}
+
+}  // namespace
+
 bool IsMagnitudeField(const std::string& field) {
-  static const std::regex physical(
-      R"(((leader|robots\.\d+)\.(mass|x0|offset|u|A|B))|agents\.mass(\.(min|max))?|law\..*|lyapunov\..*|)"
-      R"(faults\.(scale|noise_sigma|robot_scale(\..*)?)|faults\.signals\[\d+\]\.(constant|ramp|noise\.(sigma|mean))|)"
-      R"(faults\.placement\[\d+\]\.(magnitude|slope)|topology\.weights(\.(min|max))?|isolation\.threshold(\..*)?)");
-  return std::regex_match(field, physical);
+  for (const std::string_view pattern : kMagnitudeFields)
+    if (MatchesField(pattern, field)) return true;
+  return false;
 }
 
 std::string MagnitudeProblem(double v) {
