@@ -116,6 +116,7 @@ BOOST_AUTO_TEST_CASE(the_sample_period_keeps_its_index_exact) {
 }
 
 BOOST_AUTO_TEST_CASE(an_output_grid_beyond_memory_is_refused) {
+  // docs/errors.md: limit-output-grid-memory
   // 10^10 samples of the paper's run, kept in memory: far more than any machine's memory; it was
   // a std::bad_alloc (exit 3) from reserving them.
   const Scenario s = Load({"horizon=1", "output.dt=1e-10"});
@@ -144,6 +145,7 @@ BOOST_AUTO_TEST_CASE(generated_edges_beyond_an_int_or_memory_are_refused) {
 }
 
 BOOST_AUTO_TEST_CASE(law_options_refuse_invalid_yaml) {
+  // docs/errors.md: limit-law-options-yaml
   const std::string e = Refusal([] { LawOptions::Parse("name: [proposed\n"); });
   BOOST_TEST(Has(e, "law options:"), e);
   BOOST_TEST(Has(e, "law: invalid YAML"), e);
@@ -193,6 +195,7 @@ struct HasGnuplot {
 // physical magnitudes); the largest values still allowed give a first sample that is finite and
 // a run that stops at once: the run's own failure (exit 1), its plots drawn from that sample.
 BOOST_AUTO_TEST_CASE(a_run_that_stops_at_once_still_plots, *boost::unit_test::precondition(HasGnuplot())) {
+  // docs/errors.md: limit-nonfinite-run-plots
   const fs::path out = concord_test::SuiteDir("limits") / "nan_plots";
   fs::remove_all(out);
   const concord_test::Run refused = concord_test::Concord(

@@ -47,6 +47,7 @@ BOOST_AUTO_TEST_CASE(a_name_is_registered_once) {
 }
 
 BOOST_AUTO_TEST_CASE(error_kinds_map_to_exit_codes) {
+  // docs/errors.md: cli-internal-error
   const concord::DimensionError d("gains.yaml:4:3", "robots.2.P", "P", 3, 4, 4, 4);
   BOOST_TEST(std::string(d.what()) == "gains.yaml:4:3: robots.2.P: P is 3 x 4, expected 4 x 4");
   BOOST_TEST(concord::ExitCode(d) == 2);

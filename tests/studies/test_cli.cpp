@@ -242,6 +242,7 @@ BOOST_AUTO_TEST_CASE(synth_infeasible_is_a_result_with_its_supremum) {
 }
 
 BOOST_AUTO_TEST_CASE(synth_bad_input_exits_2) {
+  // docs/errors.md: synth-bad-input
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--qmin 0", "--qmin"},
       {"--qmin -1", "--qmin"},
@@ -314,6 +315,7 @@ BOOST_AUTO_TEST_CASE(verify_writes_the_report_and_strict_fails_on_a_failed_condi
 }
 
 BOOST_AUTO_TEST_CASE(verify_bad_gains_exit_2_naming_robot_and_matrix) {
+  // docs/errors.md: gains-wrong-size
   const fs::path dir = Scratch("verify_gains");
   fs::create_directories(dir);
   std::ofstream(dir / "small.yaml") << "robots:\n  1: {P: [[1,0,0],[0,1,0],[0,0,1]]}\n";

@@ -58,6 +58,7 @@ StudyRun MakeRun(RunId id, int N, double horizon, double t_on, double t_off) {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(a_horizon_that_ends_before_the_fault_decides_no_claim_about_it) {
+  // docs/errors.md: result-claim-before-fault
   // The fault starts at 30 s, the runs end at 20 s: "no convergence before the first fault"
   // would have been decided yes on a window [0, 20] s that is not the claim's.
   Study st;
@@ -81,6 +82,7 @@ BOOST_AUTO_TEST_CASE(a_horizon_that_ends_before_the_fault_decides_no_claim_about
 }
 
 BOOST_AUTO_TEST_CASE(a_window_that_closes_after_the_horizon_decides_no_convergence_after_it) {
+  // docs/errors.md: result-claim-window-after-horizon
   Study st;
   st.runs.push_back(MakeRun(RunId(PaperLaw::kHu, Severity::kHigh), 3, 40.0, 20.0, 50.0));
   st.runs.push_back(MakeRun(RunId(PaperLaw::kProposed, Severity::kHigh), 3, 40.0, 20.0, 50.0));
@@ -91,6 +93,7 @@ BOOST_AUTO_TEST_CASE(a_window_that_closes_after_the_horizon_decides_no_convergen
 }
 
 BOOST_AUTO_TEST_CASE(windows_of_the_effort_claims_must_lie_inside_the_run) {
+  // docs/errors.md: result-claim-effort-window
   Study st;
   for (PaperLaw law : {PaperLaw::kHu, PaperLaw::kLv, PaperLaw::kProposed})
     st.runs.push_back(MakeRun(RunId(law, Severity::kLow), 3, 50.0, 30.0, 40.0));
@@ -100,6 +103,8 @@ BOOST_AUTO_TEST_CASE(windows_of_the_effort_claims_must_lie_inside_the_run) {
 }
 
 BOOST_AUTO_TEST_CASE(a_run_where_no_robot_withdraws_decides_no_isolation_claim) {
+  // docs/errors.md: result-claim-isolation-never-armed
+  // docs/errors.md: result-claim-no-withdrawal
   // Isolation on but never armed (no converged_at, no armed_at): robot 2 could not withdraw.
   StudyRun fig14 = MakeRun(RunId::Table3Case("isolation_fig14"), 5, 100.0, 20.0, 50.0);
   fig14.scenario.isolation.enabled = true;
@@ -126,6 +131,7 @@ BOOST_AUTO_TEST_CASE(a_run_where_no_robot_withdraws_decides_no_isolation_claim) 
 }
 
 BOOST_AUTO_TEST_CASE(a_fault_after_the_horizon_leaves_the_withdrawal_undecided) {
+  // docs/errors.md: result-claim-fault-after-horizon
   StudyRun fig14 = MakeRun(RunId::Table3Case("isolation_fig14"), 5, 20.0, 30.0, 50.0);
   fig14.scenario.isolation.enabled = true;
   fig14.result.events.armed_at = 5.0;
@@ -192,6 +198,7 @@ BOOST_AUTO_TEST_CASE(verify_on_a_diverged_run_says_it_diverged_and_exits_1) {
 }
 
 BOOST_AUTO_TEST_CASE(verify_bounds_nothing_after_a_fault_window_that_outlasts_the_run) {
+  // docs/errors.md: result-xi-bound-before-window
   const fs::path out = Scratch("not_decided", "short");
   const concord_test::Run run = Shell("not_decided", kConcord + " verify " + kPaper + " --out " + out.string() + " --set horizon=40");
   BOOST_TEST(run.code == 0, run.err);

@@ -177,6 +177,7 @@ BOOST_AUTO_TEST_CASE(jobs_1_and_jobs_2_give_identical_results) {
 }
 
 BOOST_AUTO_TEST_CASE(resume_after_a_kill_gives_the_same_results) {
+  // docs/errors.md: sweep-resume-other-spec
   const fs::path spec = Spec("longer", kLonger);
   const fs::path whole = Scratch() / "longer-whole", cut = Scratch() / "longer-cut";
   const Run full = Concord("sweep " + spec.string() + " --out " + whole.string() + " --jobs 2");
@@ -309,6 +310,7 @@ heatmaps:
 }
 
 BOOST_AUTO_TEST_CASE(bad_specs_exit_2_and_write_nothing) {
+  // docs/errors.md: sweep-bad-specs
   struct Case {
     std::string name, text, expect;
   };
