@@ -91,6 +91,7 @@ coverage() {
   for name in "$@"; do
     known "$name" || usage
     rm -f "$cov/$name.profraw"
+    mkdir -p "$work/$name/corpus"  # libFuzzer refuses a folder that does not exist (no campaign yet)
     LLVM_PROFILE_FILE="$cov/$name.profraw" "$cov/fuzz/fuzz_$name" -runs=0 -rss_limit_mb=4096 -timeout=60 \
       "$work/$name/corpus" "$root/tests/fuzz/corpus/$name" >"$cov/$name.replay.log" 2>&1 || true
     llvm-profdata-14 merge -sparse "$cov/$name.profraw" -o "$cov/$name.profdata"

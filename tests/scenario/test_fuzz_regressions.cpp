@@ -96,3 +96,46 @@ BOOST_AUTO_TEST_CASE(every_finding_is_refused_with_its_field_or_loads) {
     }
   }
 }
+
+// The seed corpora (tests/fuzz/corpus/) replayed the same way through the g++ build: no seed may
+// end in anything but success or an InputError, and the seeds written to reach a part of the
+// loaders must load, so that the fuzzers start from inside it. The gains family (gains_family.cpp)
+// was at 0 % under the fuzzers while its only seed (scenario/family.yaml) stopped at its topology.
+BOOST_AUTO_TEST_CASE(every_seed_loads_or_is_refused_and_the_family_seeds_load) {
+  const fs::path corpus = fs::path(CONCORD_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
+  const std::set<std::string> must_load{"scenario/family_cycle.yaml", "scenario/family_by_mass.yaml",
+                                        "scenario/family_seeded.yaml", "set/family_cycle", "set/family_by_mass"};
+  std::set<std::string> loaded;
+  int seeds = 0;
+  for (const std::string& harness : kHarnesses)
+    for (const auto& e : fs::directory_iterator(corpus / harness)) {
+      const std::string entry = harness + "/" + e.path().filename().string();
+      ++seeds;
+      bool ok = true;
+      for (const auto& stage : Stages(harness, e.path())) {
+        try {
+          stage();
+        } catch (const InputError& err) {
+          ok = false;
+          if (must_load.count(entry)) BOOST_ERROR(entry << " is refused: " << err.what());
+          break;
+        } catch (const std::exception& err) {
+          BOOST_ERROR(entry << ": not an InputError (exit 3): " << err.what());
+          ok = false;
+          break;
+        }
+      }
+      if (ok) loaded.insert(entry);
+    }
+  BOOST_TEST(seeds > 400);
+  for (const std::string& entry : must_load) BOOST_TEST(loaded.count(entry) == 1u, entry << " did not load");
+  // What loaded is a family, each robot's design drawn from the file's designs.
+  const fs::path in = concord::fuzz::WorkDir() / "in";
+  for (const char* name : {"family_cycle.yaml", "family_by_mass.yaml", "family_seeded.yaml"}) {
+    fs::copy_file(corpus / "scenario" / name, in / name, fs::copy_options::overwrite_existing);
+    const concord::Scenario s = concord::LoadScenario((in / name).string());
+    BOOST_TEST_REQUIRE(s.gains_family.has_value(), name);
+    BOOST_TEST(s.gains_family->drawn.size() == s.robots.size(), name);
+    BOOST_TEST(s.gains_family->design_ids.size() >= 3u, name);
+  }
+}
