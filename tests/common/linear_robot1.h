@@ -13,6 +13,8 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "paper_agent.h"
+
 namespace concord_test {
 
 struct Robot1Integrals {
@@ -29,17 +31,8 @@ inline Robot1Integrals LinearRobot1(const std::vector<std::tuple<double, double,
   const double m0 = 0.1, m1 = 0.2;
   Eigen::Matrix4d P1;  // data/paper/published_gains.yaml, robot 1, as printed
   P1 << 0.0406, 0, 0.0338, 0, 0, 0.0373, 0, 0.0677, 0.0338, 0, 0.4082, 0, 0, 0.0135, 0, 0.0731;
-  auto A = [](double m) {
-    Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
-    a(0, 2) = a(1, 3) = 1.0;
-    a(2, 2) = a(3, 3) = -1.0 / m;
-    return a;
-  };
-  auto B = [](double m) {
-    Eigen::Matrix<double, 4, 2> b = Eigen::Matrix<double, 4, 2>::Zero();
-    b(2, 0) = b(3, 1) = 1.0 / m;
-    return b;
-  };
+  const auto A = PaperA;
+  const auto B = PaperB;
   const Eigen::Matrix<double, 2, 4> K1 = -B(m1).transpose() * P1;
   const Eigen::Vector4d d1(-20, 0, 0, 0);
   // outputs as rows of w: v_x1 - v_x0, p_x1 - p_x0 - d_x1, u_1 (two rows)

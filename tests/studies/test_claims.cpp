@@ -6,31 +6,14 @@
 #include "solvers/common/errors.h"
 #include "studies/paper/claims.h"
 #include "studies/paper/run_measures.h"
+#include "../common/claim_runs.h"
 
 using namespace concord;
 
 namespace {
 
-const ClaimSpec& Spec(const std::string& id) {
-  for (const auto& s : ClaimTable())
-    if (s.id == id) return s;
-  BOOST_FAIL("no claim " << id);
-  throw;
-}
-
-// A run of `followers` robots with the given ISE per robot (robot i at ises[i - 1]), no samples.
-StudyRun RunWithIse(RunId id, const std::vector<double>& ises) {
-  StudyRun r;
-  r.id = id;
-  for (std::size_t i = 0; i < ises.size(); ++i) {
-    RobotMetrics m;
-    m.id = static_cast<int>(i + 1);
-    m.ise = ises[i];
-    r.result.robots.push_back(m);
-  }
-  r.result.followers = static_cast<int>(ises.size());
-  return r;
-}
+using concord_test::RunWithIse;
+using concord_test::Spec;
 
 // One output sample at t = 10 with the leader at v_x = 1 and follower i at v_x = vx[i - 1];
 // withdrawn robots (ids) carry an isolation time.

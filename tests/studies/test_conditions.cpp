@@ -13,6 +13,7 @@
 #include "studies/verify/checks/r_lg.h"
 #include "studies/verify/conditions.h"
 #include "synthesis/synthesis.h"
+#include "../common/paper_agent.h"
 
 using namespace concord;
 namespace fs = std::filesystem;
@@ -226,17 +227,8 @@ BOOST_AUTO_TEST_CASE(bound_terms_at_t_35_recomputed_from_the_state) {
   BOOST_REQUIRE(std::abs(r.trajectory.t[k] - tk) < 1e-9);
   const int n = 4, N = 5;
   const double mass[] = {0.1, 0.2, 10, 2, 0.5, 0.5};
-  auto A = [](double m) {
-    Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
-    a(0, 2) = a(1, 3) = 1.0;
-    a(2, 2) = a(3, 3) = -1.0 / m;
-    return a;
-  };
-  auto B = [](double m) {
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(4, 2);
-    a(2, 0) = a(3, 1) = 1.0 / m;
-    return a;
-  };
+  const auto A = concord_test::PaperA;
+  const auto B = concord_test::PaperB;
   // the state: leader, then robots 1..N (n each), then (c_i, beta_i) per robot
   BOOST_REQUIRE(r.adaptive_names == (std::vector<std::string>{"c", "beta"}));
   auto Y = [&](int j) { return r.trajectory.Y(k, j); };

@@ -8,6 +8,7 @@
 #include "studies/paper/claims.h"
 #include "studies/paper/run_measures.h"
 #include "studies/verify/conditions.h"
+#include "../common/claim_runs.h"
 #include "../common/concord_cli.h"
 
 using namespace concord;
@@ -15,20 +16,12 @@ using namespace concord_test;
 
 namespace {
 
-const ClaimSpec& Spec(const std::string& id) {
-  for (const auto& s : ClaimTable())
-    if (s.id == id) return s;
-  BOOST_FAIL("no claim " << id);
-  throw;
-}
-
 bool Contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // Followers 1..N with ISE 1, one output sample at t_end (leader and followers at v_x = 1), a
 // fault of robot 2 over [t_on, t_off] and the horizon given.
 StudyRun MakeRun(RunId id, int N, double horizon, double t_on, double t_off) {
-  StudyRun r;
-  r.id = id;
+  StudyRun r = RunWithIse(id, std::vector<double>(N, 1.0));
   r.scenario.horizon = horizon;
   FaultSpec f;
   f.robot = 2;
@@ -38,14 +31,9 @@ StudyRun MakeRun(RunId id, int N, double horizon, double t_on, double t_off) {
   r.scenario.leader.vx_index = 2;
   r.result.n = 4;
   r.result.m = 2;
-  r.result.followers = N;
-  for (int i = 1; i <= N; ++i) {
-    RobotMetrics m;
-    m.id = i;
-    m.ise = 1.0;
+  for (RobotMetrics& m : r.result.robots) {
     m.ise_horizon = 1.0;
     m.convergence = {{0.0, std::min(t_on, horizon), std::nullopt}};
-    r.result.robots.push_back(m);
   }
   Trajectory& tr = r.result.trajectory;
   tr.state_size = 4 * (N + 1);

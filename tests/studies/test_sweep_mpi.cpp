@@ -4,38 +4,25 @@
 #define BOOST_TEST_MODULE sweep_mpi
 #include <boost/test/unit_test.hpp>
 
-#include <unistd.h>
-
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "../common/concord_cli.h"
+#include "../common/mpirun.h"
 
 namespace fs = std::filesystem;
-using concord_test::kConcord;
-using concord_test::kPaper;
-using concord_test::Run;
-using concord_test::Slurp;
+using namespace concord_test;  // kConcord, kPaper, Run, Slurp, HasMpirun, MpirunTwoRanks
 
 namespace {
-
-// The exit code tests/CMakeLists.txt declares as "skipped".
-constexpr int kSkipped = 77;
 
 Run Shell(const std::string& cmd) { return concord_test::Shell("sweep_mpi", cmd); }
 
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(mpirun_with_2_ranks_gives_the_local_results) {
-  if (Shell("command -v mpirun").code != 0) {
-    std::fprintf(stderr, "SKIPPED: mpirun is not installed (scripts/setup.sh installs openmpi-bin)\n");
-    std::fflush(nullptr);
-    std::_Exit(kSkipped);
-  }
+  if (!HasMpirun()) SkipWithoutMpirun();
   const fs::path dir = concord_test::FreshSuiteDir("sweep_mpi");
   const fs::path spec = dir / "mpi.yaml";
   std::ofstream(spec) << "base: " << kPaper << R"(
@@ -48,9 +35,7 @@ axes:
   const fs::path local = dir / "mpi-local", dist = dir / "mpi-2ranks";
   const Run r1 = Shell(kConcord + " sweep " + spec.string() + " --out " + local.string() + " --no-plots");
   BOOST_REQUIRE_MESSAGE(r1.code == 0, r1.err);
-  const std::string root = geteuid() == 0 ? " --allow-run-as-root" : "";
-  const Run r2 = Shell("OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun" + root + " --oversubscribe -np 2 " +
-                       kConcord + " sweep " + spec.string() + " --out " + dist.string() + " --no-plots --jobs 1");
+  const Run r2 = Shell(MpirunTwoRanks("sweep " + spec.string() + " --out " + dist.string() + " --no-plots --jobs 1"));
   BOOST_REQUIRE_MESSAGE(r2.code == 0, r2.out + r2.err);
   BOOST_TEST(Slurp(local / "results.csv") == Slurp(dist / "results.csv"));
   const auto doc = nlohmann::json::parse(Slurp(dist / "sweep.json"));

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/concord_cli.h"
+#include "../common/mpirun.h"
 
 namespace fs = std::filesystem;
 
@@ -181,18 +182,15 @@ axes:
   BOOST_TEST(!fs::exists(journal.parent_path()));
 }
 
-BOOST_AUTO_TEST_CASE(mpirun_with_robot_files_gives_the_local_results) {
-  if (Shell("command -v mpirun").code != 0) {
-    BOOST_TEST_MESSAGE("SKIPPED: mpirun is not installed");
-    return;
-  }
+// Without mpirun the case is skipped (Boost.Test reports it so), never passed.
+BOOST_AUTO_TEST_CASE(mpirun_with_robot_files_gives_the_local_results,
+                     *boost::unit_test::precondition([](boost::unit_test::test_unit_id) { return concord_test::HasMpirun(); })) {
   const fs::path spec = Spec("mpi", kTwoPoints + "per_robot: files\n");
   const fs::path local = Scratch() / "mpi-local", dist = Scratch() / "mpi-2ranks";
   const Run r1 = Concord("sweep " + spec.string() + " --out " + local.string() + " --no-plots");
   BOOST_REQUIRE_MESSAGE(r1.code == 0, r1.err);
-  const std::string root = geteuid() == 0 ? " --allow-run-as-root" : "";
-  const Run r2 = Shell("OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun" + root + " --oversubscribe -np 2 " +
-                       kConcord + " sweep " + spec.string() + " --out " + dist.string() + " --no-plots --jobs 1");
+  const Run r2 = Shell(concord_test::MpirunTwoRanks("sweep " + spec.string() + " --out " + dist.string() +
+                                                    " --no-plots --jobs 1"));
   BOOST_REQUIRE_MESSAGE(r2.code == 0, r2.out + r2.err);
   BOOST_TEST(Slurp(local / "results.csv") == Slurp(dist / "results.csv"));
   for (const char* f : {"robots/point_0.csv", "robots/point_1.csv"}) BOOST_TEST(Slurp(local / f) == Slurp(dist / f), f);
