@@ -1,15 +1,16 @@
 #include "studies/common/trajectory_writer.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
-#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include "lib/network/state_layout.h"
 #include "studies/common/output_dir.h"
+#include "studies/common/shortest_number.h"
 #include "studies/common/common.h"
 #include "studies/common/trajectory_hdf5.h"
 
@@ -91,8 +92,9 @@ void TrajectoryWriter::WriteAll(const SimulationResult& r) {
 
 namespace {
 
-// trajectory.csv: each number in fmt's shortest round-trip form, rows formatted into a buffer
-// of about a megabyte that is handed to stdio whenever it fills (no string of the whole file).
+// trajectory.csv: each number in fmt's shortest round-trip form (WriteShortest), rows formatted
+// straight into a buffer of about a megabyte plus one row, handed to stdio whenever it passes a
+// megabyte (no string of the whole file, no per-number iterator or bounds check).
 class CsvWriter final : public TrajectoryWriter {
  public:
   CsvWriter(const std::filesystem::path& file, const Scenario& s)
@@ -110,21 +112,27 @@ class CsvWriter final : public TrajectoryWriter {
     c_ = ColumnsOf(s_, r);
     layout_ = StateLayoutOf(r);
     const std::string header = c_.CsvHeader();
-    buf_.append(header.data(), header.data() + header.size());
+    buf_.assign(kFlushBytes + std::max(header.size(), c_.Values() * (kShortestMaxChars + 1) + 1), '\0');
+    end_ = std::copy(header.begin(), header.end(), buf_.data());
+    if (Used() >= kFlushBytes) Flush();
   }
 
   void Sample(double t, const double* y, const double* u, const double*) override {
     if (k_++ % s_.output.decimate != 0) return;
-    auto out = std::back_inserter(buf_);
-    fmt::format_to(out, FMT_COMPILE("{}"), t);
-    for (int k = 0; k < c_.n; ++k) fmt::format_to(out, FMT_COMPILE(",{}"), y[layout_.Leader(k)]);
+    char* out = WriteShortest(t, end_);  // the buffer holds a row of the longest numbers (Begin)
+    auto put = [&out](double v) {
+      *out++ = ',';
+      out = WriteShortest(v, out);
+    };
+    for (int k = 0; k < c_.n; ++k) put(y[layout_.Leader(k)]);
     for (int i : c_.robots) {
-      for (int k = 0; k < c_.n; ++k) fmt::format_to(out, FMT_COMPILE(",{}"), y[layout_.Robot(i, k)]);
-      for (int k = 0; k < c_.m; ++k) fmt::format_to(out, FMT_COMPILE(",{}"), u[(i - 1) * c_.m + k]);
-      for (int a = 0; a < c_.na; ++a) fmt::format_to(out, FMT_COMPILE(",{}"), y[layout_.Adaptive(i, a)]);
+      for (int k = 0; k < c_.n; ++k) put(y[layout_.Robot(i, k)]);
+      for (int k = 0; k < c_.m; ++k) put(u[(i - 1) * c_.m + k]);
+      for (int a = 0; a < c_.na; ++a) put(y[layout_.Adaptive(i, a)]);
     }
-    buf_.push_back('\n');
-    if (buf_.size() >= kFlushBytes) Flush();
+    *out++ = '\n';
+    end_ = out;
+    if (Used() >= kFlushBytes) Flush();
   }
 
   void Finish() override {
@@ -138,10 +146,12 @@ class CsvWriter final : public TrajectoryWriter {
 
  private:
   static constexpr std::size_t kFlushBytes = 1 << 20;
+  std::size_t Used() const { return static_cast<std::size_t>(end_ - buf_.data()); }
   void Flush() {
-    if (buf_.size() && std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size())
+    const std::size_t used = Used();
+    end_ = buf_.data();
+    if (used && std::fwrite(buf_.data(), 1, used, file_) != used)
       throw IoError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
-    buf_.clear();
   }
 
   std::filesystem::path path_;
@@ -149,7 +159,8 @@ class CsvWriter final : public TrajectoryWriter {
   std::FILE* file_;
   TrajectoryColumns c_;
   StateLayout layout_{0, 0, 0};
-  fmt::memory_buffer buf_;
+  std::vector<char> buf_;
+  char* end_ = nullptr;  // of what buf_ holds
   long k_ = 0;  // grid points seen
 };
 
