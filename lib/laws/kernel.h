@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "lib/laws/law.h"
@@ -50,37 +51,54 @@ class FusedKernel final : public LawKernel {
     Build(net);
   }
 
-  bool Sweep(const NetworkPass& p) override {
+  // flatten: every product and the law's core inlined here (GCC left the 4 x 4 products as
+  // calls). Eigen's packet stores may alias any memory, so whatever the loop reads from p or from
+  // the members would be reloaded after each of them: it reads locals instead.
+  __attribute__((flatten)) bool Sweep(const NetworkPass& p) override {
     using VecN = Eigen::Matrix<double, Nn, 1>;
     using VecM = Eigen::Matrix<double, Mm, 1>;
     using VecA = Eigen::Matrix<double, Nn == Eigen::Dynamic ? Eigen::Dynamic : Core::kAdaptive, 1>;
-    const int n = n_, m = m_, na = na_;
-    const double* y = p.y;
-    const double* X = y + n;
-    const double* Z = y + n * (N_ + 1);
+    const int N = N_, n = n_, m = m_, na = na_;
+    const double* const y = p.y;
+    double* const xi_out = p.xi;
+    double* const u_out = p.u;
+    double* const xdot_out = p.xdot;
+    double* const zdot_out = p.zdot;
+    double* const copy = p.copy;
+    const double* const X = y + n;
+    const double* const Z = y + n * (N + 1);
+    const double* const d = d_.data();
     const Eigen::Map<const VecN> x0(y, n);
-    if (p.copy) std::copy(y, y + n, p.copy);
-    const int avar = 2 * static_cast<int>(a_var_.size()), bvar = 2 * static_cast<int>(b_var_.size());
+    if (copy) std::copy(y, y + n, copy);
+    const Pairs a_pairs{a_var_.data(), static_cast<int>(a_var_.size())};
+    const Pairs b_pairs{b_var_.data(), static_cast<int>(b_var_.size())};
+    const int avar = 2 * a_pairs.count, bvar = 2 * b_pairs.count;
     const int core_slots = core_.Slots();
     const double* r = rec_.data();
+    // Fixed sizes: copies on the stack, which the compiler knows no store through p's pointers
+    // touches; dynamic sizes: the members (no allocation).
+    constexpr bool kDyn = Nn == Eigen::Dynamic;
+    std::conditional_t<kDyn, decltype(a_)&, decltype(a_)> a = a_;
+    std::conditional_t<kDyn, decltype(b_)&, decltype(b_)> b = b_;
+    std::conditional_t<kDyn, decltype(h_)&, decltype(h_)> h = h_;  // eta_i
     int done = 0;  // xi_j is computed for j < done
     bool finite = true;
-    for (int k = 0; k < N_; ++k) {
+    for (int k = 0; k < N; ++k) {
       const int degree = static_cast<int>(r[0]), mode = static_cast<int>(r[1]), need = static_cast<int>(r[3]);
       const double g = r[2];
       for (; done <= need; ++done)
-        Eigen::Map<VecN>(p.xi + done * n, n) =
-            Eigen::Map<const VecN>(X + done * n, n) - x0 - Eigen::Map<const VecN>(d_.data() + done * n, n);
+        Eigen::Map<VecN>(xi_out + done * n, n) =
+            Eigen::Map<const VecN>(X + done * n, n) - x0 - Eigen::Map<const VecN>(d + done * n, n);
       const double* v = r + kHeader;
       const double* law = v + avar + bvar;
       const double* nb = law + core_slots;
       r = nb + 2 * degree;
-      Eigen::Map<VecN> xdot(p.xdot + k * n, n);
-      double* u = p.u + k * m;
-      double* zdot = p.zdot + k * na;
-      if (p.copy) {  // fixed sizes: no call to memmove per robot
-        Eigen::Map<VecN>(p.copy + n * (k + 1), n) = Eigen::Map<const VecN>(X + k * n, n);
-        Eigen::Map<VecA>(p.copy + n * (N_ + 1) + k * na, na) = Eigen::Map<const VecA>(Z + k * na, na);
+      Eigen::Map<VecN> xdot(xdot_out + k * n, n);
+      double* u = u_out + k * m;
+      double* zdot = zdot_out + k * na;
+      if (copy) {  // fixed sizes: no call to memmove per robot
+        Eigen::Map<VecN>(copy + n * (k + 1), n) = Eigen::Map<const VecN>(X + k * n, n);
+        Eigen::Map<VecA>(copy + n * (N + 1) + k * na, na) = Eigen::Map<const VecA>(Z + k * na, na);
       }
       if (mode != kActive) {
         Eigen::Map<VecM>(u, m).setZero();
@@ -90,24 +108,24 @@ class FusedKernel final : public LawKernel {
           continue;
         }
       }
-      CopyPairs(v, a_var_, a_.data(), n * n);
-      CopyPairs(v + avar, b_var_, b_.data(), n * m);
-      const Eigen::Map<const VecN> x(X + k * n, n), xi(p.xi + k * n, n);
+      CopyPairs(v, a_pairs, a.data(), n * n);
+      CopyPairs(v + avar, b_pairs, b.data(), n * m);
+      const Eigen::Map<const VecN> x(X + k * n, n), xi(xi_out + k * n, n);
       if (mode == kActive) {
         // eta_i = g_i xi_i + sum_j a_ij (xi_i - xi_j), summed in the graph's order.
-        h_ = g * xi;
+        h = g * xi;
         for (int e = 0; e < degree; ++e)
-          h_ += nb[2 * e] * (xi - Eigen::Map<const VecN>(p.xi + static_cast<int>(nb[2 * e + 1]) * n, n));
+          h += nb[2 * e] * (xi - Eigen::Map<const VecN>(xi_out + static_cast<int>(nb[2 * e + 1]) * n, n));
         auto each = [&](auto&& f) {
           for (int e = 0; e < degree; ++e)
-            f(Eigen::Map<const VecN>(p.xi + static_cast<int>(nb[2 * e + 1]) * n, n), nb[2 * e]);
+            f(Eigen::Map<const VecN>(xi_out + static_cast<int>(nb[2 * e + 1]) * n, n), nb[2 * e]);
         };
-        core_.Evaluate(law, g, b_, x, xi, Eigen::Map<const VecN>(h_.data(), n), Z + k * na, u, zdot, each);
+        core_.Evaluate(law, g, b, x, xi, Eigen::Map<const VecN>(h.data(), n), Z + k * na, u, zdot, each);
         PositiveZeros(u, m);
         finite = finite && Eigen::Map<const VecA>(zdot, na).allFinite();
       }
-      xdot.noalias() = a_ * x;
-      xdot.noalias() += b_ * Eigen::Map<const VecM>(u, m);
+      xdot.noalias() = a * x;
+      xdot.noalias() += b * Eigen::Map<const VecM>(u, m);
       finite = finite && xdot.allFinite();
     }
     return finite;
@@ -120,9 +138,13 @@ class FusedKernel final : public LawKernel {
   // Entries of a matrix go in pairs (column-major positions 2p, 2p + 1): copied with one 16-byte
   // store, which the products' 16-byte loads can read straight from the store buffer (two 8-byte
   // stores would stall them).
-  static void CopyPairs(const double* from, const std::vector<int>& pairs, double* to, int size) {
-    for (std::size_t s = 0; s < pairs.size(); ++s) {
-      const int at = 2 * pairs[s];
+  struct Pairs {
+    const int* at;
+    int count;
+  };
+  static void CopyPairs(const double* from, Pairs pairs, double* to, int size) {
+    for (int s = 0; s < pairs.count; ++s) {
+      const int at = 2 * pairs.at[s];
       if (at + 1 < size) {
         std::memcpy(to + at, from + 2 * s, 2 * sizeof(double));
       } else {
@@ -180,8 +202,8 @@ class FusedKernel final : public LawKernel {
   std::vector<double> rec_, d_;
   std::vector<int> a_var_, b_var_;  // pairs of entries that differ between robots (CopyPairs)
   Eigen::Matrix<double, Nn, Nn> a_;
-  Eigen::Matrix<double, Nn, Mm> b_;
-  Eigen::Matrix<double, Nn, 1> h_;  // eta_i
+  Eigen::Matrix<double, Nn, Mm> b_;  // A and B of the first robot (the entries all share)
+  Eigen::Matrix<double, Nn, 1> h_;   // eta_i (dynamic sizes)
 };
 
 // The kernel of a law whose core is Core<Nn, Mm>: fixed sizes for the 4-state agents (n = 4,

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "solvers/common/errors.h"
@@ -319,12 +320,14 @@ bool PlatoonSystem::QuadratureRhs(double t, const double* y, double* qdot) {
     cached_ = false;
     Evaluate(t, y);
   }
+  bool finite = true;
   for (int i = 1; i <= N_; ++i) {
     const double* x = y + RobotOffset(i);
     if (!fresh && !SameBits(x, last_y_.data() + RobotOffset(i), n)) {
       cached_ = false;  // y differs from the cached state: evaluate and start again
       Evaluate(t, y);
       fresh = true;
+      finite = true;
       i = 0;
       continue;
     }
@@ -338,8 +341,12 @@ bool PlatoonSystem::QuadratureRhs(double t, const double* y, double* qdot) {
     q[kIseP] = ep * ep;
     q[kIaeP] = std::abs(ep);
     q[kEnergy] = uu;
+    // |e| is finite when e * e is, and the squares are >= 0 or NaN: three comparisons (false for
+    // NaN) cover the five values, in the loop that wrote them.
+    constexpr double kMax = std::numeric_limits<double>::max();
+    finite &= (q[kIseV] <= kMax) & (q[kIseP] <= kMax) & (uu <= kMax);
   }
-  return Eigen::Map<const Eigen::VectorXd>(qdot, kMetricCount * N_).allFinite();
+  return finite;
 }
 
 const double* PlatoonSystem::Controls(double t, const double* y) {

@@ -63,6 +63,7 @@ class PlatoonSystem final : public ode::OdeSystem {
   void BeginSegment(double ta, double tb) override;
   bool Rhs(double t, const double* y, double* ydot) override;
   bool QuadratureRhs(double t, const double* y, double* qdot) override;
+  bool ChecksFinite() const override { return true; }  // each piece is checked where it is written
   void OnStep(double t, const double* y) override;
 
   // Root functions: the monitors set (none by default). Allocation-free.

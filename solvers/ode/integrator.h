@@ -35,6 +35,9 @@ class OdeSystem {
   // Return false when the evaluation is not finite (the integrator then stops with kNonFinite).
   virtual bool Rhs(double t, const double* y, double* ydot) = 0;
   virtual bool QuadratureRhs(double t, const double* y, double* qdot) { return true; }
+  // True when Rhs and QuadratureRhs check every value they write themselves (they return false
+  // for any value that is not finite), so that an integrator need not scan them again.
+  virtual bool ChecksFinite() const { return false; }
 
   // Optional analytic Jacobian df/dy in compressed sparse column form (for sparse direct solvers).
   virtual bool HasJacobian() const { return false; }

@@ -1,7 +1,12 @@
 #define BOOST_TEST_MODULE network
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
 #include <cstdlib>
 #include <new>
 
@@ -106,6 +111,48 @@ BOOST_AUTO_TEST_CASE(non_finite_state_is_reported) {
   std::vector<double> ydot(sys.StateSize());
   sys.BeginSegment(0.0, 1.0);
   BOOST_TEST(!sys.Rhs(0.5, y.data(), ydot.data()));
+}
+
+// The integrators skip their own scan of f and the quadratures when ChecksFinite() says the
+// system checks every value it writes (dopri5.cpp): so whenever Rhs or QuadratureRhs writes a value
+// that is not finite, it must return false. Every entry of y in turn is made NaN, infinite or so
+// large that a square or a product overflows.
+BOOST_AUTO_TEST_CASE(every_value_that_is_not_finite_is_reported_by_the_system) {
+  for (const std::string law_name : {"proposed", "lv", "hu", "none"}) {
+    const Scenario s = LoadScenario(kScenario, {"law.name=" + law_name});
+    const Platoon p = BuildPlatoon(s);
+    auto law = MakeLaw(s.law, 4, 2);
+    PlatoonSystem sys(p, *law);
+    BOOST_REQUIRE(sys.ChecksFinite());
+    const std::vector<double> y0 = PerturbedState(sys);
+    std::vector<double> ydot(sys.StateSize()), q(sys.QuadratureSize());
+    sys.BeginSegment(40.0, 40.001);
+    auto all_finite = [](const std::vector<double>& v) {
+      for (double x : v)
+        if (!std::isfinite(x)) return false;
+      return true;
+    };
+    int caught = 0;
+    for (std::size_t k = 0; k < y0.size(); ++k) {
+      for (double bad : {std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::infinity(), 1e200}) {
+        std::vector<double> y = y0;
+        y[k] = bad;
+        std::fill(ydot.begin(), ydot.end(), 0.0);
+        std::fill(q.begin(), q.end(), 0.0);
+        const bool rhs = sys.Rhs(40.0005, y.data(), ydot.data());
+        BOOST_TEST((!rhs || all_finite(ydot)), law_name << ": Rhs true with a value not finite, y[" << k << "] = " << bad);
+        if (!rhs) {
+          ++caught;
+          continue;
+        }
+        const bool quad = sys.QuadratureRhs(40.0005, y.data(), q.data());
+        BOOST_TEST((!quad || all_finite(q)), law_name << ": QuadratureRhs true with a value not finite, y[" << k
+                                                      << "] = " << bad);
+        caught += !quad;
+      }
+    }
+    BOOST_TEST(caught > 0);  // the cases do reach both checks
+  }
 }
 
 BOOST_AUTO_TEST_CASE(initial_state_is_the_formation_at_rest) {

@@ -20,16 +20,17 @@ namespace {
 class SystemRhs final : public Dopri5Stepper::Rhs {
  public:
   SystemRhs(OdeSystem& system, int n, int nq, long& evals)
-      : system_(system), n_(n), nq_(nq), evals_(evals) {}
+      : system_(system), n_(n), nq_(nq), scan_(!system.ChecksFinite()), evals_(evals) {}
   bool operator()(double t, const double* x, double* dx) override {
     ++evals_;
-    return system_.Rhs(t, x, dx) && AllFiniteVector(dx, n_) &&
-           (nq_ == 0 || (system_.QuadratureRhs(t, x, dx + n_) && AllFiniteVector(dx + n_, nq_)));
+    return system_.Rhs(t, x, dx) && (!scan_ || AllFiniteVector(dx, n_)) &&
+           (nq_ == 0 || (system_.QuadratureRhs(t, x, dx + n_) && (!scan_ || AllFiniteVector(dx + n_, nq_))));
   }
 
  private:
   OdeSystem& system_;
   int n_, nq_;
+  bool scan_;  // the system does not check its values itself
   long& evals_;
 };
 
