@@ -342,6 +342,11 @@ bool PlatoonSystem::QuadratureRhs(double t, const double* y, double* qdot) {
   return Eigen::Map<const Eigen::VectorXd>(qdot, kMetricCount * N_).allFinite();
 }
 
+std::string PlatoonSystem::QuadratureName(int k) const {
+  static const char* const kNames[kMetricCount] = {"ise", "iae", "ise_position", "iae_position", "control_energy"};
+  return std::string(kNames[k % kMetricCount]) + " of robot " + std::to_string(k / kMetricCount + 1);
+}
+
 const double* PlatoonSystem::Controls(double t, const double* y) {
   Evaluate(t, y);
   return u_.data();

@@ -63,6 +63,9 @@ class PlatoonSystem final : public ode::OdeSystem {
   void BeginSegment(double ta, double tb) override;
   bool Rhs(double t, const double* y, double* ydot) override;
   bool QuadratureRhs(double t, const double* y, double* qdot) override;
+  // Every metric integrand is a square, an absolute value or ||u_i||^2 (0 for a withdrawn robot).
+  bool QuadraturesNonDecreasing() const override { return true; }
+  std::string QuadratureName(int k) const override;  // "ise of robot 2", as metrics.json names it
   void OnStep(double t, const double* y) override;
 
   // Root functions: the monitors set (none by default). Allocation-free.

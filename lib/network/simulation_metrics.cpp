@@ -161,7 +161,9 @@ RobotMetrics OnlineMetrics::Robot(int i, const SimulationResult& r, const std::v
         const double a = k.a_out, b = k.b_next;
         const double frac =
             (std::isfinite(a) && a != b) ? std::clamp((a - s_.metrics.band) / (a - b), 0.0, 1.0) : 1.0;
-        c.time = k.t_out + frac * (k.t_next - k.t_out) - c.start;
+        // A sample within 1e-12 before the phase start counts as at the start (as for the
+        // tracks above), so a crossing is never before it: the time is >= 0.
+        c.time = std::max(k.t_out + frac * (k.t_next - k.t_out), c.start) - c.start;
       }
     }
     rm.convergence.push_back(c);

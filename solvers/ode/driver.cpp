@@ -8,6 +8,7 @@
 #include "solvers/common/errors.h"
 #include "solvers/common/interrupt.h"
 #include "solvers/ode/backend_support.h"
+#include "solvers/ode/monotone_quadratures.h"
 #include "solvers/ode/output_grid.h"
 #include "solvers/ode/root_tracker.h"
 
@@ -64,6 +65,7 @@ class RunLoop {
   bool EmitUpTo(double limit);
   void Emit(double t, const double* y, const double* q);
   bool AddHistory(double t, const double* y);
+  bool QuadraturesHold(double t_start, double t_end, const double* q);
   void TakeBackendState();
   const std::vector<double>& QuadraturesSoFar();
   IntegratorStats Stats() const;
@@ -87,8 +89,12 @@ class RunLoop {
 
   std::optional<detail::RootTracker> roots_;
   std::optional<detail::OutputGrid> grid_;
+  std::optional<detail::MonotoneQuadratures> monotone_;  // the system's quadratures cannot decrease
   double seg_tol_ = 0.0;
   std::vector<double> y_, q_piece_, q_base_, q_total_, q_out_;  // q_* sized max(nq, 1)
+  // The backend's own quadratures at the piece's last segment end: it restarts from them, never
+  // from the values the guard reports (q_piece_), so a held value changes no step it takes.
+  std::vector<double> q_backend_;
   std::vector<double> ye_, qe_, yo_, qo_, f_;
   Event pending_;  // the event that ended the last piece
   long steps_before_piece_ = 0, piece_steps_ = 0;
@@ -110,7 +116,7 @@ RunLoop::RunLoop(Driver& driver, OdeSystem& system, double t0, double t1, Output
       nq_(system.QuadratureSize()) {
   const std::size_t nqs = static_cast<std::size_t>(std::max(nq_, 1));
   q_piece_.assign(nqs, 0.0);
-  q_base_ = q_total_ = q_out_ = qe_ = qo_ = q_piece_;
+  q_base_ = q_total_ = q_out_ = qe_ = qo_ = q_backend_ = q_piece_;
   ye_.assign(n_, 0.0);
   yo_ = f_ = ye_;
   result_.options = options_;
@@ -121,6 +127,12 @@ void RunLoop::BindSystem(OdeSystem& system) {
   system_ = &system;
   backend_.Bind(system);
   if (!native_roots_) roots_.emplace(system);
+  monotone_.reset();
+  if (nq_ > 0 && system.QuadraturesNonDecreasing()) {
+    // A step's error may reach its tolerance in every component at once under CVODES' RMS norm.
+    const double scale = std::sqrt(static_cast<double>(n_ + nq_));
+    monotone_.emplace(nq_, options_.rtol, options_.atol, scale);
+  }
 }
 
 IntegrationResult RunLoop::Run(const std::vector<double>& y0) {
@@ -171,6 +183,8 @@ RunLoop::PieceEnd RunLoop::RunPiece(double ta, double tb, bool first, bool ends_
   if (!first) ++restarts_;
   system_->BeginSegment(ta, ends.size() > 1 ? ends[1] : tb);
   std::fill(q_piece_.begin(), q_piece_.end(), 0.0);
+  std::fill(q_backend_.begin(), q_backend_.end(), 0.0);
+  if (monotone_) monotone_->Reset();
   while (!grid_->Done() && grid_->Next() <= ta + seg_tol_) {
     Emit(grid_->Next(), y_.data(), q_piece_.data());
     grid_->Advance();
@@ -182,7 +196,7 @@ RunLoop::PieceEnd RunLoop::RunPiece(double ta, double tb, bool first, bool ends_
       ++restarts_;
     }
     const auto how = s == 0 ? Backend::Restart::kFresh : Backend::Restart::kBreakpoint;
-    const StepResult r = backend_.Reinitialise(sa, y_.data(), q_piece_.data(), how);
+    const StepResult r = backend_.Reinitialise(sa, y_.data(), q_backend_.data(), how);
     if (r.failed()) {
       result_.t_reached = r.t_good;
       return Fail(r.status, r.message);
@@ -223,6 +237,7 @@ RunLoop::PieceEnd RunLoop::RunSegment(double ta, double tb) {
       if (check == detail::RootTracker::Check::kNonFinite) return FailNonFinite(r.t);
       if (check == detail::RootTracker::Check::kCrossed) return LocatedEvent(t_start, r.t);
     }
+    if (!QuadraturesHold(t_start, r.t, backend_.Quadratures())) return PieceEnd::kFailed;
     result_.t_reached = r.t;
     system_->OnStep(r.t, backend_.State());
     if (!AddHistory(r.t, backend_.State())) return FailNonFinite(r.t);
@@ -243,6 +258,7 @@ RunLoop::PieceEnd RunLoop::LocatedEvent(double t_start, double t_step_end) {
       !AllFinite(ye_.data(), n_) || !AllFinite(qe_.data(), nq_)) {
     return FailNonFinite(t_step_end);
   }
+  if (!QuadraturesHold(t_start, ev.t, qe_.data())) return PieceEnd::kFailed;
   backend_.EndStepAt(ev.t, ye_.data(), qe_.data());
   result_.t_reached = ev.t;
   system_->OnStep(ev.t, ye_.data());
@@ -256,6 +272,7 @@ RunLoop::PieceEnd RunLoop::LocatedEvent(double t_start, double t_step_end) {
 
 // A root the backend found itself; its state is at the root.
 RunLoop::PieceEnd RunLoop::NativeEvent(const StepResult& r) {
+  if (!QuadraturesHold(result_.t_reached, r.t, backend_.Quadratures())) return PieceEnd::kFailed;
   result_.t_reached = r.t;
   system_->OnStep(r.t, backend_.State());
   if (!AddHistory(r.t, backend_.State())) return FailNonFinite(r.t);
@@ -325,6 +342,8 @@ void RunLoop::TakeBackendState() {
   const double* y = backend_.State();
   const double* q = backend_.Quadratures();
   std::copy(y, y + n_, y_.begin());
+  std::copy(q, q + nq_, q_backend_.begin());
+  if (monotone_) q = monotone_->held();
   std::copy(q, q + nq_, q_piece_.begin());
 }
 
@@ -333,6 +352,7 @@ bool RunLoop::EmitUpTo(double limit) {
   while (!grid_->Done() && grid_->Next() <= limit) {
     const double t = grid_->Next();
     if (!backend_.DenseOutput(t, yo_.data(), qo_.data())) ok = false;
+    if (monotone_) monotone_->FloorSample(qo_.data());
     Emit(t, yo_.data(), qo_.data());
     grid_->Advance();
   }
@@ -346,6 +366,22 @@ void RunLoop::Emit(double t, const double* y, const double* q) {
   }
   for (int k = 0; k < nq_; ++k) q_out_[k] = q_base_[k] + q[k];
   sink_.Sample(t, y, q_out_.data());
+}
+
+// The step [t_start, t_end] ended with quadratures q: held non-decreasing, or the run fails when
+// one fell beyond the step's tolerance (its integral is then not resolved by these steps).
+bool RunLoop::QuadraturesHold(double t_start, double t_end, const double* q) {
+  if (!monotone_ || monotone_->AtStepEnd(q)) return true;
+  const detail::MonotoneQuadratures::Fall& f = monotone_->fallen();
+  const bool unchecked = driver_.entry_->capabilities.quadrature_error_control && !options_.quadrature_error_control;
+  result_.t_reached = t_start;
+  Fail(IntegratorStatus::kFailed,
+       options_.name + ": " + system_->QuadratureName(f.k) + " fell from " + FormatTime(f.from) + " to " +
+           FormatTime(f.to) + " in the step from t = " + FormatTime(t_start) + " to " + FormatTime(t_end) +
+           ", more than the step's tolerance (" + FormatTime(f.slack) + "), although its integrand is >= 0: " +
+           (unchecked ? "the quadratures are integrated without error control (set quadrature_error_control)"
+                      : "the steps do not resolve it (lower rtol or max_step)"));
+  return false;
 }
 
 bool RunLoop::AddHistory(double t, const double* y) {

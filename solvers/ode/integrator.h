@@ -35,6 +35,11 @@ class OdeSystem {
   // Return false when the evaluation is not finite (the integrator then stops with kNonFinite).
   virtual bool Rhs(double t, const double* y, double* ydot) = 0;
   virtual bool QuadratureRhs(double t, const double* y, double* qdot) { return true; }
+  // True when every integrand is >= 0 (squares, absolute values, norms): the driver then never
+  // reports a quadrature below a value it reported before (solvers/ode/monotone_quadratures.h).
+  virtual bool QuadraturesNonDecreasing() const { return false; }
+  // What quadrature k is, for messages ("ise of robot 2").
+  virtual std::string QuadratureName(int k) const { return "quadrature " + std::to_string(k); }
 
   // Optional analytic Jacobian df/dy in compressed sparse column form (for sparse direct solvers).
   virtual bool HasJacobian() const { return false; }

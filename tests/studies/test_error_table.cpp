@@ -154,6 +154,7 @@ const std::map<std::string, Case> kCases = {
      {"printf 'base: {paper}\\nlaws: [proposed]\\naxes:\\n  - {key: law.r, values: [1]}\\n' > {dir}/spec.yaml && "
       "mkdir {dir}/.out.sweep-partial && echo '{\"sweep\": \"another\"}' > {dir}/.out.sweep-partial/journal.jsonl",
       "sweep {dir}/spec.yaml --out {out} --resume"}},
+    {"sim-integral-fell", {"", "simulate {paper} --out {out} --set integrator.rtol=1e-3 --set integrator.atol=1e-6 --no-plots"}},
 };
 
 std::string Fill(std::string s, const fs::path& dir) {
