@@ -109,16 +109,20 @@ def main():
     ap.add_argument("--quick", action="store_true", help="proposed and lv only, isolation off")
     a = ap.parse_args()
     todo = list(cases(a))
-    found, codes = 0, {}
+    found, codes, fell = 0, {}, 0
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
         for code, label, err, bad in pool.map(lambda c: run(a.concord, a.timeout, c), todo):
             codes[code] = codes.get(code, 0) + 1
+            fell += " fell from " in err  # the driver's guard failed the run (an integral fell)
             if bad:
                 found += 1
                 print(f"NEGATIVE (exit {code}): {label}\n    " + "\n    ".join(bad), flush=True)
+            elif " fell from " in err:
+                print(f"FELL (exit {code}): {label}\n    {err}", flush=True)
             elif code not in (0, 1):
                 print(f"exit {code}: {label}\n    {err}", flush=True)
-    print(f"{len(todo)} runs; exit codes {dict(sorted(codes.items(), key=str))}; {found} printed a negative value")
+    print(f"{len(todo)} runs; exit codes {dict(sorted(codes.items(), key=str))}; {fell} failed because an integral "
+          f"fell beyond its step's tolerance; {found} printed a negative value")
     return 1 if found else 0
 
 

@@ -6,8 +6,8 @@
 // a step end below the largest value accepted before it, by no more than the integration's own
 // tolerance, reports that value (the truth is no lower, and the error stays inside the bound the
 // step was accepted with); a fall beyond it fails the run, naming the quadrature. Grid values
-// between step ends are never below the last accepted one. Every quadrature starts at 0, so none
-// is ever reported negative.
+// inside a step are never below the value reported at its start. Every quadrature starts at 0,
+// so none is ever reported negative. The backend itself goes on from its own values.
 #pragma once
 
 #include <vector>
