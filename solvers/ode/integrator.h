@@ -38,6 +38,11 @@ class OdeSystem {
   // True when Rhs and QuadratureRhs check every value they write themselves (they return false
   // for any value that is not finite), so that an integrator need not scan them again.
   virtual bool ChecksFinite() const { return false; }
+  // True when every integrand is >= 0 (squares, absolute values, norms): the driver then never
+  // reports a quadrature below a value it reported before (solvers/ode/monotone_quadratures.h).
+  virtual bool QuadraturesNonDecreasing() const { return false; }
+  // What quadrature k is, for messages ("ise of robot 2").
+  virtual std::string QuadratureName(int k) const { return "quadrature " + std::to_string(k); }
 
   // Optional analytic Jacobian df/dy in compressed sparse column form (for sparse direct solvers).
   virtual bool HasJacobian() const { return false; }

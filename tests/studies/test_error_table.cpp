@@ -205,6 +205,7 @@ const std::map<std::string, Case> kCases = {
     {"sweep-jobs-range", Sweep("--jobs 0")},
     {"sweep-journal-without-resume", Sweep("", "{}")},
     {"sweep-journal-of-another-sweep", Sweep("--resume", "{\"sweep\": \"another\"}")},
+    {"sim-integral-fell", Simulate("--set integrator.rtol=1e-3 --set integrator.atol=1e-6 --no-plots")},
 };
 
 // The cases of the sections above "Every error, per command" (strict YAML, limits, fuzzing,
