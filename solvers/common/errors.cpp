@@ -1,5 +1,7 @@
 #include "solvers/common/errors.h"
 
+#include <cstring>
+#include <filesystem>
 #include <utility>
 
 namespace concord {
@@ -53,13 +55,23 @@ DimensionError::DimensionError(std::string source, std::string field, const std:
       expected_rows_(-1),
       expected_cols_(-1) {}
 
+IoError::IoError(const std::string& action, std::string path, std::string reason)
+    : std::runtime_error(action + " " + path + ": " + reason), path_(std::move(path)), reason_(std::move(reason)) {}
+
+IoError IoError::FromErrno(const std::string& action, std::string path, int err) {
+  return IoError(action, std::move(path), std::strerror(err));
+}
+
 void ThrowInternal(const char* condition, const char* file, int line, const std::string& detail) {
   throw InternalError(std::string(condition) + " failed at " + file + ":" +
                       std::to_string(line) + (detail.empty() ? "" : ": " + detail));
 }
 
 int ExitCode(const std::exception& e) {
-  return dynamic_cast<const InputError*>(&e) != nullptr ? 2 : 3;
+  if (dynamic_cast<const InputError*>(&e) != nullptr) return 2;
+  if (dynamic_cast<const IoError*>(&e) != nullptr) return 1;
+  if (dynamic_cast<const std::filesystem::filesystem_error*>(&e) != nullptr) return 1;
+  return 3;
 }
 
 }  // namespace concord

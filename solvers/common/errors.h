@@ -47,11 +47,29 @@ class InternalError : public std::logic_error {
   using std::logic_error::logic_error;
 };
 
+// The operating system refused a read or write concord needed while it worked: a full disk, a
+// file size limit (EFBIG), a vanished or unwritable folder, a rename that failed. Neither the
+// input's fault nor a bug (exit 1). The message is "ACTION PATH: REASON", the reason the OS's own
+// (strerror) or, where there is none, what was seen ("gnuplot's SVG ends before </svg>").
+class IoError : public std::runtime_error {
+ public:
+  IoError(const std::string& action, std::string path, std::string reason);
+  // reason = strerror(err): IoError::FromErrno("cannot write", file, errno).
+  static IoError FromErrno(const std::string& action, std::string path, int err);
+  const std::string& path() const { return path_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string path_;
+  std::string reason_;
+};
+
 [[noreturn]] void ThrowInternal(const char* condition, const char* file, int line,
                                 const std::string& detail = "");
 
-// Exit codes (README, "Commands"): 2 for InputError (DimensionError included), 3 for every other
-// exception (InternalError, and anything unexpected).
+// Exit codes (README, "Commands"): 1 for IoError (and std::filesystem::filesystem_error, the OS
+// refusing a std::filesystem call, which names its path and reason), 2 for InputError
+// (DimensionError included), 3 for every other exception (InternalError, and anything unexpected).
 int ExitCode(const std::exception& e);
 
 }  // namespace concord

@@ -191,12 +191,9 @@ int main(int argc, char** argv) {
     std::cerr << "concord: stopped by " << (e.signal() == SIGINT ? "SIGINT" : "SIGTERM")
               << ": no output was written (a sweep keeps its journal: --resume continues it)\n";
     return e.exit_code();
-  } catch (const concord::IoError& e) {
-    std::cerr << "concord: error: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // IoError 1, InputError 2, anything else 3 (ExitCode)
     const int code = concord::ExitCode(e);
-    std::cerr << (code == 2 ? "concord: error: " : "concord: internal error: ") << e.what() << "\n";
+    std::cerr << (code == 3 ? "concord: internal error: " : "concord: error: ") << e.what() << "\n";
     return code;
   }
 }

@@ -39,7 +39,7 @@ int RunAndWriteRuns(Study& st, const OutputDir& out, bool plots) {
   int failed = 0;
   for (const auto& r : st.runs) {
     const fs::path dir = out.path() / "runs" / r.id.str();
-    fs::create_directories(dir);
+    CreateFolders(dir);
     WriteSimulationOutputs(dir, r.scenario, r.result, plots);
     failed += !r.result.ok();
   }
@@ -75,7 +75,7 @@ nlohmann::json WriteAssumptions(const Study& st, const OutputDir& out) {
 
 std::vector<StudyFigure> WriteFigures(const Study& st, const OutputDir& out) {
   if (!st.figures) return {};
-  fs::create_directories(out.path() / "figures");
+  CreateFolders(out.path() / "figures");
   return WriteStudyFigures(out.path() / "figures", st);
 }
 
@@ -83,7 +83,7 @@ std::vector<StudyFigure> WriteFigures(const Study& st, const OutputDir& out) {
 std::optional<VerificationSummary> WriteVerify(const Study& st, const ReproduceOptions& o, const OutputDir& out) {
   if (!st.verify) return std::nullopt;
   std::cerr << "reproduce: verifying Theorem 1's conditions on the base scenario ...\n";
-  fs::create_directories(out.path() / "verify");
+  CreateFolders(out.path() / "verify");
   return WriteVerification(out.path() / "verify", LoadCommandScenario(st.base, o.sets), {{"by", "reproduce all"}}, nullptr);
 }
 

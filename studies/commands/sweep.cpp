@@ -113,8 +113,8 @@ int OpenJournalOnRoot(const Cluster& cluster, const SweepOptions& o, const Sweep
                         SweepFingerprint(plan.spec, plan.points, plan.columns, GainsSourceFile(plan.base)),
                         plan.columns.size(), plan.points.size()},
                        journal);
-    } catch (const InputError&) {
-      status = {2};
+    } catch (const std::exception& e) {  // 2 bad input, 1 a journal that cannot be written
+      status = {ExitCode(e)};
       cluster.Broadcast(status);
       throw;
     } catch (...) {
@@ -159,7 +159,7 @@ int WriteOutputs(const Cluster& cluster, const SweepOptions& o, const SweepPlan&
   OutputDir out(o.out, o.force, "sweep");
   const SweepTotals totals = WriteSweepResults(out.path(), plan.columns, entries);
   const fs::path robots = journal.partial / "robots";
-  if (RobotFiles(plan.spec, plan.base.followers()) && fs::exists(robots)) fs::rename(robots, out / "robots");
+  if (RobotFiles(plan.spec, plan.base.followers()) && fs::exists(robots)) RenamePath(robots, out / "robots");
   SweepRunRecord record{o.spec, plan.points.size(), o.jobs, cluster.size(), o.resume, o.force, o.plots};
   record.robot_files = RobotFiles(plan.spec, plan.base.followers());
   WriteText(out / "sweep.json", SweepJson(plan.spec, record, totals.counts, plan.columns, plan.base).dump(2) + "\n");
@@ -196,7 +196,7 @@ int RunSweepOn(const Cluster& cluster, const SweepOptions& o) {
                journal.done[e.result.index] = e;
              } else {  // the per-robot table to its file first: a journalled point has its file
                const fs::path file = JournalRobotsCsv(journal.partial, e.result.index);
-               fs::create_directories(file.parent_path());
+               CreateFolders(file.parent_path());
                WriteText(file, e.result.robots_csv);
                JournalEntry kept = e;
                kept.result.robots_csv.clear();

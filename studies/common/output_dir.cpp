@@ -1,5 +1,6 @@
 #include "studies/common/output_dir.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -146,7 +147,8 @@ OutputDir::OutputDir(const std::string& dir, bool force, const std::string& comm
   std::error_code ec;
   fs::remove_all(tmp_, ec);
   fs::create_directory(tmp_, ec);
-  if (ec) throw InputError(flag, "", fmt::format("cannot create {}: {}", tmp_.string(), ec.message()));
+  // Its parent was checked writable: a failure now is the disk's (exit 1), not the request's.
+  if (ec) throw IoError("cannot create", tmp_.string(), ec.message());
   WriteText(tmp_ / kOutputMarker, OutputMarkerText(command));
 }
 
@@ -165,29 +167,52 @@ void OutputDir::Commit() {
   // the next command removes).
   fs::path aside;
   if (fs::symlink_status(dir_, ec).type() != fs::file_type::not_found) {
-    if (!force_) throw IoError(dir_.string() + " appeared while running; not replaced");
+    if (!force_) throw IoError("cannot publish", dir_.string(), "it appeared while running; not replaced");
     const bool empty = fs::is_directory(fs::symlink_status(dir_, ec)) && fs::is_empty(dir_, ec);
     if (!empty && !WhyNotConcordOutput(dir_).empty())
-      throw IoError(dir_.string() + " changed while running and is no longer a concord output; not replaced");
+      throw IoError("cannot publish", dir_.string(),
+                    "it changed while running and is no longer a concord output; not replaced");
     aside = tmp_.parent_path() / fmt::format(".{}.old-{}", dir_.filename().string(), getpid());
     fs::remove_all(aside, ec);
     fs::rename(dir_, aside, ec);
-    if (ec) throw IoError("cannot move " + dir_.string() + " aside: " + ec.message());
+    if (ec) throw IoError("cannot move aside", dir_.string(), ec.message());
   }
   fs::create_directories(dir_.parent_path(), ec);
-  if (ec) throw IoError("cannot create " + dir_.parent_path().string() + ": " + ec.message());
+  if (ec) throw IoError("cannot create", dir_.parent_path().string(), ec.message());
   fs::rename(tmp_, dir_, ec);
-  if (ec) throw IoError("cannot rename " + tmp_.string() + " to " + dir_.string() + ": " + ec.message());
+  if (ec) throw IoError("cannot rename " + tmp_.string() + " to", dir_.string(), ec.message());
   committed_ = true;
   if (!aside.empty()) fs::remove_all(aside, ec);
 }
 
 void WriteText(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  if (!out) throw IoError(fmt::format("cannot write {}: {}", file.string(), std::strerror(errno)));
-  out << text;
-  out.close();
-  if (!out) throw IoError(fmt::format("cannot write {}: {}", file.string(), std::strerror(errno)));
+  // POSIX calls, so that the reason is the OS's own (errno of the call that failed).
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw IoError::FromErrno("cannot write", file.string(), errno);
+  std::size_t off = 0;
+  while (off < text.size()) {
+    const ssize_t w = ::write(fd, text.data() + off, text.size() - off);
+    if (w < 0 && errno == EINTR) continue;
+    if (w < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw IoError::FromErrno("cannot write", file.string(), err);
+    }
+    off += static_cast<std::size_t>(w);
+  }
+  if (::close(fd) != 0) throw IoError::FromErrno("cannot write", file.string(), errno);
+}
+
+void CreateFolders(const fs::path& folder) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw IoError("cannot create", folder.string(), ec.message());
+}
+
+void RenamePath(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  if (ec) throw IoError("cannot rename " + from.string() + " to", to.string(), ec.message());
 }
 
 }  // namespace concord

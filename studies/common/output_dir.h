@@ -3,17 +3,11 @@
 #pragma once
 
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 
-namespace concord {
+#include "solvers/common/errors.h"  // IoError: every write below throws it
 
-// Writing an output failed (a full disk, a file size limit, a vanished folder); the message names
-// the file. Neither the input's fault nor a bug: the CLI exits 1 (studies/cli/main.cpp).
-class IoError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace concord {
 
 class OutputDir {
  public:
@@ -50,7 +44,11 @@ std::string WhyNotConcordOutput(const std::filesystem::path& dir);
 // processes that are no longer running on this machine; a live run's folder is kept.
 void RemoveDeadTemporaries(const std::filesystem::path& folder);
 
-// Writes text to a file; throws IoError (exit 1) naming the file on failure.
+// Writes text to a file; throws IoError (exit 1) naming the file and the OS's reason on failure.
 void WriteText(const std::filesystem::path& file, const std::string& text);
+// Creates folder and its missing parents; IoError naming it and the OS's reason on failure.
+void CreateFolders(const std::filesystem::path& folder);
+// Renames from to to; IoError naming both and the OS's reason on failure.
+void RenamePath(const std::filesystem::path& from, const std::filesystem::path& to);
 
 }  // namespace concord

@@ -101,7 +101,7 @@ class Hdf5Writer final : public TrajectoryWriter {
     // Attributes above 64 KiB (the column names of large runs) need the 1.8 format.
     H5Check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST), "set the format version");
     file_ = H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-    if (file_ < 0) throw IoError("cannot write " + path_.string());
+    if (file_ < 0) throw IoError("cannot write", path_.string(), "HDF5 could not create the file");
     const std::vector<std::string> xc = c_.StateColumns(), uc = c_.InputColumns();
     nx_ = xc.size();
     nu_ = uc.size();
@@ -147,7 +147,7 @@ class Hdf5Writer final : public TrajectoryWriter {
     }
     const herr_t closed = H5Fclose(file_);
     file_ = -1;
-    if (closed < 0) throw IoError("cannot write " + path_.string());
+    if (closed < 0) throw IoError("cannot write", path_.string(), "HDF5 could not close the file");
   }
 
  private:

@@ -97,7 +97,7 @@ class CsvWriter final : public TrajectoryWriter {
  public:
   CsvWriter(const std::filesystem::path& file, const Scenario& s)
       : path_(file), s_(s), file_(std::fopen(file.c_str(), "wb")) {
-    if (!file_) throw IoError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+    if (!file_) throw IoError::FromErrno("cannot write", path_.string(), errno);
   }
   ~CsvWriter() override {
     try {
@@ -131,17 +131,29 @@ class CsvWriter final : public TrajectoryWriter {
     if (!file_) return;
     Flush();
     const bool failed = std::ferror(file_) != 0;
+    errno = 0;
     const bool closed = std::fclose(file_) == 0;
+    const int err = errno;
     file_ = nullptr;
-    if (failed || !closed) throw IoError("cannot write " + path_.string());
+    if (failed || !closed) throw Failed(err);
   }
 
  private:
   static constexpr std::size_t kFlushBytes = 1 << 20;
   void Flush() {
-    if (buf_.size() && std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size())
-      throw IoError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+    if (!file_ || !buf_.size()) return;
+    errno = 0;
+    if (std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size()) {
+      const int err = errno;
+      std::fclose(file_);  // once: the destructor's Finish finds nothing left to write
+      file_ = nullptr;
+      throw Failed(err);
+    }
     buf_.clear();
+  }
+  IoError Failed(int err) const {
+    return err ? IoError::FromErrno("cannot write", path_.string(), err)
+               : IoError("cannot write", path_.string(), "the C library reported a write error");
   }
 
   std::filesystem::path path_;

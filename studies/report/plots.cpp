@@ -53,7 +53,7 @@ void RunGnuplot(const fs::path& dir, const std::string& script) {
 }
 
 void WritePlot(const fs::path& dir, const PlotSpec& spec) {
-  fs::create_directories(dir);
+  CreateFolders(dir);
   std::string data = "# x";
   for (const auto& s : spec.series) data += "\t" + s;
   data += "\n";

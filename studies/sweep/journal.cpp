@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -47,8 +46,7 @@ void TakeLock(const fs::path& partial, const std::string& out, JournalLock& lock
   lock.Release();
   const fs::path file = partial / "lock";
   lock.fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock.fd < 0)
-    throw InputError("--out " + out, "", fmt::format("cannot open {}: {}", file.string(), std::strerror(errno)));
+  if (lock.fd < 0) throw IoError::FromErrno("cannot open", file.string(), errno);  // the folder was checked writable
   struct flock fl {};
   fl.l_type = F_WRLCK;
   fl.l_whence = SEEK_SET;
@@ -173,7 +171,7 @@ JournalFile::~JournalFile() { Close(); }
 void JournalFile::Open(const fs::path& file) {
   path_ = file;
   fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw IoError(fmt::format("cannot open {}: {}", file.string(), std::strerror(errno)));
+  if (fd_ < 0) throw IoError::FromErrno("cannot open", file.string(), errno);
 }
 
 void JournalFile::Close() {
@@ -187,7 +185,7 @@ void JournalFile::Append(const std::string& line) {
     const ssize_t w = ::write(fd_, line.data() + off, line.size() - off);
     if (w < 0) {
       if (errno == EINTR) continue;
-      throw IoError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+      throw IoError::FromErrno("cannot write", path_.string(), errno);
     }
     off += static_cast<std::size_t>(w);
   }
@@ -217,8 +215,7 @@ void OpenSweepJournal(const SweepJournalRequest& req, SweepJournal& journal) {
   const bool fresh = !(req.resume && fs::exists(file, ec) && ReadJournal(file, req, journal));
   if (!fresh) CutTornLine(file);
   fs::create_directories(journal.partial, ec);
-  if (ec)
-    throw InputError("--out " + req.out, "", fmt::format("cannot create {}: {}", journal.partial.string(), ec.message()));
+  if (ec) throw IoError("cannot create", journal.partial.string(), ec.message());  // its parent was checked writable
   if (journal.lock.fd < 0) TakeLock(journal.partial, req.out, journal.lock);
   journal.file.Open(file);
   if (fresh) {

@@ -139,7 +139,7 @@ void WriteSweepReport(const fs::path& dir, const SweepSpec& spec, const std::vec
                       const std::vector<SweepPointResult>& results, bool plots) {
   std::vector<HeatmapOutcome> maps;
   if (plots) {
-    fs::create_directories(dir / "heatmaps");
+    CreateFolders(dir / "heatmaps");
     for (std::size_t k = 0; k < spec.heatmaps.size(); ++k)
       maps.push_back(WriteHeatmap(dir / "heatmaps", spec, columns, results, spec.heatmaps[k], k));
   }

@@ -1,7 +1,10 @@
 #define BOOST_TEST_MODULE registry
 #include <boost/test/unit_test.hpp>
 
+#include <cerrno>
+#include <filesystem>
 #include <string>
+#include <system_error>
 
 #include "solvers/common/errors.h"
 #include "solvers/common/names.h"
@@ -58,4 +61,14 @@ BOOST_AUTO_TEST_CASE(error_kinds_map_to_exit_codes) {
     BOOST_TEST(concord::ExitCode(e) == 3);
   }
   BOOST_TEST(concord::ExitCode(std::runtime_error("x")) == 3);
+  // An I/O failure is exit 1, typed or from std::filesystem; the message names the path and the OS.
+  const concord::IoError io = concord::IoError::FromErrno("cannot write", "/out/.x.tmp-1/a.csv", EFBIG);
+  BOOST_TEST(std::string(io.what()) == "cannot write /out/.x.tmp-1/a.csv: File too large");
+  BOOST_TEST(io.path() == "/out/.x.tmp-1/a.csv");
+  BOOST_TEST(io.reason() == "File too large");
+  BOOST_TEST(concord::ExitCode(io) == 1);
+  const std::filesystem::filesystem_error fe("cannot create directories", "/out/x",
+                                             std::make_error_code(std::errc::no_space_on_device));
+  BOOST_TEST(concord::ExitCode(fe) == 1);
+  BOOST_TEST(concord::ExitCode(std::system_error(std::make_error_code(std::errc::io_error))) == 3);
 }
