@@ -17,11 +17,59 @@ namespace {
 
 constexpr const char* kSchema = "concord.trajectory/1";
 
+// A failed HDF5 call: what concord asked (what()) and why HDF5 says it failed (reason: the
+// innermost message of its error stack, the OS's own where the failure was a system call's).
+class Hdf5Failure : public std::runtime_error {
+ public:
+  Hdf5Failure(const std::string& step, std::string reason)
+      : std::runtime_error("HDF5: cannot " + step + ": " + reason), step_(step), reason_(std::move(reason)) {}
+  const std::string& step() const { return step_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string step_, reason_;
+};
+
+herr_t Innermost(unsigned n, const H5E_error2_t* e, void* out) {
+  if (n == 0 && e && e->desc) *static_cast<std::string*>(out) = e->desc;
+  return 0;
+}
+
+// Read at once: the next HDF5 call clears the stack. The sec2 driver words a failed write(2) as
+// "file write failed: ..., errno = 27, error message = 'File too large', ...": its reason is the
+// part in quotes.
+std::string Hdf5Reason() {
+  std::string desc;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, Innermost, &desc);
+  const std::string key = "error message = '";
+  const auto at = desc.find(key);
+  if (at != std::string::npos) {
+    const auto end = desc.find('\'', at + key.size());
+    if (end != std::string::npos) return desc.substr(at + key.size(), end - at - key.size());
+  }
+  return desc.empty() ? std::string("HDF5 gave no reason") : desc;
+}
+
+[[noreturn]] void Fail(const std::string& what) { throw Hdf5Failure(what, Hdf5Reason()); }
+
+// HDF5 1.10 closes the files still open when the process exits; a file whose close failed (a
+// full disk) is closed a second time there and crashes the process (SIGSEGV in H5F__close_cb,
+// after concord reported the error). A file concord writes is always closed by the writer, or
+// abandoned in a temporary folder that is removed, so the library's exit routine is not needed.
+// H5dont_atexit takes effect only before the library's first call, hence this first.
+void KeepHdf5FromClosingAtExit() {
+  static const bool once = [] {
+    H5dont_atexit();
+    return true;
+  }();
+  (void)once;
+}
+
 // An HDF5 identifier closed when it goes out of scope.
 class Id {
  public:
   Id(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
-    if (id < 0) throw std::runtime_error("HDF5: cannot " + what);
+    if (id < 0) Fail(what);
   }
   ~Id() {
     if (id_ >= 0) close_(id_);
@@ -42,7 +90,7 @@ class Id {
 };
 
 void H5Check(herr_t status, const std::string& what) {
-  if (status < 0) throw std::runtime_error("HDF5: cannot " + what);
+  if (status < 0) Fail(what);
 }
 
 Id StringType() {
@@ -83,6 +131,9 @@ void WriteInts(hid_t object, const char* name, const std::vector<int>& v) {
 
 // /t, /x, /u: float64, samples (extendible) x columns, chunked by whole blocks of rows so that
 // each block written covers its chunks.
+// Every failure while writing (a full disk, a file size limit) is an IoError naming the file with
+// HDF5's reason, after the file is closed: an HDF5 file left open is closed again by the library
+// at exit, which then crashes on the failed file (HDF5 1.10).
 class Hdf5Writer final : public TrajectoryWriter {
  public:
   Hdf5Writer(const std::filesystem::path& file, const Scenario& s) : path_(file), s_(s) {}
@@ -94,14 +145,61 @@ class Hdf5Writer final : public TrajectoryWriter {
   }
 
   void Begin(const SimulationResult& r) override {
+    Guarded([&] { Open(r); });
+  }
+
+  void Sample(double t, const double* y, const double* u, const double*) override {
+    if (k_++ % s_.output.decimate != 0) return;
+    if (file_ < 0) return;  // abandoned after a failure
+    bt_.push_back(t);
+    for (int k = 0; k < c_.n; ++k) bx_.push_back(y[layout_.Leader(k)]);
+    for (int i : c_.robots)
+      for (int k = 0; k < c_.n; ++k) bx_.push_back(y[layout_.Robot(i, k)]);
+    for (int i : c_.robots)
+      for (int a = 0; a < c_.na; ++a) bx_.push_back(y[layout_.Adaptive(i, a)]);
+    for (int i : c_.robots)
+      for (int k = 0; k < c_.m; ++k) bu_.push_back(u[(i - 1) * c_.m + k]);
+    if (bt_.size() == rows_) Guarded([&] { WriteBlock(); });
+  }
+
+  void Finish() override {
+    if (file_ < 0) return;
+    Guarded([&] {
+      WriteBlock();
+      CloseDatasets();
+      const herr_t closed = H5Fclose(file_);
+      if (closed < 0) {
+        const std::string reason = Hdf5Reason();
+        file_ = -1;
+        throw Hdf5Failure("close the file", reason);
+      }
+      file_ = -1;
+    });
+  }
+
+ private:
+  template <class F>
+  void Guarded(F&& f) {
+    try {
+      f();
+    } catch (const Hdf5Failure& e) {
+      Abandon();
+      throw IoError("cannot write", path_.string(), e.reason() + " (HDF5 could not " + e.step() + ")");
+    }
+  }
+
+  void Open(const SimulationResult& r) {
     c_ = ColumnsOf(s_, r);
     layout_ = StateLayoutOf(r);
+    KeepHdf5FromClosingAtExit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors come back as exceptions
     Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "make file properties");
     // Attributes above 64 KiB (the column names of large runs) need the 1.8 format.
     H5Check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST), "set the format version");
+    // Closing the file closes whatever is still open in it (an abandoned file is closed whole).
+    H5Check(H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG), "set the close degree");
     file_ = H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-    if (file_ < 0) throw IoError("cannot write", path_.string(), "HDF5 could not create the file");
+    if (file_ < 0) Fail("create the file");
     const std::vector<std::string> xc = c_.StateColumns(), uc = c_.InputColumns();
     nx_ = xc.size();
     nu_ = uc.size();
@@ -125,29 +223,22 @@ class Hdf5Writer final : public TrajectoryWriter {
     bu_.reserve(rows_ * nu_);
   }
 
-  void Sample(double t, const double* y, const double* u, const double*) override {
-    if (k_++ % s_.output.decimate != 0) return;
-    bt_.push_back(t);
-    for (int k = 0; k < c_.n; ++k) bx_.push_back(y[layout_.Leader(k)]);
-    for (int i : c_.robots)
-      for (int k = 0; k < c_.n; ++k) bx_.push_back(y[layout_.Robot(i, k)]);
-    for (int i : c_.robots)
-      for (int a = 0; a < c_.na; ++a) bx_.push_back(y[layout_.Adaptive(i, a)]);
-    for (int i : c_.robots)
-      for (int k = 0; k < c_.m; ++k) bu_.push_back(u[(i - 1) * c_.m + k]);
-    if (bt_.size() == rows_) WriteBlock();
-  }
-
-  void Finish() override {
-    if (file_ < 0) return;
-    WriteBlock();
+  void CloseDatasets() {
     for (hid_t* d : {&t_, &x_, &u_}) {
       if (*d >= 0) H5Dclose(*d);
       *d = -1;
     }
-    const herr_t closed = H5Fclose(file_);
+  }
+
+  // After a failure: close what is open, ignoring further errors (the temporary folder that
+  // holds the file is removed by OutputDir).
+  void Abandon() {
+    CloseDatasets();
+    if (file_ >= 0) H5Fclose(file_);
     file_ = -1;
-    if (closed < 0) throw IoError("cannot write", path_.string(), "HDF5 could not close the file");
+    bt_.clear();
+    bx_.clear();
+    bu_.clear();
   }
 
  private:
@@ -159,7 +250,7 @@ class Hdf5Writer final : public TrajectoryWriter {
     Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "make dataset properties");
     H5Check(H5Pset_chunk(dcpl, rank, chunk), std::string("chunk /") + name);
     const hid_t d = H5Dcreate2(file_, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
-    if (d < 0) throw std::runtime_error(std::string("HDF5: cannot create /") + name);
+    if (d < 0) Fail(std::string("create /") + name);
     return d;
   }
 
@@ -181,8 +272,7 @@ class Hdf5Writer final : public TrajectoryWriter {
     Id file_space(H5Dget_space(d), H5Sclose, "get a space");
     H5Check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr), "select rows");
     Id memory(H5Screate_simple(rank, count, nullptr), H5Sclose, "make a space");
-    H5Check(H5Dwrite(d, H5T_NATIVE_DOUBLE, memory, file_space, H5P_DEFAULT, rows.data()),
-          "write " + path_.string());
+    H5Check(H5Dwrite(d, H5T_NATIVE_DOUBLE, memory, file_space, H5P_DEFAULT, rows.data()), "write rows");
   }
 
   void WriteBlock() {

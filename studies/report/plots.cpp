@@ -1,6 +1,13 @@
 #include "studies/report/plots.h"
 
+#include <sys/resource.h>
+#include <sys/statvfs.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
@@ -38,18 +45,58 @@ bool AnyFinitePoint(const PlotSpec& spec) {
   return false;
 }
 
+// Whether file is a whole SVG: its last tag, before trailing white space, is </svg>.
+bool EndsAnSvg(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  if (!in) return false;
+  const std::streamoff size = in.tellg();
+  const std::streamoff n = std::min<std::streamoff>(size, 64);
+  std::string tail(static_cast<std::size_t>(n), '\0');
+  in.seekg(size - n);
+  in.read(tail.data(), n);
+  while (!tail.empty() && std::isspace(static_cast<unsigned char>(tail.back()))) tail.pop_back();
+  return tail.size() >= 6 && tail.compare(tail.size() - 6, 6, "</svg>") == 0;
+}
+
+// The OS's reason when a child's write into file was refused without telling us: the file
+// reached the process' file size limit (EFBIG), or its file system is full (ENOSPC). Empty when
+// neither holds.
+std::string WhyTheDiskRefused(const fs::path& file) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(file, ec);
+  rlimit lim{};
+  if (!ec && getrlimit(RLIMIT_FSIZE, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY && size >= lim.rlim_cur)
+    return fmt::format("{} (the file size limit, RLIMIT_FSIZE, is {} bytes)", std::strerror(EFBIG), lim.rlim_cur);
+  struct statvfs fsinfo {};
+  if (statvfs(file.parent_path().c_str(), &fsinfo) == 0 && fsinfo.f_bavail == 0) return std::strerror(ENOSPC);
+  return "";
+}
+
 }  // namespace
 
 void RunGnuplot(const fs::path& dir, const std::string& script) {
   const fs::path log = dir / (script + ".log");
+  const fs::path svg = dir / fs::path(script).replace_extension(".svg");
   const std::string cmd = fmt::format("cd {} && gnuplot {} >{} 2>&1", ShellQuote(dir.string()), ShellQuote(script),
                                       ShellQuote(log.filename().string()));
   if (std::system(cmd.c_str()) != 0) {
     std::ifstream in(log);
     std::string msg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    throw std::runtime_error("gnuplot failed on " + (dir / script).string() + ": " + msg);
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+    const std::string disk = WhyTheDiskRefused(svg);
+    throw IoError("cannot write", svg.string(),
+                  !disk.empty() ? disk
+                                : fmt::format("gnuplot failed on {}: {}", (dir / script).string(),
+                                              msg.empty() ? std::string("no message") : msg));
   }
-  fs::remove(log);
+  // gnuplot does not check its writes: on a full disk it leaves a cut SVG and exits 0.
+  if (!EndsAnSvg(svg)) {
+    const std::string disk = WhyTheDiskRefused(svg);
+    throw IoError("cannot write", svg.string(),
+                  !disk.empty() ? disk : std::string("gnuplot's SVG ends before </svg> (gnuplot reports no failed write)"));
+  }
+  std::error_code ec;
+  fs::remove(log, ec);
 }
 
 void WritePlot(const fs::path& dir, const PlotSpec& spec) {

@@ -22,10 +22,12 @@ struct PlotSpec {
   bool logy = false;
 };
 
-// Throws std::runtime_error when gnuplot is missing or fails.
+// Throws IoError (exit 1) naming the file when a file cannot be written or gnuplot fails.
 void WritePlot(const std::filesystem::path& dir, const PlotSpec& spec);
 bool GnuplotAvailable();
-// Runs `gnuplot script` in dir (any characters in the path); throws with gnuplot's messages.
+// Runs `gnuplot script` in dir (any characters in the path); script NAME.gp writes NAME.svg.
+// IoError naming NAME.svg when gnuplot fails (with its messages) or leaves the SVG incomplete (a
+// full disk, a file size limit: gnuplot itself does not notice), with the OS's reason.
 void RunGnuplot(const std::filesystem::path& dir, const std::string& script);
 
 }  // namespace concord

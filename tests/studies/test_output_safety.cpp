@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -34,11 +35,13 @@ Run Simulate(const fs::path& out, const std::string& extra = "") {
   return Concord("simulate " + kPaper + " --out '" + out.string() + "'" + kQuick + extra);
 }
 
-// Nothing named after DIR beside it: no DIR, no temporary folder.
-void ExpectNothingWritten(const fs::path& dir) {
+// Nothing named after DIR beside it: no DIR, no temporary folder (a sweep's journal folder,
+// .NAME.sweep-partial, is kept on purpose when journal_kept).
+void ExpectNothingWritten(const fs::path& dir, bool journal_kept = false) {
   BOOST_TEST(!fs::exists(dir), dir << " was written");
-  BOOST_TEST(concord_test::EntriesStartingWith(dir.parent_path(), "." + dir.filename().string() + ".").empty(),
-             "a temporary folder of " << dir << " was left");
+  for (const auto& e : concord_test::EntriesStartingWith(dir.parent_path(), "." + dir.filename().string() + "."))
+    BOOST_TEST((journal_kept && e.filename().string() == "." + dir.filename().string() + ".sweep-partial"),
+               "a temporary folder of " << dir << " was left: " << e);
 }
 
 // A process id that is certainly not running: a child that has ended and been reaped.
@@ -212,6 +215,55 @@ BOOST_AUTO_TEST_CASE(a_full_disk_is_exit_1_naming_the_file_and_nothing_is_half_w
                             " --no-plots --set horizon=200 --set output.format=csv");
   BOOST_TEST(whole.code == 0, whole.err);
   BOOST_TEST(fs::file_size(Dir() / "not_full" / "trajectory.csv") > (2u << 20));
+}
+
+// Every writer on a full disk (RLIMIT_FSIZE, SIGXFSZ ignored; gnuplot inherits both): the HDF5
+// trajectory, gnuplot's plots (which gnuplot cuts short and still exits 0), the sweep's outputs,
+// reproduce's, verify's and synth's files. Each limit sits below the file that must fail; every
+// case must end with exit 1 naming the file with the OS's reason, and nothing half-written.
+BOOST_AUTO_TEST_CASE(every_writer_on_a_full_disk_is_exit_1_naming_the_file_and_nothing_is_half_written) {
+  const fs::path spec = Dir() / "full_sweep.yaml";
+  std::ofstream(spec) << "base: " << kPaper
+                      << "\nlaws: [proposed]\nset: {horizon: 2, faults.noise_sigma: 0}\naxes:\n"
+                         "  - {key: law.r, values: [1, 2]}\n  - {key: law.phi, values: [0.5, 1]}\n"
+                         "heatmaps:\n  - {x: law.r, y: law.phi, value: ise_sum}\n";
+  struct Case {
+    std::string name;
+    std::vector<std::string> args;  // --out is added
+    long limit;                     // bytes
+    std::string file;               // a fragment of the file named
+  };
+  const std::vector<Case> cases = {
+      {"hdf5", {"simulate", kPaper, "--no-plots", "--set", "horizon=200", "--set", "output.format=hdf5"}, 1 << 20,
+       "trajectory.h5"},
+      {"plots", {"simulate", kPaper, "--set", "horizon=20", "--set", "output.dt=1", "--set", "output.format=csv"},
+       16 << 10, ".svg"},
+      // The journal (about 17 KB) and results.jsonl (12 KB) fit, the heat map's SVG (27 KB) does not.
+      {"sweep", {"sweep", spec.string(), "--quiet"}, 20 << 10, "heatmaps/heatmap1_ise_sum_law_r_law_phi.svg"},
+      {"reproduce", {"reproduce", "table2", "--set", "horizon=2"}, 4 << 10, ""},
+      {"verify", {"verify", kPaper, "--set", "horizon=5"}, 16 << 10, ""},
+      {"synth", {"synth", kPaper, "--robots", "1"}, 1 << 10, ""},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = Dir() / ("full_" + c.name);
+    std::vector<std::string> args = c.args;
+    args.insert(args.begin() + 2, {"--out", out.string()});
+    const pid_t pid = concord_test::StartConcord(args, Dir() / (c.name + ".out"), Dir() / (c.name + ".err"), c.limit);
+    const concord_test::Ended e = concord_test::WaitFor(pid);
+    const std::string err = Slurp(Dir() / (c.name + ".err"));
+    BOOST_TEST(!e.signaled, c.name << ": killed by signal " << e.code);
+    BOOST_TEST(e.code == 1, c.name << ": " << err);
+    BOOST_TEST(err.find("concord: error: cannot write ") != std::string::npos, c.name << ": " << err);
+    BOOST_TEST(err.find(c.file) != std::string::npos, c.name << ": " << err);
+    BOOST_TEST(err.find("File too large") != std::string::npos, c.name << ": " << err);
+    BOOST_TEST(err.find("internal error") == std::string::npos, c.name << ": " << err);
+    ExpectNothingWritten(out, c.args[0] == "sweep");
+    // The same request without the limit succeeds: the limit, not the request, failed it (a
+    // sweep keeps its whole journal, so it resumes without running a point again).
+    if (c.args[0] == "sweep") args.push_back("--resume");
+    const pid_t again = concord_test::StartConcord(args, Dir() / (c.name + ".out"), Dir() / (c.name + ".err"));
+    BOOST_TEST(concord_test::WaitFor(again).code == 0, c.name << ": " << Slurp(Dir() / (c.name + ".err")));
+  }
 }
 
 BOOST_AUTO_TEST_CASE(a_sweep_whose_points_all_failed_still_writes_its_outputs) {
