@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "solvers/common/errors.h"
+#include "solvers/common/utf8.h"
 
 namespace concord {
 
@@ -276,25 +277,6 @@ bool NeedsEvents(const std::string& text) {
     if (text.find('\n', at) == std::string::npos) break;
   }
   return false;
-}
-
-// The length of the well-formed UTF-8 sequence at text[at] (RFC 3629: no overlong forms, no
-// surrogates, nothing above U+10FFFF), 0 when there is none.
-std::size_t Utf8Length(const std::string& text, std::size_t at) {
-  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(text[at + k]); };
-  const unsigned char c = b(0);
-  if (c < 0x80) return 1;
-  std::size_t n = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
-  if (n == 0 || at + n > text.size()) return 0;
-  unsigned char lo = 0x80, hi = 0xBF;  // the second byte's range
-  if (c == 0xE0) lo = 0xA0;
-  if (c == 0xED) hi = 0x9F;
-  if (c == 0xF0) lo = 0x90;
-  if (c == 0xF4) hi = 0x8F;
-  if (b(1) < lo || b(1) > hi) return 0;
-  for (std::size_t k = 2; k < n; ++k)
-    if (b(k) < 0x80 || b(k) > 0xBF) return 0;
-  return n;
 }
 
 // YAML texts are Unicode; concord reads them as UTF-8 and writes their strings into JSON, which

@@ -20,6 +20,11 @@
 
 namespace {
 
+// Paths on the command line: UTF-8 in every form concord writes them (docs/errors.md, utf8-*).
+const CLI::Validator kUtf8Path(
+    [](std::string& path) { return concord::WhyNotUtf8Path(path); }, "", "utf8-path");
+
+
 std::string Alternatives(const std::vector<std::string>& names) { return concord::JoinNames(names, " | "); }
 
 constexpr const char* kOutHelp = "Output folder (must not exist, unless --force)";
@@ -64,9 +69,9 @@ Command AddSimulate(CLI::App& app) {
   auto flags = std::make_shared<SimulationFlags>();
   auto no_plots = std::make_shared<bool>(false);
   auto* c = app.add_subcommand("simulate", "Simulate a scenario's closed loop");
-  c->add_option("scenario", o->scenario, "Scenario YAML file")->required();
-  c->add_option("--out", o->out, kOutHelp)->required();
-  c->add_option("--gains", o->gains, "Gains file replacing the scenario's");
+  c->add_option("scenario", o->scenario, "Scenario YAML file")->required()->check(kUtf8Path);
+  c->add_option("--out", o->out, kOutHelp)->required()->check(kUtf8Path);
+  c->add_option("--gains", o->gains, "Gains file replacing the scenario's")->check(kUtf8Path);
   c->add_flag("--force", o->force, "Replace an existing output folder");
   AddMaxMemory(c, o->max_memory);
   c->add_flag("--no-plots", *no_plots, "Skip the SVG plots");
@@ -84,8 +89,8 @@ Command AddReproduce(CLI::App& app) {
   auto* c = app.add_subcommand("reproduce", "Reproduce the paper's tables, figures and claims beside the paper");
   c->add_option("what", o->what, "table2 | table3 | figures | all (default: all)")
       ->check(CLI::IsMember({"table2", "table3", "figures", "all"}));
-  c->add_option("--out", o->out, kOutHelp)->required();
-  c->add_option("--scenario", o->scenario, "Base scenario (default: data/paper/scenario.yaml)");
+  c->add_option("--out", o->out, kOutHelp)->required()->check(kUtf8Path);
+  c->add_option("--scenario", o->scenario, "Base scenario (default: data/paper/scenario.yaml)")->check(kUtf8Path);
   c->add_option("--set", o->sets, "Override a scenario key in every run: KEY=VALUE");
   c->add_flag("--force", o->force, "Replace an existing output folder");
   AddMaxMemory(c, o->max_memory);
@@ -100,8 +105,8 @@ Command AddSynth(CLI::App& app) {
   namespace syn = concord::synthesis;
   auto o = std::make_shared<concord::SynthCommandOptions>();
   auto* c = app.add_subcommand("synth", "Synthesise P_i, K_i, Gamma_i per robot by optimisation, certified");
-  c->add_option("scenario", o->scenario, "Scenario YAML file")->required();
-  c->add_option("--out", o->out, kOutHelp)->required();
+  c->add_option("scenario", o->scenario, "Scenario YAML file")->required()->check(kUtf8Path);
+  c->add_option("--out", o->out, kOutHelp)->required()->check(kUtf8Path);
   c->add_option("--form", o->form, "form8 (A P + P A^T - 2 B B^T < -Q) | proof (A^T P + P A - 2 P B B^T P < -Q)");
   c->add_option("--objective", o->objective, Alternatives(syn::ObjectiveNames()));
   c->add_option("--qmin", o->qmin, "Required lambda_min(Q) (Q = qmin I); the floor for max-rate");
@@ -126,9 +131,9 @@ Command AddVerify(CLI::App& app) {
   auto law = std::make_shared<std::string>();
   auto* c = app.add_subcommand(
       "verify", "Check the conditions of Theorem 1 for given gains (static, and V-dot along a simulation)");
-  c->add_option("scenario", o->scenario, "Scenario YAML file")->required();
-  c->add_option("--out", o->out, kOutHelp)->required();
-  c->add_option("--gains", o->gains, "Gains file replacing the scenario's");
+  c->add_option("scenario", o->scenario, "Scenario YAML file")->required()->check(kUtf8Path);
+  c->add_option("--out", o->out, kOutHelp)->required()->check(kUtf8Path);
+  c->add_option("--gains", o->gains, "Gains file replacing the scenario's")->check(kUtf8Path);
   c->add_option("--law", *law, "Control law (= --set law.name=...)");
   c->add_option("--set", o->sets, "Override a scenario key: KEY=VALUE");
   c->add_flag("--strict", o->strict, "Exit 1 when a condition fails");
@@ -145,8 +150,8 @@ Command AddSweep(CLI::App& app) {
   auto no_plots = std::make_shared<bool>(false);
   auto* c = app.add_subcommand(
       "sweep", "Run every point of a sweep spec (threads, MPI ranks under mpirun), resumable; results.csv, heat maps");
-  c->add_option("spec", o->spec, "Sweep spec YAML file")->required();
-  c->add_option("--out", o->out, kOutHelp)->required();
+  c->add_option("spec", o->spec, "Sweep spec YAML file")->required()->check(kUtf8Path);
+  c->add_option("--out", o->out, kOutHelp)->required()->check(kUtf8Path);
   c->add_option("--jobs,-j", o->jobs, "Points in parallel threads (per MPI rank)");
   c->add_flag("--resume", o->resume, "Continue the interrupted sweep of --out (its journal beside it)");
   c->add_flag("--force", o->force, "Replace an existing output folder; without --resume, discard an interrupted sweep");

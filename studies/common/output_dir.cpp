@@ -15,6 +15,7 @@
 
 #include "solvers/common/errors.h"
 #include "solvers/common/interrupt.h"
+#include "solvers/common/utf8.h"
 #include "studies/common/common.h"
 
 namespace concord {
@@ -201,6 +202,45 @@ void WriteText(const fs::path& file, const std::string& text) {
     off += static_cast<std::size_t>(w);
   }
   if (::close(fd) != 0) throw IoError::FromErrno("cannot write", file.string(), errno);
+}
+
+namespace {
+
+// path with each byte that is not UTF-8 written \xHH, so that the message itself is UTF-8.
+std::string Escaped(const std::string& path) {
+  std::string out;
+  for (std::size_t at = 0; at < path.size();) {
+    const std::size_t n = Utf8Length(path, at);
+    if (n == 0) {
+      out += fmt::format("\\x{:02X}", static_cast<unsigned char>(path[at]));
+      ++at;
+    } else {
+      out.append(path, at, n);
+      at += n;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string WhyNotUtf8Path(const std::string& path) {
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(fs::path(path), ec);
+  const fs::path resolved = ec ? fs::path() : fs::weakly_canonical(absolute, ec);
+  const std::pair<std::string, std::string> forms[] = {
+      {path, ""},
+      {absolute.string(), "its absolute path "},  // the working folder's bytes come in here
+      {ec ? std::string() : resolved.string(), "the path it resolves to "},  // a symbolic link's target
+  };
+  for (const auto& [text, what] : forms) {
+    const std::size_t at = FirstNonUtf8(text);
+    if (at == std::string::npos) continue;
+    return fmt::format("{}{} is not UTF-8 (byte 0x{:02X} at offset {}): concord writes the paths it reads and "
+                       "writes into its JSON outputs, which hold UTF-8 only; rename the file or folder",
+                       what, Escaped(text), static_cast<unsigned char>(text[at]), at);
+  }
+  return "";
 }
 
 void CreateFolders(const fs::path& folder) {

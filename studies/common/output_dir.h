@@ -46,6 +46,11 @@ void RemoveDeadTemporaries(const std::filesystem::path& folder);
 
 // Writes text to a file; throws IoError (exit 1) naming the file and the OS's reason on failure.
 void WriteText(const std::filesystem::path& file, const std::string& text);
+// Empty when path, its absolute form (the working folder's path before it) and the path it
+// resolves to (symbolic links followed) are UTF-8; otherwise why not, for the command line's
+// refusal (exit 2): concord writes these paths into its JSON outputs, which hold UTF-8 only, and
+// a path with its bytes replaced would no longer name the file.
+std::string WhyNotUtf8Path(const std::string& path);
 // Creates folder and its missing parents; IoError naming it and the OS's reason on failure.
 void CreateFolders(const std::filesystem::path& folder);
 // Renames from to to; IoError naming both and the OS's reason on failure.

@@ -266,6 +266,50 @@ BOOST_AUTO_TEST_CASE(every_writer_on_a_full_disk_is_exit_1_naming_the_file_and_n
   }
 }
 
+// Paths on the command line whose bytes are not UTF-8 (here a real folder named in Latin-1):
+// concord writes them into JSON, which holds UTF-8 only, so each is refused before any work with
+// exit 2 naming the argument and showing the byte (it used to reach nlohmann's dump: exit 3).
+// Their absolute form (the working folder) and the path a link resolves to are checked too.
+BOOST_AUTO_TEST_CASE(command_line_paths_that_are_not_utf8_are_refused_naming_the_argument) {
+  const fs::path latin = Dir() / "caf\xe9";
+  fs::create_directories(latin);
+  const fs::path paper = fs::path(kPaper).parent_path();
+  for (const char* f : {"scenario.yaml", "published_gains.yaml"}) fs::copy_file(paper / f, latin / f);
+  std::ofstream(latin / "spec.yaml") << "base: scenario.yaml\nlaws: [proposed]\naxes:\n  - {key: law.r, values: [1]}\n";
+  fs::create_directory_symlink(latin, Dir() / "to_latin");
+  const std::string ok = (Dir() / "utf8_out").string();
+  struct Case {
+    std::string name, args, argument, fragment;
+    fs::path out;
+  };
+  const std::vector<Case> cases = {
+      {"scenario", "simulate '" + (latin / "scenario.yaml").string() + "' --out " + ok, "scenario", "caf\\xE9", ok},
+      {"out", "simulate " + kPaper + " --out '" + (latin / "o").string() + "'", "--out", "caf\\xE9", latin / "o"},
+      {"gains", "verify " + kPaper + " --gains '" + (latin / "published_gains.yaml").string() + "' --out " + ok,
+       "--gains", "caf\\xE9", ok},
+      {"spec", "sweep '" + (latin / "spec.yaml").string() + "' --out " + ok, "spec", "caf\\xE9", ok},
+      {"reproduce", "reproduce table2 --scenario '" + (latin / "scenario.yaml").string() + "' --out " + ok,
+       "--scenario", "caf\\xE9", ok},
+      {"link", "synth " + kPaper + " --out " + (Dir() / "to_latin" / "o").string(), "--out",
+       "the path it resolves to", latin / "o"},
+  };
+  for (const auto& c : cases) {
+    const Run r = Concord(c.args);
+    BOOST_TEST(r.code == 2, c.name << ": " << r.err);
+    BOOST_TEST(r.err.find(c.argument + ": ") != std::string::npos, c.name << ": " << r.err);
+    BOOST_TEST(r.err.find(c.fragment) != std::string::npos, c.name << ": " << r.err);
+    BOOST_TEST(r.err.find("is not UTF-8 (byte 0xE9") != std::string::npos, c.name << ": " << r.err);
+    BOOST_TEST(r.err.find("internal error") == std::string::npos, c.name << ": " << r.err);
+    ExpectNothingWritten(c.out);
+  }
+  // From inside the folder a relative path is UTF-8, its absolute path is not.
+  const Run here = concord_test::Shell("output_safety", "cd '" + latin.string() + "' && " + concord_test::kConcord +
+                                                            " simulate scenario.yaml --out o" + kQuick);
+  BOOST_TEST(here.code == 2, here.err);
+  BOOST_TEST(here.err.find("its absolute path") != std::string::npos, here.err);
+  ExpectNothingWritten(latin / "o");
+}
+
 BOOST_AUTO_TEST_CASE(a_sweep_whose_points_all_failed_still_writes_its_outputs) {
   const fs::path spec = Dir() / "all_failed.yaml";
   std::ofstream(spec) << "base: " << kPaper << R"(
