@@ -180,16 +180,24 @@ void JournalFile::Close() {
 }
 
 void JournalFile::Append(const std::string& line) {
+  // A line is in the journal whole or not at all: on a failed write (a full disk, EFBIG) the
+  // file is cut back to where the line began, so the journal still holds whole points only.
+  const off_t start = ::lseek(fd_, 0, SEEK_END);
   std::size_t off = 0;
   while (off < line.size()) {
     const ssize_t w = ::write(fd_, line.data() + off, line.size() - off);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      throw IoError::FromErrno("cannot write", path_.string(), errno);
-    }
+    if (w < 0 && errno == EINTR) continue;
+    if (w < 0) Fail(start, errno);
     off += static_cast<std::size_t>(w);
   }
-  ::fdatasync(fd_);
+  if (::fdatasync(fd_) != 0 && errno != EINVAL && errno != EROFS) Fail(start, errno);  // EINVAL: no sync here
+}
+
+void JournalFile::Fail(off_t start, int err) {
+  if (start >= 0 && ::ftruncate(fd_, start) != 0) {
+    // The cut failed too: a resume cuts a torn last line itself (ReadJournal, CutTornLine).
+  }
+  throw IoError::FromErrno("cannot write", path_.string(), err);
 }
 
 void OpenSweepJournal(const SweepJournalRequest& req, SweepJournal& journal) {
@@ -218,12 +226,19 @@ void OpenSweepJournal(const SweepJournalRequest& req, SweepJournal& journal) {
   if (ec) throw IoError("cannot create", journal.partial.string(), ec.message());  // its parent was checked writable
   if (journal.lock.fd < 0) TakeLock(journal.partial, req.out, journal.lock);
   journal.file.Open(file);
-  if (fresh) {
-    fs::resize_file(file, 0, ec);
+  if (!fresh) return;
+  fs::resize_file(file, 0, ec);
+  try {
     journal.file.Append(nlohmann::json({{"schema", kJournalSchema}, {"fingerprint", req.fingerprint},
                                         {"spec", fs::absolute(req.spec_file).string()}, {"points", req.points}})
                             .dump() +
                         "\n");
+  } catch (const IoError&) {
+    // A journal without its first line holds nothing to resume: leave no folder behind.
+    journal.file.Close();
+    journal.lock.Release();
+    fs::remove_all(journal.partial, ec);
+    throw;
   }
 }
 

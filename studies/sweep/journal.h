@@ -7,6 +7,8 @@
 // at most the points in flight and perhaps a torn last line, which resume ignores.
 #pragma once
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -45,10 +47,11 @@ class JournalFile {
   void Open(const std::filesystem::path& file);
   void Close();
   // One write(2) per line (O_APPEND), then fdatasync: a kill leaves whole lines and at most a
-  // torn last one.
+  // torn last one. IoError naming the journal when the write fails (the line is cut off again).
   void Append(const std::string& line);
 
  private:
+  [[noreturn]] void Fail(off_t start, int err);
   int fd_ = -1;
   std::filesystem::path path_;  // named when a write fails
 };

@@ -2,12 +2,14 @@
 // other commands leave neither DIR nor a temporary folder); SIGKILL at seeded moments of a sweep
 // and of a simulate leaves no partial output visible, and resuming (sweep) or rerunning
 // (simulate) gives the bytes of an uninterrupted run; a second sweep of a running journal is
-// refused by its lock, which a SIGKILL never leaves stale. Moments are chosen by what the run has
+// refused by its lock, which a SIGKILL never leaves stale. synth, verify and reproduce end the
+// same way as simulate on SIGINT and SIGTERM. Moments are chosen by what the run has
 // written (bytes of trajectory.csv, lines of the journal), never by the clock.
 #define BOOST_TEST_MODULE interrupts
 #include <boost/test/unit_test.hpp>
 
 #include <fstream>
+#include <functional>
 #include <random>
 #include <regex>
 
@@ -215,4 +217,42 @@ BOOST_AUTO_TEST_CASE(a_sweep_killed_at_seeded_moments_then_resumed_gives_the_sam
   BOOST_TEST(!fs::exists(JournalOf(cut).parent_path()));
   BOOST_TEST(Slurp(cut / "results.csv") == Slurp(whole / "results.csv"));
   BOOST_TEST(Slurp(cut / "results.jsonl") == Slurp(whole / "results.jsonl"));
+}
+
+// synth, verify and reproduce: stopped once their temporary folder is there (the work has begun;
+// Commit checks the flag, so a signal before the end never publishes DIR), each ends with 130 or
+// 143, saying so, and leaves neither DIR nor a temporary folder.
+BOOST_AUTO_TEST_CASE(sigint_and_sigterm_end_synth_verify_and_reproduce_with_130_and_143_leaving_nothing) {
+  using Args = std::function<std::vector<std::string>(const fs::path&)>;
+  const std::vector<std::pair<std::string, Args>> commands = {
+      {"synth", [](const fs::path& out) { return std::vector<std::string>{"synth", kPaper, "--out", out.string()}; }},
+      {"verify",
+       [](const fs::path& out) {
+         return std::vector<std::string>{"verify", kPaper, "--out", out.string(), "--set", "integrator.name=euler",
+                                         "--set", "integrator.step=1e-5", "--set", "horizon=1000", "--set",
+                                         "integrator.max_steps=1000000000", "--set", "output.dt=0.1"};
+       }},
+      {"reproduce",
+       [](const fs::path& out) {
+         return std::vector<std::string>{"reproduce", "table2", "--out", out.string(), "--no-plots"};
+       }},
+  };
+  for (const auto& [name, args] : commands) {
+    for (const auto& [signal, code] : {std::pair{SIGINT, 130}, std::pair{SIGTERM, 143}}) {
+      const std::string log = name + "_" + std::to_string(signal);
+      const fs::path out = Dir() / log;
+      const pid_t pid = Start(args(out), log);
+      const bool running = concord_test::PollUntil(pid, [&] { return fs::exists(TemporaryOf(out, pid)); });
+      BOOST_REQUIRE_MESSAGE(running, name << " ended before its temporary folder appeared: " << Slurp(Dir() / (log + ".err")));
+      kill(pid, signal);
+      const Ended e = concord_test::WaitFor(pid);
+      const std::string err = Slurp(Dir() / (log + ".err"));
+      BOOST_TEST(!e.signaled, name << " died of signal " << e.code << " instead of ending cleanly");
+      BOOST_TEST(e.code == code, name << ": " << err);
+      BOOST_TEST(err.find(signal == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM") != std::string::npos,
+                 name << ": " << err);
+      BOOST_TEST(!fs::exists(out), name << " left " << out);
+      BOOST_TEST(LeftBeside(out, "").empty(), name << " left a temporary folder beside " << out);
+    }
+  }
 }

@@ -266,6 +266,43 @@ BOOST_AUTO_TEST_CASE(every_writer_on_a_full_disk_is_exit_1_naming_the_file_and_n
   }
 }
 
+// A sweep whose journal cannot be written (the file size limit reached after a few points):
+// exit 1 naming the journal, no DIR and no temporary folder, the journal holding whole points
+// only; a --resume without the limit then gives the bytes of an uninterrupted sweep.
+BOOST_AUTO_TEST_CASE(a_sweep_journal_that_cannot_be_written_is_exit_1_and_resumes_to_the_same_bytes) {
+  const fs::path spec = Dir() / "journal_full.yaml";
+  std::ofstream(spec) << "base: " << kPaper
+                      << "\nlaws: [proposed]\nset: {horizon: 2, faults.noise_sigma: 0}\naxes:\n"
+                         "  - {key: law.r, values: [1, 2, 3, 4]}\n  - {key: law.phi, values: [0.5, 1, 2]}\n";
+  const fs::path whole = Dir() / "journal_whole", cut = Dir() / "journal_cut";
+  const Run full = Concord("sweep " + spec.string() + " --out " + whole.string() + " --no-plots --quiet");
+  BOOST_REQUIRE_MESSAGE(full.code == 0, full.err);
+  const std::uintmax_t results = fs::file_size(whole / "results.jsonl");  // about the journal's points
+  const fs::path journal = Dir() / ".journal_cut.sweep-partial" / "journal.jsonl";
+  const pid_t pid = concord_test::StartConcord({"sweep", spec.string(), "--out", cut.string(), "--no-plots"},
+                                               Dir() / "journal_full.out", Dir() / "journal_full.err",
+                                               static_cast<long>(results / 3));
+  const concord_test::Ended e = concord_test::WaitFor(pid);
+  const std::string err = Slurp(Dir() / "journal_full.err");
+  BOOST_TEST(!e.signaled);
+  BOOST_TEST(e.code == 1, err);
+  BOOST_TEST(err.find("concord: error: cannot write " + journal.string() + ": File too large") != std::string::npos, err);
+  ExpectNothingWritten(cut, true);
+  const std::string kept = Slurp(journal);
+  BOOST_REQUIRE(!kept.empty());
+  BOOST_TEST(kept.back() == '\n', "the journal ends in a torn line");
+  std::size_t lines = 0;
+  std::istringstream in(kept);
+  for (std::string l; std::getline(in, l); ++lines) BOOST_TEST(nlohmann::json::accept(l), l);
+  BOOST_TEST(lines >= 2u, "not one point was journalled before the limit");
+  BOOST_TEST(lines < 13u);
+  const Run resumed = Concord("sweep " + spec.string() + " --out " + cut.string() + " --no-plots --resume");
+  BOOST_REQUIRE_MESSAGE(resumed.code == 0, resumed.err);
+  BOOST_TEST(resumed.err.find(std::to_string(13 - lines) + " to run") != std::string::npos, resumed.err);
+  BOOST_TEST(Slurp(cut / "results.csv") == Slurp(whole / "results.csv"));
+  BOOST_TEST(Slurp(cut / "results.jsonl") == Slurp(whole / "results.jsonl"));
+}
+
 // Paths on the command line whose bytes are not UTF-8 (here a real folder named in Latin-1):
 // concord writes them into JSON, which holds UTF-8 only, so each is refused before any work with
 // exit 2 naming the argument and showing the byte (it used to reach nlohmann's dump: exit 3).
