@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../common/child_process.h"
 #include "../common/concord_cli.h"
 
 namespace fs = std::filesystem;
@@ -144,29 +145,14 @@ axes:
   const Run full = Concord("sweep " + spec.string() + " --out " + whole.string() + " --jobs 2");
   BOOST_REQUIRE_MESSAGE(full.code == 0, full.err);
   const fs::path journal = Scratch() / ".longer-cut.sweep-partial" / "journal.jsonl";
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  BOOST_REQUIRE(pid >= 0);
-  if (pid == 0) {
-    const std::string s = spec.string(), o = cut.string();
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execl(kConcord.c_str(), kConcord.c_str(), "sweep", s.c_str(), "--out", o.c_str(), "--jobs", "2", (char*)nullptr);
-    _exit(127);
-  }
-  bool killed = false;
-  for (int k = 0; k < 6000; ++k) {
-    if (fs::exists(journal) && Lines(Slurp(journal)).size() >= 4) {
-      killed = kill(pid, SIGKILL) == 0;
-      break;
-    }
-    int st = 0;
-    if (waitpid(pid, &st, WNOHANG) == pid) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  int st = 0;
-  waitpid(pid, &st, 0);
-  BOOST_REQUIRE_MESSAGE(killed && WIFSIGNALED(st), "the sweep ended before it could be killed");
+  const pid_t pid = concord_test::StartConcord({"sweep", spec.string(), "--out", cut.string(), "--jobs", "2"},
+                                               "/dev/null", "/dev/null");
+  BOOST_REQUIRE(pid > 0);
+  // Kill it once a few points are journalled (header plus at least 3 lines), before the end.
+  const bool caught = concord_test::PollUntil(pid, [&] { return concord_test::CountLines(journal) >= 4; });
+  const bool killed = caught && kill(pid, SIGKILL) == 0;
+  const concord_test::Ended ended = concord_test::WaitFor(pid);
+  BOOST_REQUIRE_MESSAGE(killed && ended.signaled, "the sweep ended before it could be killed");
   // Each journalled point has its table in the journal folder; the journal lines do not carry it.
   for (const auto& l : Lines(Slurp(journal))) BOOST_TEST(l.find("robots_csv\":\"id,") == std::string::npos);
   const Run resumed = Concord("sweep " + spec.string() + " --out " + cut.string() + " --resume --jobs 2");
