@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -47,8 +46,7 @@ void TakeLock(const fs::path& partial, const std::string& out, JournalLock& lock
   lock.Release();
   const fs::path file = partial / "lock";
   lock.fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock.fd < 0)
-    throw InputError("--out " + out, "", fmt::format("cannot open {}: {}", file.string(), std::strerror(errno)));
+  if (lock.fd < 0) throw IoError::FromErrno("cannot open", file.string(), errno);  // the folder was checked writable
   struct flock fl {};
   fl.l_type = F_WRLCK;
   fl.l_whence = SEEK_SET;
@@ -173,7 +171,7 @@ JournalFile::~JournalFile() { Close(); }
 void JournalFile::Open(const fs::path& file) {
   path_ = file;
   fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw IoError(fmt::format("cannot open {}: {}", file.string(), std::strerror(errno)));
+  if (fd_ < 0) throw IoError::FromErrno("cannot open", file.string(), errno);
 }
 
 void JournalFile::Close() {
@@ -182,16 +180,24 @@ void JournalFile::Close() {
 }
 
 void JournalFile::Append(const std::string& line) {
+  // A line is in the journal whole or not at all: on a failed write (a full disk, EFBIG) the
+  // file is cut back to where the line began, so the journal still holds whole points only.
+  const off_t start = ::lseek(fd_, 0, SEEK_END);
   std::size_t off = 0;
   while (off < line.size()) {
     const ssize_t w = ::write(fd_, line.data() + off, line.size() - off);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      throw IoError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
-    }
+    if (w < 0 && errno == EINTR) continue;
+    if (w < 0) Fail(start, errno);
     off += static_cast<std::size_t>(w);
   }
-  ::fdatasync(fd_);
+  if (::fdatasync(fd_) != 0 && errno != EINVAL && errno != EROFS) Fail(start, errno);  // EINVAL: no sync here
+}
+
+void JournalFile::Fail(off_t start, int err) {
+  if (start >= 0 && ::ftruncate(fd_, start) != 0) {
+    // The cut failed too: a resume cuts a torn last line itself (ReadJournal, CutTornLine).
+  }
+  throw IoError::FromErrno("cannot write", path_.string(), err);
 }
 
 void OpenSweepJournal(const SweepJournalRequest& req, SweepJournal& journal) {
@@ -217,16 +223,22 @@ void OpenSweepJournal(const SweepJournalRequest& req, SweepJournal& journal) {
   const bool fresh = !(req.resume && fs::exists(file, ec) && ReadJournal(file, req, journal));
   if (!fresh) CutTornLine(file);
   fs::create_directories(journal.partial, ec);
-  if (ec)
-    throw InputError("--out " + req.out, "", fmt::format("cannot create {}: {}", journal.partial.string(), ec.message()));
+  if (ec) throw IoError("cannot create", journal.partial.string(), ec.message());  // its parent was checked writable
   if (journal.lock.fd < 0) TakeLock(journal.partial, req.out, journal.lock);
   journal.file.Open(file);
-  if (fresh) {
-    fs::resize_file(file, 0, ec);
+  if (!fresh) return;
+  fs::resize_file(file, 0, ec);
+  try {
     journal.file.Append(nlohmann::json({{"schema", kJournalSchema}, {"fingerprint", req.fingerprint},
                                         {"spec", fs::absolute(req.spec_file).string()}, {"points", req.points}})
                             .dump() +
                         "\n");
+  } catch (const IoError&) {
+    // A journal without its first line holds nothing to resume: leave no folder behind.
+    journal.file.Close();
+    journal.lock.Release();
+    fs::remove_all(journal.partial, ec);
+    throw;
   }
 }
 

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -34,11 +35,13 @@ Run Simulate(const fs::path& out, const std::string& extra = "") {
   return Concord("simulate " + kPaper + " --out '" + out.string() + "'" + kQuick + extra);
 }
 
-// Nothing named after DIR beside it: no DIR, no temporary folder.
-void ExpectNothingWritten(const fs::path& dir) {
+// Nothing named after DIR beside it: no DIR, no temporary folder (a sweep's journal folder,
+// .NAME.sweep-partial, is kept on purpose when journal_kept).
+void ExpectNothingWritten(const fs::path& dir, bool journal_kept = false) {
   BOOST_TEST(!fs::exists(dir), dir << " was written");
-  BOOST_TEST(concord_test::EntriesStartingWith(dir.parent_path(), "." + dir.filename().string() + ".").empty(),
-             "a temporary folder of " << dir << " was left");
+  for (const auto& e : concord_test::EntriesStartingWith(dir.parent_path(), "." + dir.filename().string() + "."))
+    BOOST_TEST((journal_kept && e.filename().string() == "." + dir.filename().string() + ".sweep-partial"),
+               "a temporary folder of " << dir << " was left: " << e);
 }
 
 // A process id that is certainly not running: a child that has ended and been reaped.
@@ -212,6 +215,140 @@ BOOST_AUTO_TEST_CASE(a_full_disk_is_exit_1_naming_the_file_and_nothing_is_half_w
                             " --no-plots --set horizon=200 --set output.format=csv");
   BOOST_TEST(whole.code == 0, whole.err);
   BOOST_TEST(fs::file_size(Dir() / "not_full" / "trajectory.csv") > (2u << 20));
+}
+
+// Every writer on a full disk (RLIMIT_FSIZE, SIGXFSZ ignored; gnuplot inherits both): the HDF5
+// trajectory, gnuplot's plots (which gnuplot cuts short and still exits 0), the sweep's outputs,
+// reproduce's, verify's and synth's files. Each limit sits below the file that must fail; every
+// case must end with exit 1 naming the file with the OS's reason, and nothing half-written.
+BOOST_AUTO_TEST_CASE(every_writer_on_a_full_disk_is_exit_1_naming_the_file_and_nothing_is_half_written) {
+  // docs/errors.md: io-full-disk
+  // docs/errors.md: io-hdf5-full-disk
+  // docs/errors.md: io-plot-cut
+  const fs::path spec = Dir() / "full_sweep.yaml";
+  std::ofstream(spec) << "base: " << kPaper
+                      << "\nlaws: [proposed]\nset: {horizon: 2, faults.noise_sigma: 0}\naxes:\n"
+                         "  - {key: law.r, values: [1, 2]}\n  - {key: law.phi, values: [0.5, 1]}\n"
+                         "heatmaps:\n  - {x: law.r, y: law.phi, value: ise_sum}\n";
+  struct Case {
+    std::string name;
+    std::vector<std::string> args;  // --out is added
+    long limit;                     // bytes
+    std::string file;               // a fragment of the file named
+  };
+  const std::vector<Case> cases = {
+      {"hdf5", {"simulate", kPaper, "--no-plots", "--set", "horizon=200", "--set", "output.format=hdf5"}, 1 << 20,
+       "trajectory.h5"},
+      {"plots", {"simulate", kPaper, "--set", "horizon=20", "--set", "output.dt=1", "--set", "output.format=csv"},
+       16 << 10, ".svg"},
+      // The journal (about 17 KB) and results.jsonl (12 KB) fit, the heat map's SVG (27 KB) does not.
+      {"sweep", {"sweep", spec.string(), "--quiet"}, 20 << 10, "heatmaps/heatmap1_ise_sum_law_r_law_phi.svg"},
+      {"reproduce", {"reproduce", "table2", "--set", "horizon=2"}, 4 << 10, ""},
+      {"verify", {"verify", kPaper, "--set", "horizon=5"}, 16 << 10, ""},
+      {"synth", {"synth", kPaper, "--robots", "1"}, 1 << 10, ""},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = Dir() / ("full_" + c.name);
+    std::vector<std::string> args = c.args;
+    args.insert(args.begin() + 2, {"--out", out.string()});
+    const pid_t pid = concord_test::StartConcord(args, Dir() / (c.name + ".out"), Dir() / (c.name + ".err"), c.limit);
+    const concord_test::Ended e = concord_test::WaitFor(pid);
+    const std::string err = Slurp(Dir() / (c.name + ".err"));
+    BOOST_TEST(!e.signaled, c.name << ": killed by signal " << e.code);
+    BOOST_TEST(e.code == 1, c.name << ": " << err);
+    BOOST_TEST(err.find("concord: error: cannot write ") != std::string::npos, c.name << ": " << err);
+    BOOST_TEST(err.find(c.file) != std::string::npos, c.name << ": " << err);
+    BOOST_TEST(err.find("File too large") != std::string::npos, c.name << ": " << err);
+    BOOST_TEST(err.find("internal error") == std::string::npos, c.name << ": " << err);
+    ExpectNothingWritten(out, c.args[0] == "sweep");
+    // The same request without the limit succeeds: the limit, not the request, failed it (a
+    // sweep keeps its whole journal, so it resumes without running a point again).
+    if (c.args[0] == "sweep") args.push_back("--resume");
+    const pid_t again = concord_test::StartConcord(args, Dir() / (c.name + ".out"), Dir() / (c.name + ".err"));
+    BOOST_TEST(concord_test::WaitFor(again).code == 0, c.name << ": " << Slurp(Dir() / (c.name + ".err")));
+  }
+}
+
+// A sweep whose journal cannot be written (the file size limit reached after a few points):
+// exit 1 naming the journal, no DIR and no temporary folder, the journal holding whole points
+// only; a --resume without the limit then gives the bytes of an uninterrupted sweep.
+BOOST_AUTO_TEST_CASE(a_sweep_journal_that_cannot_be_written_is_exit_1_and_resumes_to_the_same_bytes) {
+  const fs::path spec = Dir() / "journal_full.yaml";
+  std::ofstream(spec) << "base: " << kPaper
+                      << "\nlaws: [proposed]\nset: {horizon: 2, faults.noise_sigma: 0}\naxes:\n"
+                         "  - {key: law.r, values: [1, 2, 3, 4]}\n  - {key: law.phi, values: [0.5, 1, 2]}\n";
+  const fs::path whole = Dir() / "journal_whole", cut = Dir() / "journal_cut";
+  const Run full = Concord("sweep " + spec.string() + " --out " + whole.string() + " --no-plots --quiet");
+  BOOST_REQUIRE_MESSAGE(full.code == 0, full.err);
+  const std::uintmax_t results = fs::file_size(whole / "results.jsonl");  // about the journal's points
+  const fs::path journal = Dir() / ".journal_cut.sweep-partial" / "journal.jsonl";
+  const pid_t pid = concord_test::StartConcord({"sweep", spec.string(), "--out", cut.string(), "--no-plots"},
+                                               Dir() / "journal_full.out", Dir() / "journal_full.err",
+                                               static_cast<long>(results / 3));
+  const concord_test::Ended e = concord_test::WaitFor(pid);
+  const std::string err = Slurp(Dir() / "journal_full.err");
+  BOOST_TEST(!e.signaled);
+  BOOST_TEST(e.code == 1, err);
+  BOOST_TEST(err.find("concord: error: cannot write " + journal.string() + ": File too large") != std::string::npos, err);
+  ExpectNothingWritten(cut, true);
+  const std::string kept = Slurp(journal);
+  BOOST_REQUIRE(!kept.empty());
+  BOOST_TEST(kept.back() == '\n', "the journal ends in a torn line");
+  std::size_t lines = 0;
+  std::istringstream in(kept);
+  for (std::string l; std::getline(in, l); ++lines) BOOST_TEST(nlohmann::json::accept(l), l);
+  BOOST_TEST(lines >= 2u, "not one point was journalled before the limit");
+  BOOST_TEST(lines < 13u);
+  const Run resumed = Concord("sweep " + spec.string() + " --out " + cut.string() + " --no-plots --resume");
+  BOOST_REQUIRE_MESSAGE(resumed.code == 0, resumed.err);
+  BOOST_TEST(resumed.err.find(std::to_string(13 - lines) + " to run") != std::string::npos, resumed.err);
+  BOOST_TEST(Slurp(cut / "results.csv") == Slurp(whole / "results.csv"));
+  BOOST_TEST(Slurp(cut / "results.jsonl") == Slurp(whole / "results.jsonl"));
+}
+
+// Paths on the command line whose bytes are not UTF-8 (here a real folder named in Latin-1):
+// concord writes them into JSON, which holds UTF-8 only, so each is refused before any work with
+// exit 2 naming the argument and showing the byte (it used to reach nlohmann's dump: exit 3).
+// Their absolute form (the working folder) and the path a link resolves to are checked too.
+BOOST_AUTO_TEST_CASE(command_line_paths_that_are_not_utf8_are_refused_naming_the_argument) {
+  // docs/errors.md: utf8-path
+  const fs::path latin = Dir() / "caf\xe9";
+  fs::create_directories(latin);
+  const fs::path paper = fs::path(kPaper).parent_path();
+  for (const char* f : {"scenario.yaml", "published_gains.yaml"}) fs::copy_file(paper / f, latin / f);
+  std::ofstream(latin / "spec.yaml") << "base: scenario.yaml\nlaws: [proposed]\naxes:\n  - {key: law.r, values: [1]}\n";
+  fs::create_directory_symlink(latin, Dir() / "to_latin");
+  const std::string ok = (Dir() / "utf8_out").string();
+  struct Case {
+    std::string name, args, argument, fragment;
+    fs::path out;
+  };
+  const std::vector<Case> cases = {
+      {"scenario", "simulate '" + (latin / "scenario.yaml").string() + "' --out " + ok, "scenario", "caf\\xE9", ok},
+      {"out", "simulate " + kPaper + " --out '" + (latin / "o").string() + "'", "--out", "caf\\xE9", latin / "o"},
+      {"gains", "verify " + kPaper + " --gains '" + (latin / "published_gains.yaml").string() + "' --out " + ok,
+       "--gains", "caf\\xE9", ok},
+      {"spec", "sweep '" + (latin / "spec.yaml").string() + "' --out " + ok, "spec", "caf\\xE9", ok},
+      {"reproduce", "reproduce table2 --scenario '" + (latin / "scenario.yaml").string() + "' --out " + ok,
+       "--scenario", "caf\\xE9", ok},
+      {"link", "synth " + kPaper + " --out " + (Dir() / "to_latin" / "o").string(), "--out",
+       "the path it resolves to", latin / "o"},
+  };
+  for (const auto& c : cases) {
+    const Run r = Concord(c.args);
+    BOOST_TEST(r.code == 2, c.name << ": " << r.err);
+    BOOST_TEST(r.err.find(c.argument + ": ") != std::string::npos, c.name << ": " << r.err);
+    BOOST_TEST(r.err.find(c.fragment) != std::string::npos, c.name << ": " << r.err);
+    BOOST_TEST(r.err.find("is not UTF-8 (byte 0xE9") != std::string::npos, c.name << ": " << r.err);
+    BOOST_TEST(r.err.find("internal error") == std::string::npos, c.name << ": " << r.err);
+    ExpectNothingWritten(c.out);
+  }
+  // From inside the folder a relative path is UTF-8, its absolute path is not.
+  const Run here = concord_test::Shell("output_safety", "cd '" + latin.string() + "' && " + concord_test::kConcord +
+                                                            " simulate scenario.yaml --out o" + kQuick);
+  BOOST_TEST(here.code == 2, here.err);
+  BOOST_TEST(here.err.find("its absolute path") != std::string::npos, here.err);
+  ExpectNothingWritten(latin / "o");
 }
 
 BOOST_AUTO_TEST_CASE(a_sweep_whose_points_all_failed_still_writes_its_outputs) {
