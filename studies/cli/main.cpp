@@ -31,6 +31,13 @@ void AddMaxMemory(CLI::App* c, std::string& max_memory) {
                 "available memory)");
 }
 
+// simulate refuses a request whose estimated output is above the free space of --out's filesystem.
+void AddMaxDisk(CLI::App* c, std::string& max_disk) {
+  c->add_option("--max-disk", max_disk,
+                "Disk limit for the request's estimated output: SIZE (e.g. 512M, 4G) or none (default: the free "
+                "space of --out's filesystem)");
+}
+
 // A subcommand and what runs it once the command line is parsed.
 struct Command {
   CLI::App* app = nullptr;
@@ -69,6 +76,7 @@ Command AddSimulate(CLI::App& app) {
   c->add_option("--gains", o->gains, "Gains file replacing the scenario's");
   c->add_flag("--force", o->force, "Replace an existing output folder");
   AddMaxMemory(c, o->max_memory);
+  AddMaxDisk(c, o->max_disk);
   c->add_flag("--no-plots", *no_plots, "Skip the SVG plots");
   flags->Add(c, o->sets);
   return {c, [=] {

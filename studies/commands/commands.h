@@ -17,6 +17,7 @@ struct SimulateOptions {
   bool plots = true;
   bool quiet = false;
   std::string max_memory;  // --max-memory: "" half the available memory, SIZE, or none
+  std::string max_disk;    // --max-disk: "" the free space of --out's filesystem, SIZE, or none
 };
 int RunSimulate(const SimulateOptions& o);
 

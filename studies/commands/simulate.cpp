@@ -62,6 +62,8 @@ int RunSimulate(const SimulateOptions& o) {
   const MemoryLimit limit = UseMaxMemory(o.max_memory);
   Scenario s = LoadScenario(o.scenario, o.sets, LoadOptions{o.gains, false});
   CheckMemory("simulate", EstimateSimulateCommand(s), limit);
+  // The trajectory is streamed (the memory limit cannot stop it): bound the bytes written too.
+  CheckDisk("simulate", EstimateSimulateOutput(s, o.plots), ParseMaxDisk(o.max_disk, o.out), s);
   SynthesiseScenarioGains(s);
   if (o.plots && !GnuplotAvailable())
     throw InputError("--plots", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox); pass --no-plots to skip plots");

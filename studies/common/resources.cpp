@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include <sys/statvfs.h>
+
 #include <fmt/format.h>
 
 #include "lib/laws/registry.h"
@@ -14,6 +16,7 @@
 #include "lib/scenario/limits.h"
 #include "lib/theorem1/r_lg.h"
 #include "solvers/common/errors.h"
+#include "studies/common/trajectory_writer.h"
 
 namespace concord {
 
@@ -230,21 +233,21 @@ double CgroupHeadroom() {
 
 double AvailableMemoryBytes() { return std::min(MemAvailable(), CgroupHeadroom()); }
 
-MemoryLimit ParseMaxMemory(const std::string& text) {
-  if (text.empty()) {
-    const double available = AvailableMemoryBytes();
-    return {available / 2, fmt::format("half of the available memory ({})", BytesText(available))};
-  }
+namespace {
+
+// SIZE | none for option (--max-memory, --max-disk): bytes with an optional K, M, G, T (powers of
+// 1024, an optional trailing B or iB); +inf for none. InputError at option otherwise.
+double ParseSize(const std::string& option, const std::string& text) {
   std::string t;
   for (char c : text) t += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  if (t == "NONE") return {kInf, "--max-memory none"};
+  if (t == "NONE") return kInf;
   const auto refuse = [&] {
-    return InputError("--max-memory", "",
+    return InputError(option, "",
                       "'" + text + "' is not a size: expected bytes with an optional K, M, G or T (e.g. 512M, 4G), or none");
   };
   std::size_t used = 0;
   double value = NAN;
-  if (!std::isdigit(static_cast<unsigned char>(t[0])) && t[0] != '.') throw refuse();
+  if (t.empty() || (!std::isdigit(static_cast<unsigned char>(t[0])) && t[0] != '.')) throw refuse();
   try {
     value = std::stod(t, &used);
   } catch (...) {
@@ -260,13 +263,140 @@ MemoryLimit ParseMaxMemory(const std::string& text) {
     scale = std::pow(1024.0, 1 + static_cast<double>(units.find(suffix[0])));
   else throw refuse();
   if (!std::isfinite(value) || value <= 0) throw refuse();
-  return {value * scale, "--max-memory " + text};
+  return value * scale;
+}
+
+}  // namespace
+
+MemoryLimit ParseMaxMemory(const std::string& text) {
+  if (text.empty()) {
+    const double available = AvailableMemoryBytes();
+    return {available / 2, fmt::format("half of the available memory ({})", BytesText(available))};
+  }
+  return {ParseSize("--max-memory", text), "--max-memory " + text};
 }
 
 MemoryLimit UseMaxMemory(const std::string& text) {
   MemoryLimit limit = ParseMaxMemory(text);
   SetLoadMemoryLimit({limit.bytes, limit.source});
   return limit;
+}
+
+namespace {
+
+// A bound of each summary file's bytes per robot (metrics.json's rows, metrics_robots.csv,
+// scenario.resolved.yaml's robots and gains, the designed gains) and of the fixed part: the
+// paper's five robots write 13 KiB in all.
+constexpr double kSummaryBytes = 64.0 * 1024;
+constexpr double kSummaryPerRobotBytes = 4.0 * 1024;
+// A plot: its .gp and the SVG's frame, axes and legend; per plotted value a number in the .dat
+// and a coordinate pair ("1234.56,789.01 ") in the SVG.
+constexpr double kPlotFixedBytes = 64.0 * 1024;
+constexpr double kPlotPerValueBytes = kLongestNumberBytes + 1 + 40;
+// HDF5: superblock, object headers, attributes; per chunk its B-tree entry (generous).
+constexpr double kHdf5FixedBytes = 64.0 * 1024;
+constexpr double kHdf5PerChunkBytes = 256.0;
+
+// The trajectory's columns as the writer records them (t, the leader, the robots kept).
+TrajectoryColumns ColumnsFor(const Scenario& s, const Sizes& z) {
+  TrajectoryColumns c;
+  c.n = static_cast<int>(z.n);
+  c.m = static_cast<int>(z.m);
+  c.na = static_cast<int>(z.na);
+  c.robots = s.output.robots;
+  if (c.robots.empty())
+    for (const auto& [id, agent] : s.robots) c.robots.push_back(id);
+  return c;
+}
+
+void AddTrajectoryFile(const Scenario& s, const Sizes& z, MemoryEstimate& e) {
+  const TrajectoryColumns c = ColumnsFor(s, z);
+  const double R = static_cast<double>(c.robots.size());
+  const double cols = 1 + z.n + R * (z.n + z.m + z.na);
+  // Rows: of the grid's samples (an upper bound), every decimate-th from the first.
+  const double rows = std::floor((GridSamples(s.horizon, s.integrator.output_dt) - 1) / static_cast<double>(s.output.decimate)) + 1;
+  const std::string shape = fmt::format("{:.4g} rows x {:.4g} columns", rows, cols);
+  if (ChosenFormat(s, c) == TrajectoryFormat::kHdf5) {
+    // /t, /x, /u in blocks of block rows (the writer's), each block filling whole chunks.
+    const double nx = z.n + R * (z.n + z.na), nu = R * z.m;
+    const double block = std::clamp(std::floor((1 << 20) / (8 * std::max({nx, nu, 1.0}))), 16.0, 1024.0);
+    const double blocks = std::ceil(rows / block);
+    const double chunks = blocks * (1 + std::ceil(nx / 8192) + std::ceil(nu / 8192));
+    e.Add("trajectory.h5 (" + shape + ")", blocks * block * cols * kDouble + chunks * kHdf5PerChunkBytes + kHdf5FixedBytes);
+    e.Add("trajectory.h5's scenario", kSummaryBytes + z.N * kSummaryPerRobotBytes);
+  } else {
+    // Each value, its comma or newline; the header's names ("r12345678_beta,") bounded by 64.
+    e.Add("trajectory.csv (" + shape + ")", rows * cols * (kLongestNumberBytes + 1) + cols * 64);
+  }
+}
+
+// The plots as PlotRecorder keeps them: every stride-th grid point, at most kValues values.
+void AddPlots(const Scenario& s, const Sizes& z, MemoryEstimate& e) {
+  const double R = static_cast<double>(ColumnsFor(s, z).robots.size());
+  const double points = GridSamples(s.horizon, s.integrator.output_dt);
+  const double per_point = 2 * (R + 1) + R * (1 + z.na);
+  constexpr double kPlotValues = 4e6;  // PlotRecorder::kValues
+  const double stride = std::max(1.0, std::ceil(points * per_point / kPlotValues));
+  // points / stride <= kValues / per_point once strided (written so that inf points give inf).
+  const double kept = stride == 1 ? points : std::floor(kPlotValues / per_point) + 1;
+  const double plots = 3 + z.na;
+  e.Add(fmt::format("plots ({:.4g} points each)", kept),
+        plots * kPlotFixedBytes + kept * (per_point + plots) * kPlotPerValueBytes);
+}
+
+}  // namespace
+
+MemoryEstimate EstimateSimulateOutput(const Scenario& s, bool plots) {
+  const Sizes z = SizesOf(s);
+  MemoryEstimate e;
+  AddTrajectoryFile(s, z, e);
+  if (plots) AddPlots(s, z, e);
+  e.Add("metrics, resolved scenario and gains", kSummaryBytes + z.N * kSummaryPerRobotBytes);
+  return e;
+}
+
+double FreeDiskBytes(const std::filesystem::path& out) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::absolute(out, ec);
+  if (ec) return kInf;
+  while (!p.empty() && !std::filesystem::exists(p, ec)) {
+    if (p == p.parent_path()) break;
+    p = p.parent_path();
+  }
+  struct statvfs v {};
+  if (p.empty() || statvfs(p.c_str(), &v) != 0) return kInf;
+  return static_cast<double>(v.f_bavail) * static_cast<double>(v.f_frsize);
+}
+
+namespace {
+
+// The folder whose filesystem FreeDiskBytes reads, for the message.
+std::string ExistingParent(const std::filesystem::path& out) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::absolute(out, ec);
+  while (!p.empty() && !std::filesystem::exists(p, ec) && p != p.parent_path()) p = p.parent_path();
+  return p.string();
+}
+
+}  // namespace
+
+DiskLimit ParseMaxDisk(const std::string& text, const std::filesystem::path& out) {
+  if (text.empty())
+    return {FreeDiskBytes(out), "the free space of " + ExistingParent(out) + "'s filesystem"};
+  return {ParseSize("--max-disk", text), "--max-disk " + text};
+}
+
+void CheckDisk(const std::string& command, const MemoryEstimate& estimate, const DiskLimit& limit, const Scenario& s) {
+  if (estimate.bytes() <= limit.bytes || std::isinf(limit.bytes)) return;  // none takes even +inf
+  const double gib = std::ceil(estimate.bytes() / (1 << 30));
+  throw InputError("--max-disk", "",
+                   fmt::format("{}: this request writes an estimated {} (output.dt = {}, output.decimate = {}, "
+                               "horizon = {} s); the limit is {} ({}). Raise output.dt or output.decimate, keep "
+                               "fewer robots (output.robots), shorten the horizon, or set the limit with --max-disk "
+                               "SIZE (e.g. --max-disk {}) or --max-disk none",
+                               command, estimate.Describe(), s.integrator.output_dt, s.output.decimate, s.horizon,
+                               BytesText(limit.bytes), limit.source,
+                               std::isfinite(gib) ? fmt::format("{:.0f}G", gib) : std::string("none")));
 }
 
 void CheckMemory(const std::string& command, const MemoryEstimate& estimate, const MemoryLimit& limit) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,37 @@ MemoryLimit UseMaxMemory(const std::string& text);
 // InputError ("--max-memory") when the estimate is above the limit, naming both, the largest
 // parts of the estimate and how to override it.
 void CheckMemory(const std::string& command, const MemoryEstimate& estimate, const MemoryLimit& limit);
+
+// Disk bounded before work starts (issue 11; docs/errors.md "Disk"): the bytes a request writes,
+// estimated from above in the same doubles (a product of counts grows towards +inf, never wraps),
+// refused when above the free space of the output folder's filesystem or --max-disk.
+
+// The longest number the writers print: fmt's shortest round-trip form of a double at its
+// longest ("-1.2345678901234567e-308"), one separator after it counted apart.
+constexpr double kLongestNumberBytes = 24.0;
+
+// What simulate writes into DIR: trajectory.csv or trajectory.h5 (rows of the output grid kept by
+// output.decimate, columns of the robots kept by output.robots), the plots when plots (their
+// .dat, .svg, .gp) and the summary files (metrics.json, scenario.resolved.yaml, gains).
+MemoryEstimate EstimateSimulateOutput(const Scenario& s, bool plots);
+
+// A disk limit in bytes (+inf: none) and where it comes from, for the refusal.
+struct DiskLimit {
+  double bytes = 0.0;
+  std::string source;  // "--max-disk 4G" or "the free space of /tmp's filesystem"
+};
+
+// f_bavail * f_frsize (statvfs) of the filesystem of out's nearest existing parent (out itself when
+// it exists); +inf when it cannot be read.
+double FreeDiskBytes(const std::filesystem::path& out);
+
+// --max-disk: "" is the default (the free space of --out's filesystem, FreeDiskBytes(out)); SIZE
+// and none as --max-memory. InputError at --max-disk otherwise.
+DiskLimit ParseMaxDisk(const std::string& text, const std::filesystem::path& out);
+
+// InputError ("--max-disk") when the estimate is above the limit, naming both, the largest parts
+// of the estimate, output.dt, output.decimate and the horizon, and how to override it.
+void CheckDisk(const std::string& command, const MemoryEstimate& estimate, const DiskLimit& limit, const Scenario& s);
 
 // "1.5 GiB", "312 MiB", "12 KiB", "900 B".
 std::string BytesText(double bytes);

@@ -1,11 +1,14 @@
 // Memory bounded before work starts (issue 11, docs/errors.md "Memory"): --max-memory parsed
 // strictly, the estimate's parts recomputed independently, a refusal with exit 2 that writes
 // nothing, the scale goals under the default limit, and the estimate against peak RSS measured
-// by wait4 on a child.
+// by wait4 on a child. Disk bounded the same way (docs/errors.md "Disk"): --max-disk parsed like
+// --max-memory, the free space read independently, the estimate recomputed, a refusal that writes
+// nothing, and the estimate against the bytes simulate really writes (CSV and HDF5).
 #define BOOST_TEST_MODULE resources
 #include <boost/test/unit_test.hpp>
 
 #include <sys/resource.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,6 +23,7 @@
 #include "lib/scenario/scenario.h"
 #include "solvers/common/errors.h"
 #include "studies/common/resources.h"
+#include "studies/report/plots.h"
 
 using namespace concord;
 namespace fs = std::filesystem;
@@ -237,4 +241,104 @@ BOOST_AUTO_TEST_CASE(generated_robots_are_checked_before_they_are_built) {
   BOOST_TEST(r.code == 2, r.err);
   BOOST_TEST(Has(r.err, "agents.n: 10000000 robots need at least"), r.err);
   BOOST_TEST(!fs::exists(out));
+}
+
+BOOST_AUTO_TEST_CASE(max_disk_sizes_parse_like_max_memory) {
+  const fs::path here = fs::temp_directory_path();
+  BOOST_TEST(ParseMaxDisk("4G", here).bytes == 4 * kGiB);
+  BOOST_TEST(ParseMaxDisk("1.5k", here).bytes == 1536.0);
+  BOOST_TEST(ParseMaxDisk("512MiB", here).source == "--max-disk 512MiB");
+  BOOST_TEST(std::isinf(ParseMaxDisk("none", here).bytes));
+  for (const char* bad : {"2x", "-1", "0", "G", "1e400", "nan", "4 G", "inf"}) {
+    const std::string e = Refusal([&] { ParseMaxDisk(bad, here); });
+    BOOST_TEST(Has(e, "--max-disk: '" + std::string(bad) + "' is not a size"), e);
+  }
+  // The default: the free space of the nearest existing parent's filesystem, read here by statvfs.
+  const fs::path existing = concord_test::Scratch("resources", "disk_default").parent_path();
+  const fs::path out = existing / "disk_default" / "a" / "b";
+  struct statvfs v {};
+  BOOST_REQUIRE(statvfs(existing.c_str(), &v) == 0);
+  const double free_space = static_cast<double>(v.f_bavail) * static_cast<double>(v.f_frsize);
+  const DiskLimit d = ParseMaxDisk("", out);
+  BOOST_TEST(d.bytes > 0);
+  BOOST_TEST(std::abs(d.bytes - free_space) <= 64 * 1024 * 1024);  // other helpers write meanwhile
+  BOOST_TEST(Has(d.source, "the free space of " + existing.string() + "'s filesystem"), d.source);
+}
+
+BOOST_AUTO_TEST_CASE(the_disk_estimate_is_recomputed_independently) {
+  // The paper over 1 s at output.dt 0.01: 102 grid samples at most (101 written), 1 + 4 + 5 x
+  // (4 + 2 + 2) = 45 columns, 25 bytes a value with its separator, 64 a header name.
+  Scenario s = LoadScenario(kPaper, {"horizon=1"});
+  BOOST_TEST(Item(EstimateSimulateOutput(s, false), "trajectory.csv") == 102.0 * 45 * 25 + 45 * 64);
+  BOOST_TEST(Item(EstimateSimulateOutput(s, false), "plots") == -1);
+  BOOST_TEST(Item(EstimateSimulateOutput(s, true), "plots") > 0);
+  // Robots 2 and 4 (1 + 4 + 2 x 8 = 21 columns), every 10th of 102 samples from the first: 11 rows.
+  s = LoadScenario(kPaper, {"horizon=1", "output.robots=[2, 4]", "output.decimate=10"});
+  BOOST_TEST(Item(EstimateSimulateOutput(s, false), "trajectory.csv") == 11.0 * 21 * 25 + 21 * 64);
+  // HDF5: whole blocks of 1024 rows (34 state columns: 2^20 / (8 x 34) > 1024) of 45 doubles.
+  s = LoadScenario(kPaper, {"horizon=1", "output.format=hdf5"});
+  BOOST_TEST(Item(EstimateSimulateOutput(s, false), "trajectory.h5 (") == 1024.0 * 45 * 8 + 3 * 256 + 64 * 1024);
+  // Counts beyond any disk never wrap: refused by any finite limit.
+  s.horizon = 1e300;
+  s.integrator.output_dt = 1e-300;
+  const MemoryEstimate e = EstimateSimulateOutput(s, true);
+  BOOST_TEST(e.bytes() >= 1e300);  // not NaN either
+  const std::string refusal = Refusal([&] { CheckDisk("simulate", e, ParseMaxDisk("1T", "."), s); });
+  BOOST_TEST(Has(refusal, "--max-disk: simulate: this request writes an estimated"), refusal);
+  BOOST_TEST(Has(refusal, "output.dt = 1e-300"), refusal);
+  BOOST_TEST(Has(refusal, "horizon = 1e+300 s"), refusal);
+  BOOST_CHECK_NO_THROW(CheckDisk("simulate", e, ParseMaxDisk("none", "."), s));
+}
+
+BOOST_AUTO_TEST_CASE(a_request_above_the_disk_limit_is_refused_and_none_lets_it_run) {
+  const fs::path out = concord_test::Scratch("resources", "disk_refused");
+  const concord_test::Run r = concord_test::Concord(
+      "resources", "simulate " + kPaper + " --no-plots --set output.dt=1e-6 --max-disk 1G --out " + out.string());
+  BOOST_TEST(r.code == 2, r.err);
+  BOOST_TEST(Has(r.err, "concord: error: --max-disk: simulate: this request writes an estimated"), r.err);
+  BOOST_TEST(Has(r.err, "(output.dt = 1e-06, output.decimate = 1, horizon = 100 s); the limit is 1 GiB (--max-disk 1G)"), r.err);
+  BOOST_TEST(!fs::exists(out));
+  // The same request made short runs with no limit at all.
+  const concord_test::Run ok = concord_test::Concord(
+      "resources", "simulate " + kPaper + " --no-plots --set output.dt=1e-3 --set horizon=0.5 --max-disk none --out " + out.string());
+  BOOST_TEST(ok.code == 0, ok.err);
+  BOOST_TEST(fs::exists(out / "trajectory.csv"));
+}
+
+// The bytes of every file under dir.
+double WrittenBytes(const fs::path& dir) {
+  double bytes = 0;
+  for (const auto& f : fs::recursive_directory_iterator(dir))
+    if (f.is_regular_file()) bytes += static_cast<double>(f.file_size());
+  return bytes;
+}
+
+BOOST_AUTO_TEST_CASE(the_disk_estimate_bounds_the_written_bytes_within_3x) {
+  struct Case {
+    std::vector<std::string> sets;
+    bool plots = false;
+  };
+  std::vector<Case> cases = {
+      {{"horizon=20"}},
+      {{"horizon=20", "output.format=hdf5"}},
+      {{"horizon=20", "output.robots=[1, 3]", "output.decimate=3"}},
+      {{"horizon=20", "output.robots=[2, 5]", "output.decimate=7", "output.format=hdf5"}},
+      {{"horizon=20", "output.dt=0.001", "output.format=hdf5"}}};
+  if (GnuplotAvailable()) cases.push_back({{"horizon=20"}, true});
+  for (const auto& c : cases) {
+    std::string cmd = "simulate " + kPaper + (c.plots ? "" : " --no-plots") + " --max-disk none";
+    std::string name = c.plots ? "plots" : "";
+    for (const auto& set : c.sets) {
+      cmd += " --set '" + set + "'";
+      name += " " + set;
+    }
+    const fs::path out = concord_test::Scratch("resources", "disk_bound");
+    const concord_test::Run r = concord_test::Concord("resources", cmd + " --out " + out.string());
+    BOOST_REQUIRE_MESSAGE(r.code == 0, name + ": " + r.err);
+    const double written = WrittenBytes(out);
+    const double estimate = EstimateSimulateOutput(LoadScenario(kPaper, c.sets), c.plots).bytes();
+    BOOST_TEST_MESSAGE(name << ": estimate " << BytesText(estimate) << ", written " << BytesText(written));
+    BOOST_TEST(estimate >= written, name);
+    BOOST_TEST(estimate <= 3 * written, name);
+  }
 }

@@ -205,6 +205,8 @@ const std::map<std::string, Case> kCases = {
     {"sweep-jobs-range", Sweep("--jobs 0")},
     {"sweep-journal-without-resume", Sweep("", "{}")},
     {"sweep-journal-of-another-sweep", Sweep("--resume", "{\"sweep\": \"another\"}")},
+    {"disk-over-limit", Simulate("--max-disk 1M")},
+    {"disk-size-syntax", Simulate("--max-disk 2x")},
 };
 
 // The cases of the sections above "Every error, per command" (strict YAML, limits, fuzzing,
