@@ -206,6 +206,8 @@ const std::map<std::string, Case> kCases = {
     {"sweep-journal-without-resume", Sweep("", "{}")},
     {"sweep-journal-of-another-sweep", Sweep("--resume", "{\"sweep\": \"another\"}")},
     {"sim-integral-fell", Simulate("--set integrator.rtol=1e-3 --set integrator.atol=1e-6 --no-plots")},
+    {"disk-over-limit", Simulate("--max-disk 1M")},
+    {"disk-size-syntax", Simulate("--max-disk 2x")},
 };
 
 // The cases of the sections above "Every error, per command" (strict YAML, limits, fuzzing,
