@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "lib/model/topologies.h"
+#include "lib/scenario/option_use.h"
 #include "lib/scenario/limits.h"
 #include "lib/scenario/sections.h"
 #include "lib/scenario/yaml_reader.h"
@@ -673,6 +674,7 @@ Scenario ParseInPlace(YAML::Node root, const std::string& file, const std::vecto
   s.overrides = overrides;
   SerializeScenario(a, s, options);
   a.Finish();
+  CheckOptionUse(s, root, overrides, options.shared_sets);  // every key given is used, refused, or warned about
   if (s.gains_family) {
     s.gains = FamilyGains(s);  // now that law.gains_from is known
     return s;

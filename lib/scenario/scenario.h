@@ -141,6 +141,14 @@ struct TopologyEdit {
   std::vector<Edge> remove;
 };
 
+// A --set shared by several runs (reproduce's, a sweep spec's) that this run does not use: the
+// caller refuses it when no run uses it (lib/scenario/option_use.h).
+struct UnusedSet {
+  std::string set;  // KEY=VALUE as given
+  std::string key;  // the dotted key without effect (the set's, or one below it)
+  std::string why;
+};
+
 struct Scenario {
   std::string file;   // where it was read from ("" if built in code)
   std::string name, description;  // the file's own words; read, not written back
@@ -167,6 +175,7 @@ struct Scenario {
   ode::IntegratorOptions integrator;
   OutputOptions output;   // what the trajectory file records (output.dt: integrator.output_dt)
   std::vector<std::string> warnings;  // e.g. an uncontrollable robot, an allowed graph without tree
+  std::vector<UnusedSet> unused_shared_sets;  // LoadOptions::shared_sets that this run does not use
 
   int followers() const { return static_cast<int>(robots.size()); }
   // Every key of the file, in the order the resolved YAML lists them (lib/scenario/schema.h).
@@ -177,7 +186,12 @@ struct LoadOptions {
   std::string gains_override;  // replaces the scenario's gains file when not empty
   // No gains key, or a gains file that does not exist yet, is fine (synth designs them).
   bool gains_optional = false;
+  // The first shared_sets overrides are given once for several runs (reproduce's --set, a sweep
+  // point's spec sets and axes): one this run does not use is listed in unused_shared_sets, not
+  // refused (the caller refuses it if no run uses it). kAllSetsShared: every override.
+  std::size_t shared_sets = 0;
 };
+inline constexpr std::size_t kAllSetsShared = static_cast<std::size_t>(-1);
 
 // Loads and validates; overrides ("KEY=VALUE") are applied to the YAML before validation, and
 // gains_override (if not empty) replaces the scenario's gains file. Throws InputError.

@@ -84,7 +84,10 @@ std::optional<VerificationSummary> WriteVerify(const Study& st, const ReproduceO
   if (!st.verify) return std::nullopt;
   std::cerr << "reproduce: verifying Theorem 1's conditions on the base scenario ...\n";
   fs::create_directories(out.path() / "verify");
-  return WriteVerification(out.path() / "verify", LoadCommandScenario(st.base, o.sets), {{"by", "reproduce all"}}, nullptr);
+  LoadOptions options;
+  options.shared_sets = o.sets.size();  // judged over the study's runs (PlanStudy)
+  return WriteVerification(out.path() / "verify", LoadCommandScenario(st.base, o.sets, options),
+                           {{"by", "reproduce all"}}, nullptr);
 }
 
 nlohmann::json ReproduceJson(const ReproduceOptions& o, const ReproduceIndex& x) {

@@ -69,7 +69,10 @@ SweepPlan PlanSweep(const SweepOptions& o) {
   plan.points = ExpandPoints(plan.spec);
   if (plan.points.empty()) throw InputError(o.spec, "axes", "the spec has no points");
   plan.base_root = LoadYamlFile(plan.spec.base);
-  plan.base = ParseCommandScenario(plan.base_root, plan.spec.base, plan.spec.sets);
+  RefuseSetsNoPointUses(plan.spec, plan.points, plan.base_root);
+  LoadOptions shared;  // a set is judged over the points (above), not on the base alone
+  shared.shared_sets = kAllSetsShared;
+  plan.base = ParseCommandScenario(plan.base_root, plan.spec.base, plan.spec.sets, shared);
   plan.columns = SweepColumns(plan.spec, plan.base.followers());
   CheckHeatmapColumns(plan, o.spec);
   plan.plots = o.plots && !plan.spec.heatmaps.empty();
@@ -91,7 +94,9 @@ MemoryEstimate EstimateSweep(const SweepPlan& plan, int jobs) {
   consider(plan.base);
   for (const SweepPoint* p : {&plan.points.front(), &plan.points.back()}) {
     try {
-      consider(ParseScenario(plan.base_root, plan.spec.base, p->sets));
+      LoadOptions shared;
+      shared.shared_sets = kAllSetsShared;
+      consider(ParseScenario(plan.base_root, plan.spec.base, p->sets, shared));
     } catch (const InputError&) {
     }
   }

@@ -116,13 +116,19 @@ void SynthesiseScenarioGains(Scenario& s) {
 
 Scenario LoadCommandScenario(const std::string& path, const std::vector<std::string>& sets,
                              const std::string& gains_override, bool gains_optional) {
-  Scenario s = LoadScenario(path, sets, LoadOptions{gains_override, gains_optional});
-  if (!gains_optional) SynthesiseScenarioGains(s);
+  return LoadCommandScenario(path, sets, LoadOptions{gains_override, gains_optional});
+}
+
+Scenario LoadCommandScenario(const std::string& path, const std::vector<std::string>& sets,
+                             const LoadOptions& options) {
+  Scenario s = LoadScenario(path, sets, options);
+  if (!options.gains_optional) SynthesiseScenarioGains(s);
   return s;
 }
 
-Scenario ParseCommandScenario(const YAML::Node& root, const std::string& file, const std::vector<std::string>& sets) {
-  Scenario s = ParseScenario(root, file, sets);
+Scenario ParseCommandScenario(const YAML::Node& root, const std::string& file, const std::vector<std::string>& sets,
+                              const LoadOptions& options) {
+  Scenario s = ParseScenario(root, file, sets, options);
   SynthesiseScenarioGains(s);
   return s;
 }

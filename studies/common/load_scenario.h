@@ -17,8 +17,11 @@ namespace concord {
 // synthesise request is then left unresolved.
 Scenario LoadCommandScenario(const std::string& path, const std::vector<std::string>& sets = {},
                              const std::string& gains_override = "", bool gains_optional = false);
+// options: LoadScenario's (the gains file, sets shared by several runs).
+Scenario LoadCommandScenario(const std::string& path, const std::vector<std::string>& sets,
+                             const LoadOptions& options);
 Scenario ParseCommandScenario(const YAML::Node& root, const std::string& file,
-                              const std::vector<std::string>& sets = {});
+                              const std::vector<std::string>& sets = {}, const LoadOptions& options = {});
 
 // Designs the gains of a scenario whose gains section says synthesise (a no-op otherwise).
 // InputError at the request's key for a bad request, or naming the robot whose synthesis failed.

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "solvers/common/errors.h"
+#include "lib/scenario/option_use.h"
 #include "lib/scenario/yaml_reader.h"
 #include "studies/common/common.h"
 #include "studies/common/load_scenario.h"
@@ -65,7 +66,10 @@ void AddRun(Study& st, const std::vector<std::string>& user_sets, StudyRun r) {
   if (st.Find(r.id)) return;
   std::vector<std::string> all = user_sets;
   all.insert(all.end(), r.sets.begin(), r.sets.end());
-  r.scenario = LoadCommandScenario(st.base, all);
+  // The user's sets reach every run: one a run does not use is refused only if no run uses it.
+  LoadOptions options;
+  options.shared_sets = user_sets.size();
+  r.scenario = LoadCommandScenario(st.base, all, options);
   st.runs.push_back(std::move(r));
 }
 
@@ -107,6 +111,19 @@ void AddTable3Runs(Study& st, const std::vector<std::string>& user_sets) {
     r.paper_case = c["paper_case"] ? c["paper_case"].as<std::string>() : name;
     AddRun(st, user_sets, std::move(r));
   }
+}
+
+// A user's --set that no run of the study uses (reproduce table2 --set isolation.reading=...,
+// whose runs all have isolation off): refused, with the first run's reason.
+void RefuseSetsNoRunUses(const Study& st, const std::vector<std::string>& user_sets) {
+  std::vector<const Scenario*> runs;
+  for (const auto& r : st.runs) runs.push_back(&r.scenario);
+  const std::optional<UnusedSet> u = SetUnusedByEveryRun(user_sets, runs);
+  if (!u) return;
+  throw InputError("--set " + u->set, u->key,
+                   fmt::format("has no effect in any of the study's {} runs (run {}: {}); remove it, or choose "
+                               "what uses it",
+                               runs.size(), st.runs.front().id.str(), u->why));
 }
 
 // The node at a dotted path of the resolved scenario; '*' maps every child. Null when absent.
@@ -160,6 +177,7 @@ Study PlanStudy(StudyScope scope, const std::string& base, const std::vector<std
   st.table3_paper = LoadPaperFile(st.table3_file, "concord.paper_table");
   AddTable2Runs(st, sets);
   if (st.table3 || st.figures) AddTable3Runs(st, sets);
+  RefuseSetsNoRunUses(st, sets);
   return st;
 }
 

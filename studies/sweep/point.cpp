@@ -175,7 +175,9 @@ PointOutcome EvaluatePoint(SweepContext& ctx, const SweepPoint& p) {
   PointOutcome o;
   o.point = &p;
   try {
-    Scenario s = ParseCommandScenario(ctx.base_root, spec.base, p.sets);
+    LoadOptions shared;  // a set some point uses is fine (RefuseSetsNoPointUses refused the others)
+    shared.shared_sets = kAllSetsShared;
+    Scenario s = ParseCommandScenario(ctx.base_root, spec.base, p.sets, shared);
     if (spec.gains == GainsPolicy::kResynthesise) Resynthesise(spec, s);
     PointRecorder rec(s, spec.analysis_dt, s.integrator.output_dt, spec.divergence_threshold);
     SimulationOptions so;

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
+#include <set>
 #include <memory>
 #include <numeric>
 #include <utility>
@@ -16,6 +18,7 @@
 #include "lib/scenario/scenario.h"
 #include "lib/scenario/schema.h"
 #include "lib/scenario/limits.h"
+#include "lib/scenario/option_use.h"
 #include "lib/scenario/yaml_reader.h"
 #include "synthesis/request.h"
 #include "synthesis/synthesis.h"
@@ -305,8 +308,10 @@ void CheckPointCount(const SweepSpec& spec) {
 // value applied). A bad value at some point is that point's failure, not the spec's.
 void CheckAgainstBase(SweepSpec& spec) {
   const YAML::Node root = LoadYamlFile(spec.base);
+  LoadOptions shared;  // a set no point uses is refused over the points (RefuseSetsNoPointUses)
+  shared.shared_sets = kAllSetsShared;
   try {
-    ParseScenario(root, spec.base, spec.sets);
+    ParseScenario(root, spec.base, spec.sets, shared);
   } catch (const InputError& e) {
     throw InputError(MarkString(spec.file, spec.yaml["set"].IsDefined() ? spec.yaml["set"].Mark() : spec.yaml["base"].Mark()),
                      "set", fmt::format("the base scenario with the spec's overrides does not load: {}", e.what()));
@@ -316,7 +321,7 @@ void CheckAgainstBase(SweepSpec& spec) {
     std::vector<std::string> sets = spec.sets;
     sets.push_back(ax.key + "=" + (ax.kind == AxisKind::kSampled ? ExactNumber(ax.from) : ax.values.front()));
     try {
-      ParseScenario(root, spec.base, sets);
+      ParseScenario(root, spec.base, sets, shared);
     } catch (const InputError& e) {
       const std::string what = e.what();
       if (what.find("unknown key") != std::string::npos || what.find("expected a map") != std::string::npos)
@@ -324,7 +329,7 @@ void CheckAgainstBase(SweepSpec& spec) {
                          fmt::format("'{}' is not a scenario key: {}", ax.key, what));
     }
   }
-  if (spec.laws.empty()) spec.laws.push_back(ParseScenario(root, spec.base, spec.sets).law.name);
+  if (spec.laws.empty()) spec.laws.push_back(ParseScenario(root, spec.base, spec.sets, shared).law.name);
 }
 
 }  // namespace
@@ -410,6 +415,56 @@ std::vector<SweepPoint> ExpandPoints(const SweepSpec& spec) {
     }
   }
   return points;
+}
+
+namespace {
+
+std::string SetKey(const std::string& set) { return set.substr(0, set.find('=')); }
+
+// What decides which of a point's sets are used: the values of the keys that decide use, the
+// other keys without their values (lib/scenario/option_use.h). Points alike here use alike.
+std::string UseSignature(const SweepPoint& p) {
+  std::string sig;
+  for (const auto& set : p.sets) sig += (DecidesOptionUse(SetKey(set)) ? set : SetKey(set)) + "\n";
+  return sig;
+}
+
+}  // namespace
+
+void RefuseSetsNoPointUses(const SweepSpec& spec, const std::vector<SweepPoint>& points, const YAML::Node& base_root) {
+  LoadOptions shared;
+  shared.shared_sets = kAllSetsShared;
+  // The keys each kind of point does not use, from its first point that loads (one that does not
+  // is that point's failure, later).
+  std::set<std::string> loaded;
+  std::vector<std::pair<const SweepPoint*, std::map<std::string, std::string>>> unused;  // key -> why
+  for (const auto& p : points) {
+    const std::string sig = UseSignature(p);
+    if (loaded.count(sig)) continue;
+    try {
+      const Scenario s = ParseScenario(base_root, spec.base, p.sets, shared);
+      auto& keys = unused.emplace_back(&p, std::map<std::string, std::string>{}).second;
+      for (const UnusedSet& u : s.unused_shared_sets) keys.emplace(SetKey(u.set), u.why);
+      loaded.insert(sig);
+    } catch (const InputError&) {
+    }
+  }
+  if (unused.empty()) return;
+  auto refuse = [&](const std::string& key, const std::string& where, const std::string& field) {
+    for (const auto& [p, keys] : unused)
+      if (!keys.count(key)) return;
+    const auto& [p, keys] = unused.front();
+    throw InputError(where, field,
+                     fmt::format("'{}' has no effect at any point of the sweep (point {}, law {}: {}); remove it, "
+                                 "or choose what uses it",
+                                 key, p->index, p->law, keys.at(key)));
+  };
+  const YAML::Node& yaml = spec.yaml;
+  for (const auto& set : spec.sets)
+    refuse(SetKey(set), MarkString(spec.file, std::as_const(yaml)["set"].Mark()), "set." + SetKey(set));
+  for (std::size_t k = 0; k < spec.axes.size(); ++k)
+    refuse(spec.axes[k].key, MarkString(spec.file, std::as_const(yaml)["axes"][k]["key"].Mark()),
+           fmt::format("axes[{}].key", k + 1));
 }
 
 }  // namespace concord

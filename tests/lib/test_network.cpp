@@ -76,8 +76,13 @@ BOOST_AUTO_TEST_CASE(rhs_matches_the_closed_loop_by_hand) {
 
 BOOST_AUTO_TEST_CASE(rhs_allocates_nothing_for_every_law) {
   for (const std::string law_name : {"proposed", "lv", "hu", "none"}) {
-    for (const std::string sum : {"eta", "printed"}) {
-      const Scenario s = LoadScenario(kScenario, {"law.name=" + law_name, "law.sum_form=" + sum});
+    // sum_form is the proposed law's option (another law's --set of it is refused as unused).
+    const std::vector<std::string> sums =
+        law_name == "proposed" ? std::vector<std::string>{"eta", "printed"} : std::vector<std::string>{""};
+    for (const std::string& sum : sums) {
+      std::vector<std::string> sets = {"law.name=" + law_name};
+      if (!sum.empty()) sets.push_back("law.sum_form=" + sum);
+      const Scenario s = LoadScenario(kScenario, sets);
       const Platoon p = BuildPlatoon(s);
       auto law = MakeLaw(s.law, 4, 2);
       PlatoonSystem sys(p, *law);

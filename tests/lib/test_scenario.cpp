@@ -60,7 +60,7 @@ BOOST_AUTO_TEST_CASE(paper_scenario_defaults) {
 }
 
 BOOST_AUTO_TEST_CASE(overrides_reach_every_key) {
-  const Scenario s = LoadScenario(kPaper, {"horizon=20", "robots.3.mass=4", "law.name=lv", "law.r=2",
+  const Scenario s = LoadScenario(kPaper, {"horizon=20", "robots.3.mass=4", "law.name=lv",
                                            "law.phi.3=0.5", "faults.robot_scale.2=10",
                                            "faults.noise_sigma=0.2", "topology=fig14",
                                            "lyapunov.gamma2=3", "integrator.name=rk4", "output.dt=0.1"});
@@ -79,6 +79,10 @@ BOOST_AUTO_TEST_CASE(overrides_reach_every_key) {
   const FaultModel f = BuildFaults(s);
   BOOST_TEST(f.signals()[2].severity == 10.0);  // f_x2 ten times: "high" severity
   BOOST_TEST(f.signals()[0].severity == 1.0);
+  // law.r is the proposed law's own option (under lv a --set of it is refused as unused).
+  const Scenario proposed = LoadScenario(kPaper, {"law.r=2", "law.r.3=0.5"});
+  BOOST_TEST(proposed.law.Robots("r").at(1) == 2.0);
+  BOOST_TEST(proposed.law.Robots("r").at(3) == 0.5);
 }
 
 BOOST_AUTO_TEST_CASE(resolved_scenario_round_trips) {

@@ -179,8 +179,11 @@ BOOST_AUTO_TEST_CASE(metrics_match_closed_form_integrals) {
   const std::string free = FreeRobotScenario("free.yaml", 3.0, "[0, 0, -1, 0]",
                                               "{signals: [{robot: 1, component: vx, window: [0, .inf], constant: 1}]}");
   for (const std::string name : {"cvode-bdf", "cvode-adams", "dopri5", "rk4"}) {
-    const Scenario s = LoadScenario(free, {"integrator.name=" + name,
-                                                                   "integrator.rtol=1e-10", "integrator.atol=1e-12"});
+    // The adaptive methods at tight tolerances; rk4 at the file's fixed step (it takes no
+    // tolerances: a --set of them is refused as unused).
+    std::vector<std::string> sets = {"integrator.name=" + name};
+    if (name != "rk4") sets.insert(sets.end(), {"integrator.rtol=1e-10", "integrator.atol=1e-12"});
+    const Scenario s = LoadScenario(free, sets);
     const SimulationResult r = Simulate(s);
     BOOST_REQUIRE(r.ok());
     const auto& m = r.robots[0];

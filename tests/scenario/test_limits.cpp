@@ -70,8 +70,11 @@ BOOST_AUTO_TEST_CASE(a_fixed_step_needs_steps_within_the_budget) {
   // 1e-12 (10^12 steps against the default budget of 5,000,000) ran for ever.
   BOOST_TEST(Has(Refusal([] { Load({"horizon=1", "integrator.name=rk4", "integrator.step=1e-12"}); }),
                  "integrator.max_steps allows 5000000"));
-  // The adaptive default ignores step, so a short one is no refusal there.
-  BOOST_CHECK_NO_THROW(Load({"horizon=1", "integrator.step=1e-12"}));
+  // The adaptive default ignores step, so a short one is no refusal of the budget there; a --set
+  // of it is refused as a key without effect (lib/scenario/option_use.h, test_option_use.cpp).
+  const std::string unused = Refusal([] { Load({"horizon=1", "integrator.step=1e-12"}); });
+  BOOST_TEST(!Has(unused, "max_steps allows"), unused);
+  BOOST_TEST(Has(unused, "integrator.step: has no effect: dopri5 chooses its own steps"), unused);
 }
 
 BOOST_AUTO_TEST_CASE(the_step_count_edge_at_2_pow_52) {

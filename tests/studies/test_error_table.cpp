@@ -154,6 +154,23 @@ const std::map<std::string, Case> kCases = {
      {"printf 'base: {paper}\\nlaws: [proposed]\\naxes:\\n  - {key: law.r, values: [1]}\\n' > {dir}/spec.yaml && "
       "mkdir {dir}/.out.sweep-partial && echo '{\"sweep\": \"another\"}' > {dir}/.out.sweep-partial/journal.jsonl",
       "sweep {dir}/spec.yaml --out {out} --resume"}},
+    {"set-unused-tolerance", {"", "simulate {paper} --out {out} --integrator euler --rtol 1e-6"}},
+    {"set-unused-step", {"", "simulate {paper} --out {out} --step 0.01"}},
+    {"set-unused-quadrature", {"", "simulate {paper} --out {out} --set integrator.quadrature_error_control=false"}},
+    {"set-unused-linear-solver", {"", "simulate {paper} --out {out} --set integrator.linear_solver=klu"}},
+    {"set-unused-law-option", {"", "simulate {paper} --out {out} --law hu --set law.phi=2"}},
+    {"set-unused-isolation", {"", "simulate {paper} --out {out} --set isolation.reading=stopped_broadcast"}},
+    {"set-unused-noise",
+     {"", "simulate {paper} --out {out} --set 'faults.signals=[{robot: 1, component: vx, window: [0, 1], constant: 2}]' "
+          "--set faults.noise_sigma=0.2"}},
+    {"file-key-unused-warning",
+     {"", "simulate {paper} --out {out} --no-plots --set horizon=1 "
+          "--set 'faults.signals=[{robot: 1, component: vx, window: [0, 1], constant: 2}]'"}},
+    {"reproduce-set-unused-by-every-run",
+     {"", "reproduce table2 --no-plots --set isolation.braking=coast --out {out}"}},
+    {"sweep-set-unused-by-every-point",
+     {"printf 'base: {paper}\\nlaws: [hu, none]\\nset: {law.phi: 2}\\naxes:\\n  - {key: horizon, values: [1]}\\n' > {dir}/spec.yaml",
+      "sweep {dir}/spec.yaml --out {out}"}},
 };
 
 std::string Fill(std::string s, const fs::path& dir) {
