@@ -40,6 +40,16 @@ CHANGED = [
      "xi_ultimate_bound 0 -> nan: the horizon (60 s) ends before the last fault window closes (80 s), so "
      "the bound is not decided (issue 11); the old 0 was a maximum over no samples"),
     ("sweep_mass_resynthesise/results.jsonl", "xi_ultimate_bound 0 -> null, as in results.csv"),
+    # adaptive-gains-settle judges the last 10 % of the run: at horizon 60 f_4's window [40, 80] s
+    # is still open there, so the claim is not decided (it said "no": the gains were still driven).
+    ("reproduce_table2/claims.*", "adaptive-gains-settle no -> not decided: f_4's window [40, 80] s is open at 60 s"),
+    ("reproduce_table2/reproduce.json", "its claims: adaptive-gains-settle no -> not decided (as claims.json)"),
+    ("reproduce_table2/index.html", "its claims: adaptive-gains-settle no -> not decided (as claims.json)"),
+    ("reproduce_table2/stdout", "the claims' summary: adaptive-gains-settle no -> not decided"),
+    ("reproduce_figures/claims.*", "adaptive-gains-settle no -> not decided: f_4's window [40, 80] s is open at 60 s"),
+    ("reproduce_figures/reproduce.json", "its claims: adaptive-gains-settle no -> not decided (as claims.json)"),
+    ("reproduce_figures/index.html", "its claims: adaptive-gains-settle no -> not decided (as claims.json)"),
+    ("reproduce_figures/stdout", "the claims' summary: adaptive-gains-settle no -> not decided"),
 ]
 
 # (case name, cause): the stderr of this error case may be reworded.

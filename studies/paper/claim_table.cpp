@@ -212,10 +212,24 @@ ClaimOutcome Robot1UnaffectedByF2(const ClaimRuns& r) {
 
 // ---- Adaptive gains and control effort ------------------------------------------------------
 
+// A fault window that acts on the last 10 % [T0, T1] of the run (closes inside it, or is still
+// open at its end): the gains may still be adapting to it, so "settled" cannot be judged there.
+std::optional<std::string> FaultInsideLastTenth(const StudyRun& run, double T0, double T1) {
+  for (const auto& f : run.scenario.faults.signals) {
+    if (!(f.t_on < T1 && f.t_off > T0)) continue;
+    const std::string what = f.t_off >= T1 ? fmt::format("is still open at the end of the run ({} s)", T1)
+                                           : fmt::format("closes inside the last 10 % [{}, {}] s of the run", T0, T1);
+    return fmt::format("run '{}': f_{}'s window [{}, {}] s {}: the gains may still be adapting to it", run.id.str(),
+                       f.robot, f.t_on, f.t_off, what);
+  }
+  return std::nullopt;
+}
+
 ClaimOutcome AdaptiveGainsSettle(const ClaimRuns& r) {
   const StudyRun& run = *r[0];
   const double T1 = run.result.trajectory.t.back(), T0 = 0.9 * T1;
   if (auto why = FaultAfterHorizon(run)) return NotDecided(*why + ": no new value after a fault to settle to");
+  if (auto why = FaultInsideLastTenth(run, T0, T1)) return NotDecided(*why);
   ClaimOutcome o;
   const int N = run.result.followers;
   const int na = static_cast<int>(run.result.adaptive_names.size());

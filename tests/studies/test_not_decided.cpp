@@ -99,6 +99,29 @@ BOOST_AUTO_TEST_CASE(windows_of_the_effort_claims_must_lie_inside_the_run) {
   BOOST_TEST(c.evidence == "not decided: run 'hu-low' ends at 50 s, before the window [45, 55] s it speaks of is over");
 }
 
+BOOST_AUTO_TEST_CASE(gains_that_a_fault_still_drives_in_the_last_tenth_are_not_judged_settled) {
+  // adaptive-gains-settle looks at the last 10 % of the run: a fault window still open at the end
+  // (f_4's [40, 80] at horizon 60) or closing inside it leaves nothing settled to judge.
+  const ClaimSpec& settle = Spec("adaptive-gains-settle");
+  auto decide = [&](double horizon, double t_on, double t_off) {
+    Study st;
+    st.runs.push_back(MakeRun(RunId(PaperLaw::kProposed, Severity::kLow), 3, horizon, t_on, t_off));
+    return CheckClaim(settle, st);
+  };
+  const Claim open = decide(60.0, 40.0, 80.0);
+  BOOST_TEST((open.decision == Decision::kNotDecided));
+  BOOST_TEST(open.evidence == "not decided: run 'proposed-low': f_2's window [40, 80] s is still open at the end of "
+                              "the run (60 s): the gains may still be adapting to it");
+  const Claim closing = decide(100.0, 30.0, 95.0);
+  BOOST_TEST((closing.decision == Decision::kNotDecided));
+  BOOST_TEST(closing.evidence == "not decided: run 'proposed-low': f_2's window [30, 95] s closes inside the last "
+                                 "10 % [90, 100] s of the run: the gains may still be adapting to it");
+  BOOST_TEST((decide(60.0, 40.0, kNever).decision == Decision::kNotDecided));  // permanent
+  // Closed by the start of the last tenth (the paper's windows at 100 s): decided.
+  BOOST_TEST((decide(100.0, 30.0, 90.0).decision == Decision::kSupported));
+  BOOST_TEST((decide(100.0, 30.0, 50.0).decision == Decision::kSupported));
+}
+
 BOOST_AUTO_TEST_CASE(a_run_where_no_robot_withdraws_decides_no_isolation_claim) {
   // Isolation on but never armed (no converged_at, no armed_at): robot 2 could not withdraw.
   StudyRun fig14 = MakeRun(RunId::Table3Case("isolation_fig14"), 5, 100.0, 20.0, 50.0);
