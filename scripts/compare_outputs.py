@@ -40,6 +40,12 @@ CHANGED = [
      "xi_ultimate_bound 0 -> nan: the horizon (60 s) ends before the last fault window closes (80 s), so "
      "the bound is not decided (issue 11); the old 0 was a maximum over no samples"),
     ("sweep_mass_resynthesise/results.jsonl", "xi_ultimate_bound 0 -> null, as in results.csv"),
+    # The diverged points (7 diverges at 76 s) stop before the phase after the last fault window
+    # (80 s) starts: their convergence_last_i is "uncovered", not empty ("did not converge"; issue 11).
+    ("sweep_phi/results.csv", "the diverged points: convergence_last_i empty -> uncovered (the phase is never reached)"),
+    ("sweep_phi/results.jsonl", "the diverged points: the last convergence entry null -> \"uncovered\""),
+    # The convergence columns' definitions say what an empty cell and 'uncovered' mean (issue 11).
+    ("sweep_*/sweep.json", "the definitions of convergence_first_<i> / convergence_last_<i> name 'uncovered'"),
     # adaptive-gains-settle judges the last 10 % of the run: at horizon 60 f_4's window [40, 80] s
     # is still open there, so the claim is not decided (it said "no": the gains were still driven).
     ("reproduce_table2/claims.*", "adaptive-gains-settle no -> not decided: f_4's window [40, 80] s is open at 60 s"),

@@ -36,6 +36,7 @@ std::vector<PhaseConvergence> ConvergenceTimes(const std::vector<double>& t,
       if (!(std::abs(e[k]) <= band)) last_out = k;
     }
     if (!last_in_phase) {
+      c.covered = false;
       out.push_back(c);
       continue;
     }

@@ -26,6 +26,9 @@ struct Trajectory {
 struct PhaseConvergence {
   double start = 0.0, end = 0.0;
   std::optional<double> time;  // after start; empty: not inside the band (to stay) by the end
+  // Some output sample lies inside [start, end]: false when the run ends before the phase starts
+  // (a fault window that closes after the horizon), so an empty time says nothing about it.
+  bool covered = true;
 };
 
 // The paper's Section II.C classification of robot i's fault, two ways.

@@ -153,6 +153,7 @@ RobotMetrics OnlineMetrics::Robot(int i, const SimulationResult& r, const std::v
     c.end = std::min(ends_[p], t_end);
     if (rm.isolated_at) c.end = std::min(c.end, t_last);
     const PhaseTrack& k = tracks_[(i - 1) * P + p];
+    c.covered = k.any;
     if (k.any) {
       if (!k.out) {
         c.time = 0.0;

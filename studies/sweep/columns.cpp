@@ -68,10 +68,20 @@ double Sum(const View& v, double RobotMetrics::*m) {
   return s;
 }
 
+// A phase the run does not reach (it stopped before the phase starts) is "uncovered", not "did not
+// converge" (an empty cell, null in results.jsonl).
+constexpr const char* kUncovered = "uncovered";
+
 std::string ConvergenceCell(const RobotMetrics& m, bool first) {
   if (m.convergence.empty()) return "";
   const auto& c = first ? m.convergence.front() : m.convergence.back();
+  if (!c.covered) return kUncovered;
   return c.time ? Num(*c.time) : "";
+}
+
+nlohmann::json ConvergenceJson(const PhaseConvergence& c) {
+  if (!c.covered) return kUncovered;
+  return c.time ? JNum(*c.time) : nlohmann::json(nullptr);
 }
 
 std::vector<Field> PointFields() {
@@ -199,15 +209,19 @@ std::vector<Field> RobotFields() {
       metric("iae_position", "IAE of p_xi - p_x0 - d_xi", "iae_position", &RobotMetrics::iae_p),
       metric("energy", "integral of ||u_i||^2", "control_energy", &RobotMetrics::energy),
       metric("peak_u", "max ||u_i|| over accepted steps", "peak_u", &RobotMetrics::peak_u),
-      {r, p, "convergence_first", "convergence time of the first phase (from t = 0), s; empty: not converged", "",
+      {r, p, "convergence_first",
+       "convergence time of the first phase (from t = 0), s; empty: not converged; uncovered: the run ends before "
+       "the phase starts", "",
        [](const View& v) { return ConvergenceCell(*v.robot, true); }, nullptr},
-      {r, p, "convergence_last", "convergence time of the last phase (after the last fault window), s", "",
+      {r, p, "convergence_last",
+       "convergence time of the last phase (after the last fault window), s; empty: not converged; uncovered: the "
+       "run ends before the phase starts", "",
        [](const View& v) { return ConvergenceCell(*v.robot, false); }, nullptr},
       // every phase's convergence time (results.csv has the first and the last)
       {r, p, "", "", "convergence", nullptr,
        [](const View& v) {
          nlohmann::json conv = nlohmann::json::array();
-         for (const auto& c : v.robot->convergence) conv.push_back(c.time ? JNum(*c.time) : nlohmann::json(nullptr));
+         for (const auto& c : v.robot->convergence) conv.push_back(ConvergenceJson(c));
          return conv;
        }},
   };
@@ -222,6 +236,7 @@ const RobotMetrics* Worst(const View& v, double RobotMetrics::*m) {
 }
 
 bool ConvergedLast(const RobotMetrics& m) { return !m.convergence.empty() && m.convergence.back().time.has_value(); }
+bool UncoveredLast(const RobotMetrics& m) { return !m.convergence.empty() && !m.convergence.back().covered; }
 
 // With robot files: the per-robot table's summaries, in results.csv and results.jsonl.
 std::vector<Field> RobotAggregateFields() {
@@ -241,17 +256,24 @@ std::vector<Field> RobotAggregateFields() {
     f.files_only = true;
     return f;
   };
-  auto last_max = [](const View& v) -> double {
+  // NaN: some robot did not converge in a phase the run covers; nullopt: none did, but some
+  // robot's last phase starts after the run's end (uncovered).
+  auto last_max = [](const View& v) -> std::optional<double> {
     double t = 0;
+    bool uncovered = false;
     for (const auto& r : v.sim().robots) {
+      if (UncoveredLast(r)) {
+        uncovered = true;
+        continue;
+      }
       if (!ConvergedLast(r)) return NAN;
       t = std::max(t, *r.convergence.back().time);
     }
-    return t;
+    return uncovered ? std::nullopt : std::optional<double>(t);
   };
   auto not_converged = [](const View& v) {
     long n = 0;
-    for (const auto& r : v.sim().robots) n += !ConvergedLast(r);
+    for (const auto& r : v.sim().robots) n += !ConvergedLast(r) && !UncoveredLast(r);
     return n;
   };
   std::vector<Field> f = {
@@ -261,10 +283,14 @@ std::vector<Field> RobotAggregateFields() {
       max_of("energy_max", "largest integral of ||u_i||^2 over robots", &RobotMetrics::energy),
       robot_of("peak_u_max_robot", "the robot of peak_u_max (the first on a tie)", &RobotMetrics::peak_u),
       {Repeat::kOnce, p, "convergence_last_max",
-       "latest convergence time of the last phase over robots, s; empty: some robot did not converge",
-       "metrics/convergence_last_max", [last_max](const View& v) { return NumIfFinite(last_max(v)); },
-       [last_max](const View& v) { return JNum(last_max(v)); }},
-      {Repeat::kOnce, p, "not_converged", "number of robots not converged in the last phase", "metrics/not_converged",
+       "latest convergence time of the last phase over robots, s; empty: some robot did not converge; uncovered: "
+       "none did not, but some robot's last phase starts after the run's end",
+       "metrics/convergence_last_max",
+       [last_max](const View& v) { const auto t = last_max(v); return t ? NumIfFinite(*t) : std::string(kUncovered); },
+       [last_max](const View& v) { const auto t = last_max(v); return t ? JNum(*t) : nlohmann::json(kUncovered); }},
+      {Repeat::kOnce, p, "not_converged",
+       "number of robots not converged in the last phase (a phase the run does not reach is not counted)",
+       "metrics/not_converged",
        [not_converged](const View& v) { return std::to_string(not_converged(v)); },
        [not_converged](const View& v) { return nlohmann::json(not_converged(v)); }},
       {Repeat::kOnce, p, "robots_csv", "the point's per-robot metrics: robots/point_<index>.csv, relative to results.csv",

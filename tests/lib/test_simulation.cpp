@@ -210,6 +210,32 @@ BOOST_AUTO_TEST_CASE(convergence_time_per_phase) {
   BOOST_TEST(std::abs(*c[0].time - std::log(100.0)) < 1e-3);
   // after the spike the error exp(-t) is already inside: converged at once
   BOOST_TEST(*c[1].time == 0.0);
+  BOOST_TEST((c[0].covered && c[1].covered));
+  // A phase that starts after the last sample is not covered: its empty time is no "not converged".
+  const auto late = ConvergenceTimes(t, e, 0.01, {0.0, 12.0}, {10.0, 20.0});
+  BOOST_TEST(late[0].covered);
+  BOOST_TEST(!late[1].covered);
+  BOOST_TEST(!late[1].time.has_value());
+}
+
+BOOST_AUTO_TEST_CASE(a_run_that_stops_early_does_not_cover_the_phases_after_it) {
+  // Phases start at 0 and where the paper's windows close (50 s, 80 s). A run cut short by its
+  // step budget never reaches the later ones: uncovered, not "did not converge".
+  const SimulationResult r = Simulate(LoadScenario(kPaper, {"faults.noise_sigma=0", "integrator.max_steps=800"}));
+  BOOST_REQUIRE(!r.ok());
+  const double reached = r.integration.t_reached;
+  BOOST_REQUIRE(reached > 1.0);
+  BOOST_REQUIRE(reached < 80.0);
+  for (const auto& m : r.robots) {
+    BOOST_REQUIRE(m.convergence.size() == 3u);
+    for (const auto& c : m.convergence) {
+      if (c.start > reached) BOOST_TEST((!c.covered && !c.time), "robot " << m.id << " phase at " << c.start);
+      if (c.start + 0.1 < reached) BOOST_TEST(c.covered, "robot " << m.id << " phase at " << c.start);
+    }
+  }
+  // The whole run covers every phase.
+  for (const auto& m : Simulate(LoadScenario(kPaper, {"faults.noise_sigma=0"})).robots)
+    for (const auto& c : m.convergence) BOOST_TEST(c.covered, "robot " << m.id << " phase at " << c.start);
 }
 
 // The two studies at rtol 1e-11 on the full paper scenario take most of this file's time: they

@@ -180,3 +180,43 @@ BOOST_AUTO_TEST_CASE(an_ok_point_has_its_lyapunov_figures) {
   BOOST_TEST(r["metrics"]["robots"].dump() == "[]");
   BOOST_TEST(!r.contains("static"));
 }
+
+BOOST_AUTO_TEST_CASE(a_phase_the_run_does_not_reach_is_uncovered_not_unconverged) {
+  // Robot 1's last phase starts after the run's end (it diverged or failed before then):
+  // "uncovered"; robot 2's was reached and did not converge: empty, as before.
+  SweepSpec spec = TwoAxes();
+  const SweepPoint p = Point();
+  PointOutcome o;
+  o.point = &p;
+  o.status = PointStatus::kOk;
+  PointOutcome::Simulation sim;
+  sim.robots = {Robot(1, 1.0), Robot(2, 0.5)};
+  sim.robots[0].convergence.back().covered = false;
+  o.simulation = sim;
+  const auto columns = SweepColumns(spec, 2);
+  const auto cells = SweepCells(spec, 2, o);
+  BOOST_TEST(Cell(columns, cells, "convergence_last_1") == "uncovered");
+  BOOST_TEST(Cell(columns, cells, "convergence_last_2") == "");
+  BOOST_TEST(Cell(columns, cells, "convergence_first_1") == "1.5");
+  const nlohmann::json r = SweepRecord(spec, o);
+  BOOST_TEST(r["metrics"]["robots"][0]["convergence"].dump() == "[1.5,\"uncovered\"]");
+  BOOST_TEST(r["metrics"]["robots"][1]["convergence"].dump() == "[1.5,null]");
+
+  // With robot files: robot 2 did not converge in a covered phase, so the latest convergence is
+  // empty and robot 1 (uncovered) is not counted as not converged.
+  spec.per_robot = PerRobotLayout::kFiles;
+  const auto fcolumns = SweepColumns(spec, 2);
+  auto fcells = SweepCells(spec, 2, o);
+  BOOST_TEST(Cell(fcolumns, fcells, "convergence_last_max") == "");
+  BOOST_TEST(Cell(fcolumns, fcells, "not_converged") == "1");
+  // Robot 2 converged at 2 s: none failed to converge where the run reached, one is uncovered.
+  o.simulation->robots[1].convergence.back().time = 2.0;
+  fcells = SweepCells(spec, 2, o);
+  BOOST_TEST(Cell(fcolumns, fcells, "convergence_last_max") == "uncovered");
+  BOOST_TEST(Cell(fcolumns, fcells, "not_converged") == "0");
+  BOOST_TEST(SweepRecord(spec, o, true)["metrics"]["convergence_last_max"] == "uncovered");
+  // Every phase covered: the latest convergence time, as before.
+  o.simulation->robots[0].convergence.back() = o.simulation->robots[1].convergence.back();
+  o.simulation->robots[0].convergence.back().time = 3.0;
+  BOOST_TEST(Cell(fcolumns, SweepCells(spec, 2, o), "convergence_last_max") == "3");
+}
