@@ -208,6 +208,22 @@ const std::map<std::string, Case> kCases = {
     {"sim-integral-fell", Simulate("--set integrator.rtol=1e-3 --set integrator.atol=1e-6 --no-plots")},
     {"disk-over-limit", Simulate("--max-disk 1M")},
     {"disk-size-syntax", Simulate("--max-disk 2x")},
+    {"set-unused-tolerance", Simulate("--integrator euler --rtol 1e-6")},
+    {"set-unused-step", Simulate("--step 0.01")},
+    {"set-unused-quadrature", Simulate("--set integrator.quadrature_error_control=false")},
+    {"set-unused-linear-solver", Simulate("--set integrator.linear_solver=klu")},
+    {"set-unused-law-option", Simulate("--law hu --set law.phi=2")},
+    {"set-unused-isolation", Simulate("--set isolation.reading=stopped_broadcast")},
+    {"set-unused-noise",
+     Simulate("--set 'faults.signals=[{robot: 1, component: vx, window: [0, 1], constant: 2}]' "
+              "--set faults.noise_sigma=0.2")},
+    {"file-key-unused-warning",
+     Simulate("--no-plots --set horizon=1 "
+              "--set 'faults.signals=[{robot: 1, component: vx, window: [0, 1], constant: 2}]'")},
+    {"reproduce-set-unused-by-every-run",
+     {"", "reproduce table2 --no-plots --set isolation.braking=coast --out {out}"}},
+    {"sweep-set-unused-by-every-point",
+     Sweep("", "", "base: {paper}\nlaws: [hu, none]\nset: {law.phi: 2}\naxes:\n  - {key: horizon, values: [1]}\n")},
 };
 
 // The cases of the sections above "Every error, per command" (strict YAML, limits, fuzzing,
