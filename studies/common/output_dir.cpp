@@ -150,7 +150,12 @@ OutputDir::OutputDir(const std::string& dir, bool force, const std::string& comm
   fs::create_directory(tmp_, ec);
   // Its parent was checked writable: a failure now is the disk's (exit 1), not the request's.
   if (ec) throw IoError("cannot create", tmp_.string(), ec.message());
-  WriteText(tmp_ / kOutputMarker, OutputMarkerText(command));
+  try {
+    WriteText(tmp_ / kOutputMarker, OutputMarkerText(command));
+  } catch (...) {
+    fs::remove_all(tmp_, ec);  // a throwing constructor runs no destructor
+    throw;
+  }
 }
 
 OutputDir::~OutputDir() {

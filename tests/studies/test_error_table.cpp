@@ -293,6 +293,12 @@ const std::map<std::string, Case> kSectionCases = {
        c.nothing_written = true;
        return c;
      }()},
+    {"out-marker-unwritable",
+     [] {
+       Case c = FileLimit(0, "simulate {paper} --out {out} --set horizon=1 --no-plots");
+       c.nothing_written = true;
+       return c;
+     }()},
     {"out-sigint", Signal("INT")},
     {"out-sigterm", Signal("TERM")},
     {"sweep-journal-in-use",
