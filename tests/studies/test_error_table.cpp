@@ -293,9 +293,13 @@ const std::map<std::string, Case> kSectionCases = {
        c.nothing_written = true;
        return c;
      }()},
+    // A limit of 0 would stop the shell's own capture of stderr too: concord's stderr goes
+    // through a pipe (not limited) and its exit code through a file written outside the limit.
     {"out-marker-unwritable",
      [] {
-       Case c = FileLimit(0, "simulate {paper} --out {out} --set horizon=1 --no-plots");
+       Case c{"", "", "",
+              "{ (ulimit -f 0; trap '' XFSZ; exec {concord} simulate {paper} --out {out} --set horizon=1 --no-plots) "
+              "2>&1; echo $? > {dir}/code; } | cat >&2; exit $(cat {dir}/code)"};
        c.nothing_written = true;
        return c;
      }()},
