@@ -274,10 +274,11 @@ const std::map<std::string, Case> kSectionCases = {
     {"out-is-a-file", {"echo x > {out}", "simulate {paper} --out {out} --no-plots"}},
     {"out-parent-dangling-link",
      {"ln -s nowhere {dir}/dangling", "simulate {paper} --out {dir}/dangling/sub --no-plots"}},
-    // As root every folder is writable: the case then runs concord as the user nobody.
+    // As root every folder is writable: the case then runs concord as root without the capabilities
+    // that override file permissions (as the user nobody it could not read a clone in a private folder).
     {"out-parent-not-writable",
      {"mkdir {dir}/readonly && chmod 555 {dir}/readonly", "", "",
-      "if [ $(id -u) = 0 ]; then as='setpriv --reuid=65534 --regid=65534 --clear-groups'; fi; "
+      "if [ $(id -u) = 0 ]; then as='setpriv --bounding-set=-dac_override,-dac_read_search'; fi; "
       "$as {concord} simulate {paper} --out {dir}/readonly/sub --no-plots"}},
     {"out-marker-not-regular",
      {"mkdir -p {out}/.concord-output", "simulate {paper} --out {out} --force --set horizon=1 --no-plots"}},
@@ -429,8 +430,6 @@ BOOST_AUTO_TEST_CASE(every_row_has_a_test_and_every_test_a_row) {
 
 BOOST_AUTO_TEST_CASE(every_table_row_prints_its_message_and_exit_code) {
   const fs::path root = concord_test::FreshSuiteDir("error_table");
-  fs::permissions(root, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
-                            fs::perms::others_read | fs::perms::others_exec);  // nobody's case reads through it
   for (const Row& r : TableRows()) {
     const auto it = Cases().find(r.id);
     if (r.test != "table" || it == Cases().end()) continue;
