@@ -78,6 +78,16 @@ inline std::size_t CountLines(const fs::path& file) {
   return n;
 }
 
+// Starts concord with `args` and SIGKILLs it once `journal` holds `lines` lines; true when that
+// kill ended it (false: it could not start, or it ended first).
+inline bool KilledOnceJournalled(const std::vector<std::string>& args, const fs::path& journal, std::size_t lines) {
+  const pid_t pid = StartConcord(args, "/dev/null", "/dev/null");
+  if (pid <= 0) return false;
+  const bool caught = PollUntil(pid, [&] { return CountLines(journal) >= lines; });
+  const bool killed = caught && kill(pid, SIGKILL) == 0;
+  return WaitFor(pid).signaled && killed;
+}
+
 // The entries of folder whose names start with prefix (temporary folders left beside DIR).
 inline std::vector<fs::path> EntriesStartingWith(const fs::path& folder, const std::string& prefix) {
   std::vector<fs::path> out;

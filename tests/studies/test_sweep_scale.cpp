@@ -146,14 +146,10 @@ axes:
   const Run full = Concord("sweep " + spec.string() + " --out " + whole.string() + " --jobs 2");
   BOOST_REQUIRE_MESSAGE(full.code == 0, full.err);
   const fs::path journal = Scratch() / ".longer-cut.sweep-partial" / "journal.jsonl";
-  const pid_t pid = concord_test::StartConcord({"sweep", spec.string(), "--out", cut.string(), "--jobs", "2"},
-                                               "/dev/null", "/dev/null");
-  BOOST_REQUIRE(pid > 0);
   // Kill it once a few points are journalled (header plus at least 3 lines), before the end.
-  const bool caught = concord_test::PollUntil(pid, [&] { return concord_test::CountLines(journal) >= 4; });
-  const bool killed = caught && kill(pid, SIGKILL) == 0;
-  const concord_test::Ended ended = concord_test::WaitFor(pid);
-  BOOST_REQUIRE_MESSAGE(killed && ended.signaled, "the sweep ended before it could be killed");
+  BOOST_REQUIRE_MESSAGE(
+      concord_test::KilledOnceJournalled({"sweep", spec.string(), "--out", cut.string(), "--jobs", "2"}, journal, 4),
+      "the sweep ended before it could be killed");
   // Each journalled point has its table in the journal folder; the journal lines do not carry it.
   for (const auto& l : Lines(Slurp(journal))) BOOST_TEST(l.find("robots_csv\":\"id,") == std::string::npos);
   const Run resumed = Concord("sweep " + spec.string() + " --out " + cut.string() + " --resume --jobs 2");
