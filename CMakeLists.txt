@@ -21,6 +21,8 @@ find_package(SUNDIALS 6 CONFIG REQUIRED
   COMPONENTS cvodes nvecserial sunlinsoldense sunlinsolklu sunlinsolspgmr sunnonlinsolfixedpoint)
 find_package(NLopt CONFIG REQUIRED HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# HDF5's serial C library (Debian: hdf5-serial.pc; hdf5.pc elsewhere, and on Debian the MPI build).
+pkg_search_module(CONCORD_HDF5 REQUIRED IMPORTED_TARGET hdf5-serial hdf5)
 find_package(Boost 1.74 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -7,9 +7,10 @@ if(MPI_CXX_FOUND)
 endif()
 target_link_libraries(concord_studies PUBLIC concord::synthesis nlohmann_json::nlohmann_json fmt::fmt)
 # HDF5's C API writes trajectory.h5 (studies/common/trajectory_hdf5.cpp; no header of ours includes
-# it). The CXX component: the C one needs the C language enabled, here and in every consumer.
-find_package(HDF5 REQUIRED COMPONENTS CXX)
-target_link_libraries(concord_studies PRIVATE HDF5::HDF5)
+# it). Only the C library, found by pkg-config (top-level CMakeLists.txt): FindHDF5's C component
+# needs the C language enabled here and in every consumer, and its CXX component links
+# libhdf5_cpp, whose static finalizer crashed at exit after a failed write.
+target_link_libraries(concord_studies PRIVATE PkgConfig::CONCORD_HDF5)
 # Only common.cpp sees the version, the source path and where data/ is installed relative to the
 # executable (so the other objects do not depend on where the tree is checked out).
 file(RELATIVE_PATH CONCORD_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/concord)

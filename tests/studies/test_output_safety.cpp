@@ -248,12 +248,6 @@ BOOST_AUTO_TEST_CASE(every_writer_on_a_full_disk_is_exit_1_naming_the_file_and_n
       {"synth", {"synth", kPaper, "--robots", "1"}, 1 << 10, ""},
   };
   for (const auto& c : cases) {
-#ifdef __SANITIZE_ADDRESS__
-    // Known, not fixed: after a failed HDF5 write, libhdf5_cpp's static finalizer (linked through
-    // find_package(HDF5 COMPONENTS CXX), though concord uses only the C API) calls H5close, which
-    // crashes in H5F__close_cb under ASan despite H5dont_atexit. The Release suite runs this case.
-    if (c.name == "hdf5") continue;
-#endif
     const fs::path out = Dir() / ("full_" + c.name);
     std::vector<std::string> args = c.args;
     args.insert(args.begin() + 2, {"--out", out.string()});
