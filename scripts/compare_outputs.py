@@ -58,6 +58,24 @@ CHANGED = [
     ("reproduce_figures/stdout", "the claims' summary: adaptive-gains-settle no -> not decided"),
 ]
 
+# The BLAS switch (issue 12, first commit): libsdpa-dev made OpenBLAS the system BLAS/LAPACK in
+# place of the reference one. Opt-in (CONCORD_COMPARE_BLAS_SWITCH=1), for comparing one binary run
+# on each BLAS; a comparison of two concord binaries on the same BLAS keeps every file strict.
+# What moved and by how much: docs/performance.md, "BLAS: reference to OpenBLAS".
+BLAS_SWITCH = [
+    # Synthesis only: every simulation of a data/ file with its own gains is bit for bit the same
+    # (concord's integrators call no BLAS; the scenario's gains are read, not solved for).
+    ("synth_*/synth.json", "Ipopt/MUMPS and LAPACK (care) on OpenBLAS: round-off, iteration counts, and the "
+     "non-unique P of form8 max-qmin and proof min-cond (an infimum, not attained)"),
+    ("synth_*/gains.yaml", "P from Ipopt/MUMPS and LAPACK on OpenBLAS (round-off; other points of non-unique optima)"),
+    ("synth_*/stdout", "lambda(P) of form8 max-qmin's non-unique P; proof min-cond's robot 4 (not attained)"),
+    # The platoon scenario synthesises its gains: P moves by round-off, then the run follows it.
+    ("sim_scn_platoon/*", "its synthesised gains moved by round-off (OpenBLAS), and the run with them"),
+    ("verify_scn_platoon/*", "its synthesised gains moved by round-off (OpenBLAS), and the run with them"),
+]
+if os.environ.get("CONCORD_COMPARE_BLAS_SWITCH") == "1":
+    CHANGED += BLAS_SWITCH
+
 # (case name, cause): the stderr of this error case may be reworded.
 REWORDED = []
 

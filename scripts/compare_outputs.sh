@@ -11,6 +11,8 @@
 # old one in a second build folder of the same checkout before changing it:
 #   cmake -S . -B build-old -DCMAKE_BUILD_TYPE=Release && cmake --build build-old -j2 --target concord
 set -euo pipefail
+# One OpenBLAS thread per process: this script runs many concord processes (and ctest -j) at once.
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 usage() { echo "usage: scripts/compare_outputs.sh OLD_BIN NEW_BIN [--only REGEX] [--keep DIR]" >&2; exit 2; }

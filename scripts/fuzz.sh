@@ -15,6 +15,8 @@
 # $CONCORD_FUZZ_SYNTHESIS_ARCHIVE (e.g. build/synthesis/libconcord_synthesis.a of the Release
 # build) saves building the synthesis layer again (tests/fuzz/CMakeLists.txt).
 set -euo pipefail
+# One OpenBLAS thread per process: this script runs many concord processes (and ctest -j) at once.
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${CONCORD_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 work="${CONCORD_FUZZ_WORK:-${TMPDIR:-/tmp}/concord-fuzz-work}"

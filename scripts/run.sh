@@ -14,6 +14,8 @@
 # failed. A failing build ends the job at once. New stages: a function and one line in
 # test_stages (below).
 set -euo pipefail
+# One OpenBLAS thread per process: this script runs many concord processes (and ctest -j) at once.
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${CONCORD_BUILD_DIR:-$root/build}"
 build="${build%/}"

@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev liblapack-dev
   libsundials-dev libsuitesparse-dev libspectra-dev libhdf5-dev
   coinor-libipopt-dev libnlopt-cxx-dev
+  libsdpa-dev python3-cvxopt
   libboost-dev libboost-test-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   gnuplot-nox

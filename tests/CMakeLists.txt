@@ -31,6 +31,17 @@ function(concord_test name source)
   set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
   concord_sanitize_test(${name})
 endfunction()
+# One BLAS thread per test process: ctest -jN runs N tests at once, and OpenBLAS (the system
+# BLAS/LAPACK since libsdpa-dev) would otherwise start a thread per core in each of them, inside
+# Ipopt's MUMPS and concord's own --jobs threads alike. Called at the end of each folder that adds
+# tests (set_property(TEST) reaches only the tests of the folder it is called in).
+function(concord_one_blas_thread dir)
+  get_property(tests DIRECTORY ${dir} PROPERTY TESTS)
+  foreach(t ${tests})
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+  endforeach()
+endfunction()
+
 if(NOT COMMAND concord_sanitize_test)
   function(concord_sanitize_test name)
   endfunction()
@@ -76,3 +87,4 @@ add_subdirectory(install)
 if(TARGET studies_test_report_browser)
   set_tests_properties(studies_test_report_browser PROPERTIES TIMEOUT 240)
 endif()
+concord_one_blas_thread(${CMAKE_CURRENT_SOURCE_DIR})

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "lib/laws/registry.h"
+#include "solvers/common/blas_threads.h"
 #include "solvers/common/errors.h"
 #include "solvers/common/interrupt.h"
 #include "solvers/common/names.h"
@@ -175,6 +176,7 @@ Command AddSweep(CLI::App& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  concord::UseOneBlasThreadUnlessSet();  // before any BLAS call (solvers/common/blas_threads.h)
   CLI::App app{"concord: distributed adaptive consensus with fault compensation for heterogeneous "
                "robot platoons"};
   app.require_subcommand(0, 1);

@@ -22,3 +22,4 @@ foreach(stem test_package test_docs)
     CONCORD_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER}"
     CONCORD_PACKAGE_WORK="${CONCORD_PACKAGE_WORK}")
 endforeach()
+concord_one_blas_thread(${CMAKE_CURRENT_SOURCE_DIR})  # tests/CMakeLists.txt
