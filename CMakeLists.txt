@@ -15,6 +15,7 @@ option(CONCORD_WITH_MPI "Distributed sweeps over Open MPI ranks, when MPI is fou
 option(CONCORD_FUZZ "Build the libFuzzer harnesses (clang; every object instrumented)" OFF)
 option(CONCORD_FUZZ_COVERAGE "With CONCORD_FUZZ: source-based coverage instead of sanitizers" OFF)
 
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)  # FindSDPA.cmake
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 CONFIG REQUIRED
@@ -26,6 +27,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+# Optional: --backend sdpa (SDPA 7, Debian libsdpa-dev; cmake/FindSDPA.cmake).
+find_package(SDPA)
 # Optional: `mpirun -np K concord sweep` (Open MPI: libopenmpi-dev, openmpi-bin). Without it,
 # concord sweep runs in threads and refuses an mpirun launch with a clear message.
 if(CONCORD_WITH_MPI)

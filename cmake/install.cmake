@@ -29,4 +29,5 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/concord-config.cmake.i
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/concord-config-version.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/concord-config.cmake ${PROJECT_BINARY_DIR}/concord-config-version.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindSDPA.cmake
   DESTINATION ${CONCORD_INSTALL_CMAKEDIR})

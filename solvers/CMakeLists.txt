@@ -13,3 +13,16 @@ target_link_libraries(concord_solvers
 # linalg/ calls LAPACK (dgees, dtrsyl) through its Fortran symbols.
 find_package(LAPACK REQUIRED)
 target_link_libraries(concord_solvers PRIVATE LAPACK::LAPACK)
+
+# SDPA 7 (Debian libsdpa-dev: a static libsdpa.a, built with -fPIC): the sdpa synthesis backend.
+# Optional: without it solvers/sdp/sdpa.cpp compiles to "not built in" and --backend sdpa says so.
+if(SDPA_FOUND)
+  target_link_libraries(concord_solvers PRIVATE SDPA::sdpa)
+  target_compile_definitions(concord_solvers PRIVATE CONCORD_HAVE_SDPA)
+  # SDPA calls exit(0) when LAPACK fails inside it: every executable linking concord::solvers
+  # sends exit to __wrap_exit (solvers/sdp/sdpa.cpp), which aborts the solve instead.
+  target_link_options(concord_solvers INTERFACE "LINKER:--wrap=exit")
+  message(STATUS "concord: SDPA ${SDPA_VERSION} (--backend sdpa)")
+else()
+  message(STATUS "concord: SDPA not found (libsdpa-dev): --backend sdpa is unavailable")
+endif()

@@ -39,6 +39,7 @@ std::string ToString(BackendKind kind) {
     case BackendKind::kRiccati: return "riccati";
     case BackendKind::kGradient: return "gradient";
     case BackendKind::kDerivativeFree: return "derivative-free";
+    case BackendKind::kSemidefinite: return "semidefinite";
   }
   CONCORD_THROW_UNLESS(false, "unknown BackendKind");
 }

@@ -33,6 +33,7 @@ enum class BackendKind {
   kRiccati,         // solves the proof form's Riccati equation; no NLP
   kGradient,        // an NLP solver with exact derivatives (Cholesky-slack formulation)
   kDerivativeFree,  // an NLP solver without derivatives (minor or eigenvalue formulation)
+  kSemidefinite,    // a primal-dual SDP solver on the request as one SDP (formulations/sdp.h)
 };
 
 std::string ToString(Form form);

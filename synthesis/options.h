@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -46,6 +47,17 @@ struct Certificate {
   double closed_loop_abscissa = std::numeric_limits<double>::quiet_NaN();
 };
 
+// The sdpa backend's solve: SDPA's own figures, the tolerances "optimal" was held to, and its
+// dual matrix per block (for a certificate of infeasibility when the phase says infeasible).
+struct SdpStatistics {
+  std::string phase;                      // SDPA's: pdOPT, pINF_dFEAS, ...
+  double primal_objective = 0.0, dual_objective = 0.0;
+  double gap = 0.0;                       // relative primal-dual gap
+  double primal_error = 0.0, dual_error = 0.0;
+  double gap_tolerance = 0.0, error_tolerance = 0.0;
+  std::vector<Eigen::MatrixXd> dual;      // Y per block (a diagonal block as a column)
+};
+
 struct AgentResult {
   int robot = 0;
   Status status = Status::kFailed;
@@ -61,6 +73,7 @@ struct AgentResult {
   std::string solver_status;
   SynthOptions options;
   int axis_copies = 1;  // > 1: solved as one block of size n / axis_copies (AxisDecoupling)
+  std::optional<SdpStatistics> sdp;  // the sdpa backend only
 };
 
 // A certified P that can be used as gains: the certificate passed, the status optimal or feasible.

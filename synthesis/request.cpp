@@ -58,7 +58,8 @@ std::vector<std::string> Backends(const SynthRequestText& t, Form form, Objectiv
   std::vector<std::string> out;
   if (t.backend == "all") {
     for (const auto& b : SynthBackends().Entries())
-      if (b.name == BackendName(b.family, t.algorithm) && b.refusal.empty() && Supports(b.name, form, objective))
+      if (b.in_all && b.name == BackendName(b.family, t.algorithm) && b.refusal.empty() &&
+          Supports(b.name, form, objective))
         out.push_back(b.name);
     return out;
   }

@@ -131,6 +131,10 @@ Command AddSynth(CLI::App& app) {
       ->check(CLI::Range(1, 256));
   c->add_option("--set", o->sets, "Override a scenario key: KEY=VALUE");
   c->add_flag("--force", o->force, "Replace an existing output folder");
+  c->add_option("--export-sdpa", o->export_sdpa,
+                "Also write each robot's SDP (as --backend sdpa poses it) to DIR/robot_ID_FORM_OBJECTIVE.dat-s, "
+                "SDPA's sparse format")
+      ->check(kUtf8Path);
   AddMaxMemory(c, o->max_memory);
   return {c, [=] { return concord::RunSynth(*o); }};
 }

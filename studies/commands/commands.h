@@ -48,6 +48,7 @@ struct SynthCommandOptions {
   bool force = false;
   int jobs = 1;  // threads for the per-robot solves (outputs do not depend on it)
   std::string max_memory;  // --max-memory: "" half the available memory, SIZE, or none
+  std::string export_sdpa;  // --export-sdpa DIR: each robot's SDP as a .dat-s file; empty: none
 };
 int RunSynth(const SynthCommandOptions& o);
 

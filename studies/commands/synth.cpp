@@ -1,6 +1,8 @@
 // concord synth: P_i, K_i, Gamma_i per robot by optimisation, certified, written as a gains file.
 #include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -12,7 +14,9 @@
 #include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
 #include "studies/common/resources.h"
+#include "solvers/sdp/sdp.h"
 #include "synthesis/batch.h"
+#include "synthesis/formulations/sdp.h"
 #include "synthesis/network_r.h"
 #include "synthesis/request.h"
 #include "synthesis/synthesis.h"
@@ -75,6 +79,19 @@ nlohmann::json ResultJson(const AgentResult& r) {
                                           : std::string("full problem")},
           {"solver_status", r.solver_status},
           {"wall_time_s", r.wall_time_s}};
+}
+
+// The sdpa backend's own figures, beside the certificate.
+nlohmann::json SdpJson(const synthesis::SdpStatistics& t, int iterations) {
+  return {{"phase", t.phase},
+          {"primal_objective", Num(t.primal_objective)},
+          {"dual_objective", Num(t.dual_objective)},
+          {"relative_gap", Num(t.gap)},
+          {"primal_error", Num(t.primal_error)},
+          {"dual_error", Num(t.dual_error)},
+          {"iterations", iterations},
+          {"gap_tolerance", t.gap_tolerance},
+          {"error_tolerance", t.error_tolerance}};
 }
 
 // Every backend's answer against the first's (--backend all).
@@ -185,6 +202,28 @@ struct GainsOut {
   }
 };
 
+// --export-sdpa DIR: each robot's SDP, as the sdpa backend poses it, in SDPA's sparse format.
+void ExportSdpa(const std::string& dir, const Scenario& s, const std::vector<int>& robots,
+                const synthesis::SynthOptions& o) {
+  if (!synthesis::SdpPoses(o.form, o.objective, o.normalise))
+    throw InputError("--export-sdpa", "objective",
+                     fmt::format("objective {} of form {}{} is not posed as an SDP (its infimum is not attained, X = "
+                                 "P^-1 -> 0; the proof form's SDPs are feasible, min-trace and max-qmin --normalise)",
+                                 o.objective, o.form, o.normalise ? " (normalised)" : ""));
+  std::filesystem::create_directories(dir);
+  for (int id : robots) {
+    const Eigen::MatrixXd& A = s.robots.at(id).A;
+    const Eigen::MatrixXd Q = o.Q ? *o.Q : Eigen::MatrixXd(o.qmin * Eigen::MatrixXd::Identity(A.rows(), A.rows()));
+    const synthesis::SdpFormulation f = synthesis::PoseSdp(A, s.robots.at(id).B, Q, o).sdp;
+    std::ostringstream text;
+    sdp::WriteSdpaSparse(f.problem, text,
+                         fmt::format("concord synth: robot {}, form {}, objective {}{}, qmin {:.17g}, epsilon {:.17g}; "
+                                     "x = {}", id, o.form, o.objective, o.normalise ? " (normalised)" : "", o.qmin,
+                                     o.epsilon, f.variables));
+    WriteText(std::filesystem::path(dir) / fmt::format("robot_{}_{}_{}.dat-s", id, o.form, o.objective), text.str());
+  }
+}
+
 }  // namespace
 
 int RunSynth(const SynthCommandOptions& o) {
@@ -196,6 +235,7 @@ int RunSynth(const SynthCommandOptions& o) {
       {o.form, o.objective, o.qmin, o.epsilon, o.normalise, o.backend, o.algorithm, o.gain_convention}, {});
   const std::vector<int> robots = CheckedRobots(s, o);
   CheckMemory("synth", EstimateSynthCommand(s, robots.size(), o.jobs), limit);
+  if (!o.export_sdpa.empty()) ExportSdpa(o.export_sdpa, s, robots, request.options);
   OutputDir out(o.out, o.force, "synth");
 
   GainsOut g{s.gains, {}};  // robots not synthesised keep the scenario's gains
@@ -213,6 +253,7 @@ int RunSynth(const SynthCommandOptions& o) {
     const int id = robots[k];
     const std::vector<AgentResult>& results = solved[k];
     nlohmann::json rj = ResultJson(results.front());
+    if (results.front().sdp) rj["sdp"] = SdpJson(*results.front().sdp, results.front().iterations);
     if (results.size() > 1) rj["backends"] = BackendsJson(results);
     robots_json.push_back(rj);
     g.Take(id, results.front());

@@ -29,7 +29,7 @@ struct AgentRequest {
 };
 
 struct SynthBackend {
-  std::string name;     // ipopt | nlopt/slsqp | nlopt/mma | nlopt/cobyla | care
+  std::string name;     // ipopt | nlopt/slsqp | nlopt/mma | nlopt/cobyla | care | sdpa
   std::string summary;  // one line for `concord --list`
   BackendKind kind = BackendKind::kGradient;
   // As the command line names it: --backend FAMILY (--algorithm ALGORITHM), e.g. nlopt + cobyla.
@@ -40,6 +40,9 @@ struct SynthBackend {
   std::string scope;
   // Non-empty: the backend takes no request at all, and why.
   std::string refusal;
+  // One of the backends --backend all runs (sdpa is not yet: its answers would join every
+  // existing --backend all output).
+  bool in_all = true;
   // Empty when the backend is usable in this build, else why not.
   std::function<std::string()> unavailable;
   // Solves a request it supports. The driver adds K, Gamma and the wall time.
@@ -58,6 +61,7 @@ bool Supports(const std::string& backend, Form form, Objective objective);
 
 // The built-ins (backends/care.cpp, backends/nlp.cpp).
 SynthBackend CareBackend();
+SynthBackend SdpaBackend();  // backends/sdpa.cpp
 SynthBackend IpoptBackend();
 SynthBackend NloptBackend(const std::string& algorithm);  // slsqp | mma | cobyla
 

@@ -8,6 +8,7 @@ void RegisterBuiltinSynthBackends(Registry<SynthBackend>& registry) {
   registry.Add(NloptBackend("mma"));
   registry.Add(NloptBackend("cobyla"));
   registry.Add(CareBackend());
+  registry.Add(SdpaBackend());
 }
 
 Registry<SynthBackend>& SynthBackends() {

@@ -187,6 +187,7 @@ const std::map<std::string, Case> kCases = {
     {"synth-form-unknown", {"", "synth {paper} --out {out} --form form9"}},
     {"synth-objective-unknown", {"", "synth {paper} --out {out} --objective best"}},
     {"synth-backend-unknown", {"", "synth {paper} --out {out} --backend gurobi"}},
+    {"synth-export-sdpa-no-sdp", {"", "synth {paper} --out {out} --objective min-cond --export-sdpa {dir}/sdp"}},
     {"synth-robot-unknown", {"", "synth {paper} --out {out} --robots 9"}},
     {"synth-jobs-range", {"", "synth {paper} --out {out} --jobs 0"}},
     {"synth-algorithm-mma", {"", "synth {paper} --out {out} --backend nlopt --algorithm mma"}},

@@ -101,7 +101,7 @@ BOOST_AUTO_TEST_CASE(a_request_is_refused_naming_the_flag_or_the_key) {
   t.gain_convention = "nope";
   BOOST_TEST(Refusal([&] { ResolveRequest(t, flags); }) == "--gain-convention nope: expected paper or inverse");
   BOOST_TEST(Refusal([&] { ResolveRequest(Text("proof", "feasible", "gurobi"), flags); }) ==
-             "--backend gurobi: expected ipopt, nlopt, care or all");
+             "--backend gurobi: expected ipopt, nlopt, care, sdpa or all");
   BOOST_TEST(Refusal([&] { ResolveRequest(Text("proof", "feasible", "all", "nope"), flags); }) ==
              "--algorithm nope: expected slsqp, mma or cobyla");
   BOOST_TEST(Refusal([&] { ResolveRequest(Text("proof", "feasible", "nlopt", "mma"), flags); }).find("--algorithm mma: MMA") == 0);
