@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "lib/laws/registry.h"
+#include "solvers/common/blas_threads.h"
 #include "solvers/common/errors.h"
 #include "solvers/common/interrupt.h"
 #include "solvers/common/names.h"
@@ -130,6 +131,10 @@ Command AddSynth(CLI::App& app) {
       ->check(CLI::Range(1, 256));
   c->add_option("--set", o->sets, "Override a scenario key: KEY=VALUE");
   c->add_flag("--force", o->force, "Replace an existing output folder");
+  c->add_option("--export-sdpa", o->export_sdpa,
+                "Also write each robot's SDP (as --backend sdpa poses it) to DIR/robot_ID_FORM_OBJECTIVE.dat-s, "
+                "SDPA's sparse format")
+      ->check(kUtf8Path);
   AddMaxMemory(c, o->max_memory);
   return {c, [=] { return concord::RunSynth(*o); }};
 }
@@ -175,6 +180,7 @@ Command AddSweep(CLI::App& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  concord::UseOneBlasThreadUnlessSet();  // before any BLAS call (solvers/common/blas_threads.h)
   CLI::App app{"concord: distributed adaptive consensus with fault compensation for heterogeneous "
                "robot platoons"};
   app.require_subcommand(0, 1);
