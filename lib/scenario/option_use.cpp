@@ -119,7 +119,9 @@ void CheckOptionUse(Scenario& s, const YAML::Node& root, const std::vector<std::
         throw InputError("--set " + overrides[k], u.key, "has no effect: " + u.why + "; remove it, or choose what uses it");
       s.unused_shared_sets.push_back({overrides[k], u.key, u.why});
     }
-    if (!given && !u.template_key) s.warnings.push_back(u.key + " has no effect: " + u.why);
+    if (given || u.template_key) continue;
+    s.warnings.push_back(u.key + " has no effect: " + u.why);
+    s.unused_file_key_warnings.push_back(s.warnings.back());
   }
 }
 

@@ -175,6 +175,9 @@ struct Scenario {
   ode::IntegratorOptions integrator;
   OutputOptions output;   // what the trajectory file records (output.dt: integrator.output_dt)
   std::vector<std::string> warnings;  // e.g. an uncontrollable robot, an allowed graph without tree
+  // Those of warnings that say a file's key has no effect (CheckOptionUse): a command of several
+  // runs prints one only when no run uses the key (studies/common/warnings.h).
+  std::vector<std::string> unused_file_key_warnings;
   std::vector<UnusedSet> unused_shared_sets;  // LoadOptions::shared_sets that this run does not use
 
   int followers() const { return static_cast<int>(robots.size()); }

@@ -11,6 +11,7 @@
 #include "studies/common/output_dir.h"
 #include "studies/common/progress.h"
 #include "studies/common/resources.h"
+#include "studies/common/warnings.h"
 #include "studies/report/plots.h"
 #include "studies/common/simulate_outputs.h"
 
@@ -68,7 +69,7 @@ int RunSimulate(const SimulateOptions& o) {
   if (o.plots && !GnuplotAvailable())
     throw InputError("--plots", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox); pass --no-plots to skip plots");
   OutputDir out(o.out, o.force, "simulate");
-  for (const auto& w : s.warnings) std::cerr << "concord: warning: " << w << "\n";
+  PrintWarnings(s.warnings);
   // The trajectory file is written while the run integrates; the rest once it is done.
   StreamedOutputs files(out.path(), s, o.plots);
   SimulationOptions options = files.Options();

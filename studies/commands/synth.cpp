@@ -12,6 +12,7 @@
 #include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
 #include "studies/common/resources.h"
+#include "studies/common/warnings.h"
 #include "synthesis/batch.h"
 #include "synthesis/network_r.h"
 #include "synthesis/request.h"
@@ -197,6 +198,7 @@ int RunSynth(const SynthCommandOptions& o) {
   const std::vector<int> robots = CheckedRobots(s, o);
   CheckMemory("synth", EstimateSynthCommand(s, robots.size(), o.jobs), limit);
   OutputDir out(o.out, o.force, "synth");
+  PrintWarnings(s.warnings);
 
   GainsOut g{s.gains, {}};  // robots not synthesised keep the scenario's gains
   g.gains.convention = o.gain_convention;

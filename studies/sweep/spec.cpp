@@ -431,13 +431,15 @@ std::string UseSignature(const SweepPoint& p) {
 
 }  // namespace
 
-void RefuseSetsNoPointUses(const SweepSpec& spec, const std::vector<SweepPoint>& points, const YAML::Node& base_root) {
+std::vector<NamedRun> RefuseSetsNoPointUses(const SweepSpec& spec, const std::vector<SweepPoint>& points,
+                                            const YAML::Node& base_root) {
   LoadOptions shared;
   shared.shared_sets = kAllSetsShared;
   // The keys each kind of point does not use, from its first point that loads (one that does not
   // is that point's failure, later).
   std::set<std::string> loaded;
   std::vector<std::pair<const SweepPoint*, std::map<std::string, std::string>>> unused;  // key -> why
+  std::vector<NamedRun> kinds;
   for (const auto& p : points) {
     const std::string sig = UseSignature(p);
     if (loaded.count(sig)) continue;
@@ -445,11 +447,12 @@ void RefuseSetsNoPointUses(const SweepSpec& spec, const std::vector<SweepPoint>&
       const Scenario s = ParseScenario(base_root, spec.base, p.sets, shared);
       auto& keys = unused.emplace_back(&p, std::map<std::string, std::string>{}).second;
       for (const UnusedSet& u : s.unused_shared_sets) keys.emplace(SetKey(u.set), u.why);
+      kinds.emplace_back(std::to_string(p.index), s);
       loaded.insert(sig);
     } catch (const InputError&) {
     }
   }
-  if (unused.empty()) return;
+  if (unused.empty()) return kinds;
   auto refuse = [&](const std::string& key, const std::string& where, const std::string& field) {
     for (const auto& [p, keys] : unused)
       if (!keys.count(key)) return;
@@ -465,6 +468,7 @@ void RefuseSetsNoPointUses(const SweepSpec& spec, const std::vector<SweepPoint>&
   for (std::size_t k = 0; k < spec.axes.size(); ++k)
     refuse(spec.axes[k].key, MarkString(spec.file, std::as_const(yaml)["axes"][k]["key"].Mark()),
            fmt::format("axes[{}].key", k + 1));
+  return kinds;
 }
 
 }  // namespace concord

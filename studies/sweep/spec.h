@@ -9,6 +9,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "studies/common/warnings.h"
+
 namespace concord {
 
 class Archive;
@@ -104,8 +106,10 @@ std::vector<SweepPoint> ExpandPoints(const SweepSpec& spec);
 
 // A set of the spec (set:, an axis key) that no point uses (an option of a law the sweep does
 // not run, a tolerance of a fixed-step backend, ...): InputError at its line. One point of each
-// kind is loaded (alike in what decides use: lib/scenario/option_use.h), not every point.
-void RefuseSetsNoPointUses(const SweepSpec& spec, const std::vector<SweepPoint>& points, const YAML::Node& base_root);
+// kind is loaded (alike in what decides use: lib/scenario/option_use.h), not every point. Returns
+// those points' warnings, each named by its index (studies/common/warnings.h).
+std::vector<NamedRun> RefuseSetsNoPointUses(const SweepSpec& spec, const std::vector<SweepPoint>& points,
+                                            const YAML::Node& base_root);
 
 // Uniform [0, 1) from a counter: a function of (seed, stream, index) only.
 double CounterUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t index);
