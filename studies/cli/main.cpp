@@ -36,7 +36,8 @@ void AddMaxMemory(CLI::App* c, std::string& max_memory) {
                 "available memory)");
 }
 
-// simulate refuses a request whose estimated output is above the free space of --out's filesystem.
+// simulate, verify, reproduce and sweep refuse a request whose estimated output is above the free
+// space of --out's filesystem (exit 2).
 void AddMaxDisk(CLI::App* c, std::string& max_disk) {
   c->add_option("--max-disk", max_disk,
                 "Disk limit for the request's estimated output: SIZE (e.g. 512M, 4G) or none (default: the free "
@@ -102,6 +103,7 @@ Command AddReproduce(CLI::App& app) {
   c->add_option("--set", o->sets, "Override a scenario key in every run: KEY=VALUE");
   c->add_flag("--force", o->force, "Replace an existing output folder");
   AddMaxMemory(c, o->max_memory);
+  AddMaxDisk(c, o->max_disk);
   c->add_flag("--no-plots", *no_plots, "Skip the SVG plots");
   return {c, [=] {
             o->plots = !*no_plots;
@@ -147,6 +149,7 @@ Command AddVerify(CLI::App& app) {
   c->add_flag("--strict", o->strict, "Exit 1 when a condition fails");
   c->add_flag("--force", o->force, "Replace an existing output folder");
   AddMaxMemory(c, o->max_memory);
+  AddMaxDisk(c, o->max_disk);
   return {c, [=] {
             if (!law->empty()) o->sets.push_back("law.name=" + *law);
             return concord::RunVerify(*o);
@@ -164,6 +167,7 @@ Command AddSweep(CLI::App& app) {
   c->add_flag("--resume", o->resume, "Continue the interrupted sweep of --out (its journal beside it)");
   c->add_flag("--force", o->force, "Replace an existing output folder; without --resume, discard an interrupted sweep");
   AddMaxMemory(c, o->max_memory);
+  AddMaxDisk(c, o->max_disk);
   c->add_flag("--no-plots", *no_plots, "Skip the SVG heat maps");
   c->add_flag("--quiet", o->quiet, "No progress and no summary line");
   return {c, [=] {

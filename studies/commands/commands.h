@@ -29,6 +29,7 @@ struct ReproduceOptions {
   bool force = false;
   bool plots = true;
   std::string max_memory;  // --max-memory: "" half the available memory, SIZE, or none
+  std::string max_disk;    // --max-disk: "" the free space of --out's filesystem, SIZE, or none
 };
 int RunReproduce(const ReproduceOptions& o);
 
@@ -59,6 +60,7 @@ struct VerifyOptions {
   bool strict = false;  // exit 1 when a condition fails
   bool force = false;
   std::string max_memory;  // --max-memory: "" half the available memory, SIZE, or none
+  std::string max_disk;    // --max-disk: "" the free space of --out's filesystem, SIZE, or none
 };
 int RunVerify(const VerifyOptions& o);
 
@@ -71,6 +73,7 @@ struct SweepOptions {
   bool plots = true;    // heat maps (SVG through gnuplot)
   bool quiet = false;   // no progress
   std::string max_memory;  // --max-memory: "" half the available memory, SIZE, or none
+  std::string max_disk;    // --max-disk: "" the free space of --out's filesystem, SIZE, or none
 };
 int RunSweep(const SweepOptions& o);
 

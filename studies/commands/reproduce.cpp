@@ -11,6 +11,7 @@
 #include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
 #include "studies/common/resources.h"
+#include "studies/common/warnings.h"
 #include "studies/common/simulate_outputs.h"
 #include "studies/paper/claims.h"
 #include "studies/paper/study.h"
@@ -79,15 +80,29 @@ std::vector<StudyFigure> WriteFigures(const Study& st, const OutputDir& out) {
   return WriteStudyFigures(out.path() / "figures", st);
 }
 
-// Theorem 1's conditions on the base scenario (reproduce all): verify/ beside the study.
-std::optional<VerificationSummary> WriteVerify(const Study& st, const ReproduceOptions& o, const OutputDir& out) {
+// The base scenario that reproduce all verifies, loaded with the study's runs (before any output).
+std::optional<Scenario> LoadVerifiedBase(const Study& st, const ReproduceOptions& o) {
   if (!st.verify) return std::nullopt;
-  std::cerr << "reproduce: verifying Theorem 1's conditions on the base scenario ...\n";
-  CreateFolders(out.path() / "verify");
   LoadOptions options;
   options.shared_sets = o.sets.size();  // judged over the study's runs (PlanStudy)
-  return WriteVerification(out.path() / "verify", LoadCommandScenario(st.base, o.sets, options),
-                           {{"by", "reproduce all"}}, nullptr);
+  return LoadScenario(st.base, o.sets, options);
+}
+
+// Theorem 1's conditions on the base scenario (reproduce all): verify/ beside the study.
+std::optional<VerificationSummary> WriteVerify(std::optional<Scenario>& base, const OutputDir& out) {
+  if (!base) return std::nullopt;
+  std::cerr << "reproduce: verifying Theorem 1's conditions on the base scenario ...\n";
+  CreateFolders(out.path() / "verify");
+  SynthesiseScenarioGains(*base);
+  return WriteVerification(out.path() / "verify", *base, {{"by", "reproduce all"}}, nullptr);
+}
+
+// Each warning of the study's runs (and of the verified base) once: docs/errors.md, "Warnings".
+void PrintStudyWarnings(const Study& st, const std::optional<Scenario>& verified) {
+  std::vector<NamedRun> runs;
+  for (const auto& r : st.runs) runs.emplace_back(r.id.str(), r.scenario);
+  if (verified) runs.emplace_back("verify", *verified);
+  PrintWarnings(WarningsOfRuns(runs, "run"));
 }
 
 nlohmann::json ReproduceJson(const ReproduceOptions& o, const ReproduceIndex& x) {
@@ -144,6 +159,35 @@ MemoryEstimate EstimateReproduce(const Study& st) {
   return e;
 }
 
+// Per run beyond its folder: its rows of the tables, claims, assumptions and reproduce.json.
+constexpr double kReproducePerRunBytes = 32.0 * 1024;
+// The tables', claims' and assumptions' fixed parts and index.html's text.
+constexpr double kReproduceFixedBytes = 256.0 * 1024;
+// The paper's figures (studies/paper/figures.cpp writes 30 for reproduce all, each at most N + 1
+// curves), with room.
+constexpr double kStudyFiguresAtMost = 32;
+
+// What reproduce writes: every run's folder as simulate writes it, the figures (inlined again in
+// index.html), verify/ (reproduce all) and the tables, claims and pages.
+MemoryEstimate EstimateReproduceOutput(const Study& st, const std::optional<Scenario>& verified, bool plots) {
+  MemoryEstimate e;
+  for (const auto& r : st.runs) {
+    const MemoryEstimate run = EstimateSimulateOutput(r.scenario, plots);
+    e.Add("runs/" + r.id.str() + " (" + run.items.front().what + ")", run.bytes());
+  }
+  if (st.figures && !st.runs.empty()) {
+    const Scenario& s = st.runs.front().scenario;
+    const double N = static_cast<double>(s.robots.size());
+    const double points = CurvePoints(GridSamples(s.horizon, s.integrator.output_dt));
+    e.Add("figures, inlined in index.html", PlotFilesBytes(kStudyFiguresAtMost, points, kStudyFiguresAtMost * (N + 1),
+                                                          /*inlined=*/true));
+  }
+  if (verified) e.Add(EstimateVerifyOutput(*verified), "verify/");
+  e.Add("tables, claims, assumptions, reproduce.json, index.html",
+        kReproduceFixedBytes + static_cast<double>(st.runs.size()) * kReproducePerRunBytes);
+  return e;
+}
+
 }  // namespace
 
 int RunReproduce(const ReproduceOptions& o) {
@@ -152,9 +196,14 @@ int RunReproduce(const ReproduceOptions& o) {
   // Every run's scenario is validated before anything is written.
   const MemoryLimit limit = UseMaxMemory(o.max_memory);
   Study st = PlanStudy(ParseStudyScope(o.what), base, o.sets);
+  std::optional<Scenario> verified = LoadVerifiedBase(st, o);
   CheckMemory("reproduce", EstimateReproduce(st), limit);
+  if (!st.runs.empty())
+    CheckDisk("reproduce", EstimateReproduceOutput(st, verified, o.plots), ParseMaxDisk(o.max_disk, o.out),
+              st.runs.front().scenario);
   RequireGnuplot(o, st);
   OutputDir out(o.out, o.force, "reproduce");
+  PrintStudyWarnings(st, verified);
   const int failed = RunAndWriteRuns(st, out, o.plots);
   ReproduceIndex x;
   x.study = &st;
@@ -163,7 +212,7 @@ int RunReproduce(const ReproduceOptions& o) {
   x.claims = WriteClaims(st, out);
   x.assumptions = WriteAssumptions(st, out);
   x.figures = WriteFigures(st, out);
-  x.verify = WriteVerify(st, o, out);
+  x.verify = WriteVerify(verified, out);
   WriteText(out / "reproduce.json", ReproduceJson(o, x).dump(2) + "\n");
   WriteText(out / "index.html", IndexHtml(x));
   out.Commit();

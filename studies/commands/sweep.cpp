@@ -19,6 +19,7 @@
 #include "studies/common/output_dir.h"
 #include "studies/common/progress.h"
 #include "studies/common/resources.h"
+#include "studies/common/warnings.h"
 #include "studies/report/plots.h"
 #include "studies/sweep/cluster.h"
 #include "studies/sweep/columns.h"
@@ -45,6 +46,7 @@ struct SweepPlan {
   Scenario base;
   std::vector<std::string> columns;
   bool plots = false;  // heat maps drawn
+  std::vector<NamedRun> kinds;  // the first point of each kind (RefuseSetsNoPointUses): the warnings
 };
 
 // Each heat map's value and boundary must be a column of results.csv.
@@ -69,7 +71,7 @@ SweepPlan PlanSweep(const SweepOptions& o) {
   plan.points = ExpandPoints(plan.spec);
   if (plan.points.empty()) throw InputError(o.spec, "axes", "the spec has no points");
   plan.base_root = LoadYamlFile(plan.spec.base);
-  RefuseSetsNoPointUses(plan.spec, plan.points, plan.base_root);
+  plan.kinds = RefuseSetsNoPointUses(plan.spec, plan.points, plan.base_root);
   LoadOptions shared;  // a set is judged over the points (above), not on the base alone
   shared.shared_sets = kAllSetsShared;
   plan.base = ParseCommandScenario(plan.base_root, plan.spec.base, plan.spec.sets, shared);
@@ -101,6 +103,46 @@ MemoryEstimate EstimateSweep(const SweepPlan& plan, int jobs) {
     }
   }
   return heaviest;
+}
+
+// Bounds of what a sweep writes per cell and per point (docs/errors.md, "Disk"): a results.csv
+// cell is a number at its longest (or a law, a status); a results.jsonl cell adds its key and
+// punctuation; a failed point's reason (an error message) is bounded apart; a summary.html cell
+// adds its <td></td>.
+constexpr double kCsvCellBytes = kLongestNumberBytes + 1;
+constexpr double kJsonCellBytes = kLongestNumberBytes + 64 + 6;
+constexpr double kHtmlCellBytes = kLongestNumberBytes + 10;
+constexpr double kReasonBytes = 1024.0;
+constexpr double kTimingRowBytes = 64.0;
+// A heat map's .gp, .dat files and SVG frame, and per point its cell in the .dat files and the SVG.
+constexpr double kHeatmapFixedBytes = 32.0 * 1024;
+constexpr double kHeatmapPerPointBytes = 512.0;
+// sweep.json and summary.html's fixed parts, and per column its definition in both.
+constexpr double kSweepFixedBytes = 32.0 * 1024;
+constexpr double kSweepPerColumnBytes = 256.0;
+
+// What a sweep writes: per point its row of results.csv, results.jsonl, timings.csv, summary.html
+// and its journal line (in DIR's journal folder until the end), and with robot files its
+// robots/point_<i>.csv; the heat maps (inlined again in summary.html) and sweep.json.
+MemoryEstimate EstimateSweepOutput(const SweepPlan& plan) {
+  const double P = static_cast<double>(plan.points.size()), C = static_cast<double>(plan.columns.size());
+  const int N = plan.base.followers();
+  MemoryEstimate e;
+  e.Add(fmt::format("results.csv ({:.4g} points x {:.4g} columns)", P, C), P * (C * kCsvCellBytes + kReasonBytes) + C * 64);
+  e.Add("results.jsonl", P * (C * kJsonCellBytes + kReasonBytes));
+  e.Add("the journal", P * (C * kJsonCellBytes + kReasonBytes));
+  e.Add("summary.html's rows and timings.csv", P * (C * kHtmlCellBytes + kReasonBytes + kTimingRowBytes));
+  if (RobotFiles(plan.spec, N)) {
+    SweepSpec columns = plan.spec;
+    columns.per_robot = PerRobotLayout::kColumns;
+    const double per_robot = static_cast<double>(SweepColumns(columns, 1).size() - SweepColumns(columns, 0).size());
+    e.Add(fmt::format("robots/ ({:.4g} points x {} robots)", P, N), P * (N * (per_robot + 1) * kCsvCellBytes + per_robot * 64));
+  }
+  if (plan.plots)
+    e.Add("heat maps, inlined in summary.html",
+          2 * static_cast<double>(plan.spec.heatmaps.size()) * (kHeatmapFixedBytes + P * kHeatmapPerPointBytes));
+  e.Add("sweep.json and summary.html", kSweepFixedBytes + C * kSweepPerColumnBytes);
+  return e;
 }
 
 // The file the base's gains come from (a gains file, or a gains family's designs): in the fingerprint.
@@ -185,6 +227,7 @@ int RunSweepOn(const Cluster& cluster, const SweepOptions& o) {
   const MemoryLimit limit = UseMaxMemory(o.max_memory);
   const SweepPlan plan = PlanSweep(o);
   CheckMemory("sweep", EstimateSweep(plan, o.jobs), limit);
+  CheckDisk("sweep", EstimateSweepOutput(plan), ParseMaxDisk(o.max_disk, o.out), plan.base);
   SweepContext ctx;
   ctx.spec = &plan.spec;
   ctx.base_root = plan.base_root;
@@ -192,6 +235,7 @@ int RunSweepOn(const Cluster& cluster, const SweepOptions& o) {
   ctx.run_progress = !o.quiet;
   SweepJournal journal;
   if (const int status = OpenJournalOnRoot(cluster, o, plan, journal)) return status;  // rank 0 reports
+  if (cluster.rank() == 0) PrintWarnings(WarningsOfRuns(plan.kinds, "point", /*every=*/false));
   const SweepShare share = ShareOfRank(plan.points, DoneEverywhere(cluster, journal), cluster);
   std::unique_ptr<Progress> progress = StartProgress(cluster, o, plan, share, journal.done.size());
   RunShare(cluster, ctx, share, o.jobs, plan.columns.size(), plan.points.size(),

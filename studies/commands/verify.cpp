@@ -18,6 +18,7 @@
 #include "studies/verify/dynamic_recorder.h"
 #include "studies/common/output_dir.h"
 #include "studies/common/resources.h"
+#include "studies/common/warnings.h"
 #include "studies/report/plots.h"
 #include "studies/verify/report_html.h"
 #include "studies/verify/verification.h"
@@ -182,10 +183,12 @@ int RunVerify(const VerifyOptions& o) {
   const MemoryLimit limit = UseMaxMemory(o.max_memory);
   Scenario s = LoadScenario(o.scenario, o.sets, LoadOptions{o.gains, false});
   CheckMemory("verify", EstimateVerifyCommand(s), limit);
+  CheckDisk("verify", EstimateVerifyOutput(s), ParseMaxDisk(o.max_disk, o.out), s);
   SynthesiseScenarioGains(s);
   if (!GnuplotAvailable())
     throw InputError("verify", "", "gnuplot is not installed (scripts/setup.sh installs gnuplot-nox): the report needs it");
   OutputDir out(o.out, o.force, "verify");
+  PrintWarnings(s.warnings);
   std::cout << fmt::format("verify: {} with gains {}\n", o.scenario, s.gains_file);
   const nlohmann::json options = {
       {"strict", o.strict}, {"gains", o.gains.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.gains)}};

@@ -292,7 +292,8 @@ constexpr double kSummaryPerRobotBytes = 4.0 * 1024;
 // A plot: its .gp and the SVG's frame, axes and legend; per plotted value a number in the .dat
 // and a coordinate pair ("1234.56,789.01 ") in the SVG.
 constexpr double kPlotFixedBytes = 64.0 * 1024;
-constexpr double kPlotPerValueBytes = kLongestNumberBytes + 1 + 40;
+constexpr double kSvgPerValueBytes = 40;
+constexpr double kPlotPerValueBytes = kLongestNumberBytes + 1 + kSvgPerValueBytes;
 // HDF5: superblock, object headers, attributes; per chunk its B-tree entry (generous).
 constexpr double kHdf5FixedBytes = 64.0 * 1024;
 constexpr double kHdf5PerChunkBytes = 256.0;
@@ -344,7 +345,40 @@ void AddPlots(const Scenario& s, const Sizes& z, MemoryEstimate& e) {
         plots * kPlotFixedBytes + kept * (per_point + plots) * kPlotPerValueBytes);
 }
 
+// Verify's report: a curve per robot up to this many, else five summary curves (DynamicRecorder).
+constexpr double kVerifyCurvePerRobotUpTo = 50;
+// Per check: its row of report.json and of report.html (detail and reading texts included).
+constexpr double kVerifyPerCheckBytes = 2048.0;
+// Checks per robot at most (the static checks per robot and the dynamic ones per robot).
+constexpr double kVerifyChecksPerRobot = 16;
+
 }  // namespace
+
+double PlotFilesBytes(double plots, double points, double values, bool inlined) {
+  const double files = plots * kPlotFixedBytes + points * (values + plots) * kPlotPerValueBytes;
+  // The SVGs alone: their frames and each value's coordinates.
+  const double svg = plots * kPlotFixedBytes + points * (values + plots) * kSvgPerValueBytes;
+  return inlined ? files + svg : files;
+}
+
+double CurvePoints(double samples) {
+  if (!std::isfinite(samples)) return 2000;
+  return std::ceil(samples / std::max(1.0, std::ceil(samples / 2000)));
+}
+
+MemoryEstimate EstimateVerifyOutput(const Scenario& s) {
+  const Sizes z = SizesOf(s);
+  const double samples = GridSamples(s.horizon, s.integrator.output_dt);
+  MemoryEstimate e;
+  e.Add(fmt::format("series.csv ({:.4g} rows)", samples), samples * 11 * (kLongestNumberBytes + 1) + 256);
+  const double curves = z.N <= kVerifyCurvePerRobotUpTo ? z.N : 5;
+  const double points = CurvePoints(samples);
+  e.Add("report plots, inlined in report.html",
+        PlotFilesBytes(4 + z.na, points, 1 + 1 + 6 + curves * (1 + z.na), /*inlined=*/true));
+  e.Add("report.json and report.html's checks",
+        kSummaryBytes + (z.N + 1) * kVerifyChecksPerRobot * kVerifyPerCheckBytes + z.N * kSummaryPerRobotBytes);
+  return e;
+}
 
 MemoryEstimate EstimateSimulateOutput(const Scenario& s, bool plots) {
   const Sizes z = SizesOf(s);

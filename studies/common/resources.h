@@ -89,6 +89,19 @@ constexpr double kLongestNumberBytes = 24.0;
 // .dat, .svg, .gp) and the summary files (metrics.json, scenario.resolved.yaml, gains).
 MemoryEstimate EstimateSimulateOutput(const Scenario& s, bool plots);
 
+// Plots drawn by gnuplot from at most points rows of values each (their .dat, .gp and .svg): the
+// plots' fixed part and every value's number and SVG coordinates. inlined: a page holds the SVGs
+// again (verify's report.html, reproduce's index.html).
+double PlotFilesBytes(double plots, double points, double values, bool inlined);
+
+// The rows a curve of verify's report and of reproduce's figures keeps of samples: every
+// ceil(samples / 2000)-th (their stride), at most 2000.
+double CurvePoints(double samples);
+
+// What verify writes into DIR: series.csv (every output sample), the plots of V, V-dot, (20),
+// |xi_i| and each adaptive gain (report.html inlines them), report.json and the rows of the checks.
+MemoryEstimate EstimateVerifyOutput(const Scenario& s);
+
 // A disk limit in bytes (+inf: none) and where it comes from, for the refusal.
 struct DiskLimit {
   double bytes = 0.0;

@@ -224,6 +224,9 @@ const std::map<std::string, Case> kCases = {
      {"", "reproduce table2 --no-plots --set isolation.braking=coast --out {out}"}},
     {"sweep-set-unused-by-every-point",
      Sweep("", "", "base: {paper}\nlaws: [hu, none]\nset: {law.phi: 2}\naxes:\n  - {key: horizon, values: [1]}\n")},
+    {"disk-over-limit-verify", {"", "verify {paper} --out {out} --max-disk 1K"}},
+    {"disk-over-limit-reproduce", {"", "reproduce table2 --out {out} --max-disk 1K"}},
+    {"disk-over-limit-sweep", Sweep("--max-disk 1K")},
 };
 
 // The cases of the sections above "Every error, per command" (strict YAML, limits, fuzzing,
