@@ -15,6 +15,7 @@
 #include "studies/common/output_dir.h"
 #include "studies/common/resources.h"
 #include "solvers/sdp/sdp.h"
+#include "studies/common/warnings.h"
 #include "synthesis/batch.h"
 #include "synthesis/formulations/sdp.h"
 #include "synthesis/network_r.h"
@@ -237,6 +238,7 @@ int RunSynth(const SynthCommandOptions& o) {
   CheckMemory("synth", EstimateSynthCommand(s, robots.size(), o.jobs), limit);
   if (!o.export_sdpa.empty()) ExportSdpa(o.export_sdpa, s, robots, request.options);
   OutputDir out(o.out, o.force, "synth");
+  PrintWarnings(s.warnings);
 
   GainsOut g{s.gains, {}};  // robots not synthesised keep the scenario's gains
   g.gains.convention = o.gain_convention;
