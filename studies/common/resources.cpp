@@ -425,11 +425,12 @@ void CheckDisk(const std::string& command, const MemoryEstimate& estimate, const
   const double gib = std::ceil(estimate.bytes() / (1 << 30));
   throw InputError("--max-disk", "",
                    fmt::format("{}: this request writes an estimated {} (output.dt = {}, output.decimate = {}, "
-                               "horizon = {} s); the limit is {} ({}). Raise output.dt or output.decimate, keep "
+                               "horizon = {} s); the limit is {} ({}). {}Raise output.dt or output.decimate, keep "
                                "fewer robots (output.robots), shorten the horizon, or set the limit with --max-disk "
                                "SIZE (e.g. --max-disk {}) or --max-disk none",
                                command, estimate.Describe(), s.integrator.output_dt, s.output.decimate, s.horizon,
                                BytesText(limit.bytes), limit.source,
+                               command == "sweep" ? "Run fewer points (axes' values, replicates), or: " : "",
                                std::isfinite(gib) ? fmt::format("{:.0f}G", gib) : std::string("none")));
 }
 
