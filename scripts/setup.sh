@@ -10,7 +10,7 @@ packages=(
   libeigen3-dev liblapack-dev
   libsundials-dev libsuitesparse-dev libspectra-dev libhdf5-dev
   coinor-libipopt-dev libnlopt-cxx-dev
-  libboost-dev libboost-test-dev
+  libboost-dev libboost-test-dev libgmp-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   gnuplot-nox
   python3-numpy python3-scipy python3-h5py

@@ -13,3 +13,10 @@ target_link_libraries(concord_solvers
 # linalg/ calls LAPACK (dgees, dtrsyl) through its Fortran symbols.
 find_package(LAPACK REQUIRED)
 target_link_libraries(concord_solvers PRIVATE LAPACK::LAPACK)
+
+# verified/ decides definiteness in exact rationals: Boost.Multiprecision's gmp_rational, header
+# only, over libgmp. Public (its header names the type) and by plain name, so that a consumer of
+# the installed archive links -lgmp without a CMake package for GMP (Debian ships none).
+find_library(CONCORD_GMP_LIBRARY gmp REQUIRED)
+find_path(CONCORD_GMP_INCLUDE gmp.h REQUIRED)
+target_link_libraries(concord_solvers PUBLIC gmp PRIVATE fmt::fmt)
