@@ -12,6 +12,8 @@ where a rule below lists its cause:
            difference is printed;
   REWORDED error messages reworded on purpose: the exit code must be equal and every
            file:line:column the old message named must still be named;
+  ADDED    fields added on purpose: the new file with those fields removed must equal the old
+           (JSON: the parsed values; text: the bytes once the added markup is cut);
   NEW      cases of a new feature (a new data file): the new binary must succeed, and what it
            writes is new, not a difference.
 Exit 0 when every difference is covered, 1 otherwise.
@@ -56,6 +58,20 @@ CHANGED = [
     ("reproduce_figures/reproduce.json", "its claims: adaptive-gains-settle no -> not decided (as claims.json)"),
     ("reproduce_figures/index.html", "its claims: adaptive-gains-settle no -> not decided (as claims.json)"),
     ("reproduce_figures/stdout", "the claims' summary: adaptive-gains-settle no -> not decided"),
+]
+
+# (glob, JSON keys added, regex of text added, cause): the new file without them must equal the
+# old one, so every value that was there stays as it was.
+ADDED = [
+    # Issue 12 (proofs): each definiteness claim of verify (P_i > 0, (8) under both forms,
+    # lambda_min(Q) > 2, r(L + G) - I >= 0 under the symmetric-part reading) carries "proven" and
+    # its "proof" (exact LDL^T or Rump's Cholesky); the HTML shows it under the row's detail.
+    ("*report.json", {"proven", "proof"}, None, "issue 12: verify rows carry proven + proof"),
+    ("*report.html", set(), r'<br><span class="proof [a-z]+" data-proven="(?:true|false)">[^<]*</span>',
+     "issue 12: verify rows show their proof under the detail"),
+    # synth.json: the certificate's P > 0 and condition < -Q proven, and the scenario's r under
+    # the symmetric-part reading.
+    ("*synth.json", {"proof", "scenario_r_proof"}, None, "issue 12: certificate.proof, network scenario_r_proof"),
 ]
 
 # (case name, cause): the stderr of this error case may be reworded.
@@ -122,6 +138,34 @@ def first_difference(a, b):
     return f"lengths differ: {len(la)} against {len(lb)} lines"
 
 
+def strip_added(old, new, keys):
+    """new without the keys of `keys` that old does not have, recursively."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        return {k: strip_added(old.get(k), v, keys) for k, v in new.items() if k in old or k not in keys}
+    if isinstance(old, list) and isinstance(new, list) and len(old) == len(new):
+        return [strip_added(o, n, keys) for o, n in zip(old, new)]
+    return new
+
+
+def added_only(rel, a, b):
+    """The cause when b is a plus only the fields ADDED lists for rel, else None."""
+    import json
+    for glob, keys, regex, cause in ADDED:
+        if not fnmatch.fnmatch(rel, glob):
+            continue
+        if regex:
+            if re.sub(regex.encode(), b"", b) == a:
+                return cause
+            continue
+        try:  # a masked wall time (the key and its value) becomes a key of its own
+            old, new = (json.loads(x.replace(b"<masked>", b'"masked": null')) for x in (a, b))
+        except ValueError:
+            continue
+        if strip_added(old, new, keys) == old:
+            return cause
+    return None
+
+
 def new_cases(work):
     """The cases listed in NEW: {name: cause}; a problem when the new binary did not succeed."""
     out, problems = {}, []
@@ -169,6 +213,10 @@ def main(work):
                     if codes[0] == codes[1] and not lost:
                         covered.append(f"{rel}: reworded ({cause})")
                         continue
+            cause = added_only(rel, a, b)
+            if cause:
+                covered.append(f"{rel}: fields added, every old value equal ({cause})")
+                continue
             cause = next((c for g, c in CHANGED if rel == g or fnmatch.fnmatch(rel, g)), None)
             if cause:
                 covered.append(f"{rel}: changed ({cause}): {first_difference(a, b)}")

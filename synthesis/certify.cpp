@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/theorem1/exact_conditions.h"
 #include "solvers/linalg/certificates.h"
 #include "synthesis/forms/form.h"
 #include "synthesis/objectives/objective.h"
@@ -41,6 +42,22 @@ Certificate Certify(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Ei
     c.passed = c.reason.empty();
   }
   return c;
+}
+
+CertificateProof ProveCertificate(Form form, const verified::RationalMatrix& A, const verified::RationalMatrix& B,
+                                  const Eigen::MatrixXd& P, const Eigen::MatrixXd& Q) {
+  CertificateProof proof;
+  if (P.size() == 0 || !P.allFinite()) {
+    proof.p_positive_definite.why = proof.condition.why = "no finite P";
+    return proof;
+  }
+  proof.p_positive_definite = ProvePPositiveDefinite(P);
+  if (Q.size() == 0 || !Q.allFinite()) {
+    proof.condition.why = "no finite Q";
+    return proof;
+  }
+  proof.condition = ProveConditionBelow(form == Form::kForm8 ? Eq8Form::kPrinted : Eq8Form::kProof, A, B, P, Q);
+  return proof;
 }
 
 }  // namespace concord::synthesis

@@ -115,8 +115,9 @@ Proof DecideEnclosure(const IntervalMatrix& A, Definiteness claim, double hint) 
   Proof p = RumpPositiveDefinite(A, hint);
   if (claim == Definiteness::kPositiveSemidefinite && p.verdict == Verdict::kHolds)
     p.why += " (positive definite, hence semidefinite)";
-  if (claim == Definiteness::kPositiveSemidefinite && p.verdict == Verdict::kFails) {
-    // A nonpositive diagonal proves "not > 0" only; a zero diagonal is allowed in ⪰ 0.
+  if (claim == Definiteness::kPositiveSemidefinite && p.verdict == Verdict::kFails && !(p.margin < 0)) {
+    // A zero diagonal proves "not > 0" only: it is allowed in ⪰ 0 (a negative one or a witness
+    // with xᵀAx < 0 is not).
     p.proven = false;
     p.verdict = Verdict::kUndecided;
     p.why += "; semidefiniteness is not decided by Rump's test";

@@ -47,8 +47,10 @@ struct IntervalMatrix {
   int size() const { return static_cast<int>(lo.rows()); }
 };
 
-// Rump's test: a proof that every matrix of the enclosure is ≻ 0, or undecided (never fails
-// unless a diagonal entry is provably <= 0). hint > 0: an estimate of λ_min; a shift near it is
+// Rump's test: a proof that every matrix of the enclosure is ≻ 0; or a proof that none is (a
+// diagonal entry <= 0, or where Cholesky breaks down, a witness x with xᵀAx < 0 over the whole
+// enclosure, checked in exact rationals: margin < 0 then bounds xᵀAx and none is even ⪰ 0);
+// otherwise undecided. hint > 0: an estimate of λ_min; a shift near it is
 // tried first so that the proven margin is informative, then the smallest admissible shift.
 Proof RumpPositiveDefinite(const IntervalMatrix& A, double hint = 0.0);
 

@@ -50,10 +50,12 @@ Bounds ErrorBounds(const Eigen::MatrixXd& mid, const Eigen::MatrixXd& rad) {
   return b;
 }
 
-// Cholesky of fl(mid − shift I) in floating point; -1 on success, else the failing column.
-int ShiftedCholesky(const Eigen::MatrixXd& mid, double shift) {
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Cholesky of fl(mid − shift I) in floating point into L; -1 on success, else the failing column.
+int ShiftedCholesky(const Eigen::MatrixXd& mid, double shift, RowMatrix& L) {
   const int n = static_cast<int>(mid.rows());
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> L(n, n);
+  L.setZero(n, n);
   for (int j = 0; j < n; ++j) {
     const double d = (mid(j, j) - shift) - L.row(j).head(j).squaredNorm();
     if (!(d > 0) || !std::isfinite(d)) return j;
@@ -62,6 +64,29 @@ int ShiftedCholesky(const Eigen::MatrixXd& mid, double shift) {
     for (int i = j + 1; i < n; ++i) L(i, j) = (mid(i, j) - L.row(i).head(j).dot(L.row(j).head(j))) / r;
   }
   return -1;
+}
+
+// Where Cholesky broke at column k, x = [−A11⁻¹ a; 1] on the leading k + 1 rows makes xᵀ(mid − s I)x
+// the failed pivot. The largest xᵀAx over the enclosure, in exact rationals: < 0 proves that no
+// matrix of it is even semidefinite.
+Rational WitnessBound(const IntervalMatrix& A, const RowMatrix& L, int k) {
+  Eigen::VectorXd y = A.lo.col(k).head(k) / 2 + A.hi.col(k).head(k) / 2;
+  const auto L11 = L.topLeftCorner(k, k).triangularView<Eigen::Lower>();
+  L11.solveInPlace(y);
+  L11.transpose().solveInPlace(y);
+  std::vector<Rational> x(k + 1);
+  for (int i = 0; i < k; ++i) x[i] = Rational(-y(i));
+  x[k] = 1;
+  Rational sum = 0;
+  for (int i = 0; i <= k; ++i) {
+    if (x[i].is_zero()) continue;
+    for (int j = 0; j <= k; ++j) {
+      if (x[j].is_zero()) continue;
+      const Rational w = x[i] * x[j];
+      sum += w * Rational(w > 0 ? A.hi(i, j) : A.lo(i, j));
+    }
+  }
+  return sum;
 }
 
 Proof Rump(bool proven, Verdict v, double margin, std::string why) {
@@ -116,13 +141,21 @@ Proof RumpPositiveDefinite(const IntervalMatrix& A, double hint) {
   if (hint / 2 > c) shifts.push_back(hint / 2);
   shifts.push_back(c);
   for (const double shift : shifts) {
-    const int failed = ShiftedCholesky(mid, shift);
+    RowMatrix L;
+    const int failed = ShiftedCholesky(mid, shift, L);
     if (failed >= 0 && shift != c) continue;
-    if (failed >= 0)
+    if (failed >= 0) {
+      const Rational bound = WitnessBound(A, L, failed);
+      if (bound < 0)
+        return Rump(true, Verdict::kFails, ToDouble(bound),
+                    fmt::format("Cholesky of A - c I breaks down at column {}; its witness x gives x^T A x <= {:.6g} < 0 "
+                                "for every A of the enclosure (exact rationals): not even semidefinite",
+                                failed + 1, ToDouble(bound)));
       return Rump(false, Verdict::kUndecided, c,
                   fmt::format("Cholesky of A - c I (c = {:.3g}, the rounding bound for n = {}) breaks down at "
                               "column {}: lambda_min(A) is below the rounding bound or negative; not decided",
                               c, n, failed + 1));
+    }
     // λ_min(A) >= shift − fixed − per_shift·shift, rounded down by a few ulps.
     const double margin = shift * (1 - b.per_shift - 4 * kU) - b.fixed * (1 + 4 * kU);
     return Rump(true, Verdict::kHolds, margin,

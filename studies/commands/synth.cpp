@@ -5,14 +5,17 @@
 #include <fmt/format.h>
 
 #include "lib/scenario/scenario.h"
+#include "lib/theorem1/exact_conditions.h"
 #include "solvers/common/errors.h"
 #include "solvers/linalg/certificates.h"
 #include "studies/commands/commands.h"
 #include "studies/common/common.h"
 #include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
+#include "studies/common/proof_json.h"
 #include "studies/common/resources.h"
 #include "synthesis/batch.h"
+#include "synthesis/certify.h"
 #include "synthesis/network_r.h"
 #include "synthesis/request.h"
 #include "synthesis/synthesis.h"
@@ -75,6 +78,12 @@ nlohmann::json ResultJson(const AgentResult& r) {
                                           : std::string("full problem")},
           {"solver_status", r.solver_status},
           {"wall_time_s", r.wall_time_s}};
+}
+
+// The certificate's claims proven in exact rationals (A, B from the robot's mass).
+nlohmann::json CertificateProofJson(const Agent& a, const AgentResult& r) {
+  const auto p = synthesis::ProveCertificate(r.options.form, ExactA(a), ExactB(a), r.P, r.Q);
+  return {{"P_positive_definite", ProofJson(p.p_positive_definite)}, {"condition_below_minus_Q", ProofJson(p.condition)}};
 }
 
 // Every backend's answer against the first's (--backend all).
@@ -145,6 +154,9 @@ nlohmann::json NetworkJson(const Scenario& s) {
     network.push_back({{"reading", reading}, {"r_min", rr.r ? nlohmann::json(*rr.r) : nlohmann::json(nullptr)},
                        {"lambda", rr.lambda}, {"detail", rr.detail}, {"scenario_r", s.law.Robots("r").all}});
     if (rr.how.iterative_blocks) network.back()["certificate"] = ReadingJson(rr.how);
+    // r (L + G + (L + G)^T) / 2 - I >= 0 at the scenario's r, proven (a definiteness claim).
+    if (reading == "symmetric_part")
+      network.back()["scenario_r_proof"] = ProofJson(ProveRLgSymmetricPart(s.graph, s.law.Robots("r").all, rr.lambda));
     std::cout << fmt::format("  network: r (L + G) >= I, {} reading: {}\n", reading, rr.detail);
   }
   return network;
@@ -213,6 +225,7 @@ int RunSynth(const SynthCommandOptions& o) {
     const int id = robots[k];
     const std::vector<AgentResult>& results = solved[k];
     nlohmann::json rj = ResultJson(results.front());
+    rj["certificate"]["proof"] = CertificateProofJson(s.robots.at(id), results.front());
     if (results.size() > 1) rj["backends"] = BackendsJson(results);
     robots_json.push_back(rj);
     g.Take(id, results.front());

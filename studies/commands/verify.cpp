@@ -13,6 +13,7 @@
 #include "lib/theorem1/r_lg.h"
 #include "studies/common/common.h"
 #include "studies/common/progress.h"
+#include "studies/common/proof_json.h"
 #include "studies/common/load_scenario.h"
 #include "studies/verify/conditions.h"
 #include "studies/verify/dynamic_recorder.h"
@@ -80,10 +81,15 @@ nlohmann::json ConditionRow(const ConditionCheck& c, VerificationSummary& summar
                           c.reading);
   if (table && !c.decided)
     *table << fmt::format("  {:<24} {:<9} {:<6} {:>13}  {}\n", ToString(c.id), c.scope(), "n/d", "-", c.reading);
-  return {{"id", ToString(c.id)}, {"scope", c.scope()},
-          {"holds", c.decided ? nlohmann::json(c.holds) : nlohmann::json(nullptr)},
-          {"margin", c.decided ? nlohmann::json(c.margin) : nlohmann::json(nullptr)},
-          {"detail", c.detail}, {"reading", c.reading}};
+  nlohmann::json row = {{"id", ToString(c.id)}, {"scope", c.scope()},
+                        {"holds", c.decided ? nlohmann::json(c.holds) : nlohmann::json(nullptr)},
+                        {"margin", c.decided ? nlohmann::json(c.margin) : nlohmann::json(nullptr)},
+                        {"detail", c.detail}, {"reading", c.reading}};
+  if (c.proof) {
+    row["proven"] = c.proof->proven;
+    row["proof"] = ProofJson(*c.proof);
+  }
+  return row;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "studies/common/common.h"
 #include "studies/report/html.h"
 #include "studies/common/output_dir.h"
+#include "studies/common/proof_json.h"
 #include "studies/report/plots.h"
 #include "studies/common/simulate_outputs.h"
 
@@ -82,11 +83,17 @@ void WriteVerifyHtml(const fs::path& dir, const Scenario& s, const SimulationRes
   h += "<h2>Conditions</h2>\n<table id=\"conditions\"><colgroup><col style=\"width:17%\"><col style=\"width:9%\">"
        "<col style=\"width:8%\"><col style=\"width:11%\"><col style=\"width:35%\"><col style=\"width:20%\"></colgroup>\n";
   h += "<tr><th>check</th><th>scope</th><th>holds</th><th>margin</th><th>detail</th><th>reading</th></tr>\n";
-  for (const auto& c : checks)
-    h += fmt::format("<tr class=\"check {}\" data-id=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}</td><td>{}</td></tr>\n",
+  for (const auto& c : checks) {
+    // A definiteness claim's proof goes under its detail: proven with the method, or why not.
+    const std::string proof =
+        c.proof ? fmt::format("<br><span class=\"proof {}\" data-proven=\"{}\">{}</span>", c.proof->proven ? "proven" : "unproven",
+                              c.proof->proven ? "true" : "false", HtmlEscape(ProofText(*c.proof)))
+                : std::string();
+    h += fmt::format("<tr class=\"check {}\" data-id=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}{}</td><td>{}</td></tr>\n",
                      !c.decided ? "undecided" : c.holds ? "pass" : "fail", HtmlEscape(ToString(c.id)), HtmlEscape(ToString(c.id)),
                      HtmlEscape(c.scope()), !c.decided ? "not decided" : c.holds ? "yes" : "NO",
-                     c.margin, HtmlEscape(c.detail), HtmlEscape(c.reading));
+                     c.margin, HtmlEscape(c.detail), proof, HtmlEscape(c.reading));
+  }
   h += "</table>\n<h2>Along the trajectory</h2>\n<p>Shaded: fault windows (labelled with the faulty robots).";
   if (!std::isinf(FixedNetworkUntil(r)))
     h += fmt::format(" <strong id=\"dynamic-window\">V, V-dot and (20) are evaluated before t = {:.6g} s only:</strong> a "

@@ -8,59 +8,17 @@
 
 #include "solvers/common/errors.h"
 #include "solvers/verified/definiteness.h"
+#include "../common/exact_minors.h"
 
 using namespace concord;
 using namespace concord::verified;
+using namespace concord_test;
 
 namespace {
 
 RationalMatrix M(const std::vector<std::vector<std::string>>& rows) { return RationalMatrix::FromStrings(rows); }
 
 Verdict V(const RationalMatrix& m, Definiteness d) { return ExactDefiniteness(m, d).verdict; }
-
-// Determinant by fraction-free-free Gaussian elimination over rationals (independent of LDLᵀ:
-// no symmetry used, row pivoting on any nonzero entry).
-Rational Det(RationalMatrix a) {
-  const int n = a.rows();
-  Rational det = 1;
-  for (int k = 0; k < n; ++k) {
-    int p = k;
-    while (p < n && a(p, k).is_zero()) ++p;
-    if (p == n) return 0;
-    if (p != k) {
-      for (int j = 0; j < n; ++j) std::swap(a(k, j), a(p, j));
-      det = -det;
-    }
-    det *= a(k, k);
-    for (int i = k + 1; i < n; ++i) {
-      const Rational f = a(i, k) / a(k, k);
-      for (int j = k; j < n; ++j) a(i, j) -= f * a(k, j);
-    }
-  }
-  return det;
-}
-
-RationalMatrix Principal(const RationalMatrix& a, unsigned mask) {
-  std::vector<int> idx;
-  for (int i = 0; i < a.rows(); ++i)
-    if (mask & (1u << i)) idx.push_back(i);
-  RationalMatrix s(static_cast<int>(idx.size()), static_cast<int>(idx.size()));
-  for (std::size_t i = 0; i < idx.size(); ++i)
-    for (std::size_t j = 0; j < idx.size(); ++j) s(i, j) = a(idx[i], idx[j]);
-  return s;
-}
-
-// Sylvester: ≻ 0 iff every leading principal minor > 0; ⪰ 0 iff every principal minor >= 0.
-bool MinorsPd(const RationalMatrix& a) {
-  for (int k = 1; k <= a.rows(); ++k)
-    if (!(Det(Principal(a, (1u << k) - 1)) > 0)) return false;
-  return true;
-}
-bool MinorsPsd(const RationalMatrix& a) {
-  for (unsigned mask = 1; mask < (1u << a.rows()); ++mask)
-    if (Det(Principal(a, mask)) < 0) return false;
-  return true;
-}
 
 }  // namespace
 
@@ -190,7 +148,19 @@ BOOST_AUTO_TEST_CASE(rump_proves_well_conditioned_and_refuses_near_singular) {
   BOOST_TEST(f.proven);
   ind(5, 5) = 1e-3;
   ind(5, 6) = ind(6, 5) = 3;
-  BOOST_TEST((RumpPositiveDefinite(IntervalMatrix::Point(ind)).verdict == Verdict::kUndecided));
+  // A 2 x 2 block with determinant 1e-3 - 9 < 0: the broken Cholesky's witness x proves
+  // x^T A x < 0 in exact rationals, so it is not even semidefinite.
+  const Proof w = RumpPositiveDefinite(IntervalMatrix::Point(ind));
+  BOOST_TEST((w.verdict == Verdict::kFails));
+  BOOST_TEST(w.proven);
+  BOOST_TEST(w.margin < 0);
+  BOOST_TEST((DecideEnclosure(IntervalMatrix::Point(ind), Definiteness::kPositiveSemidefinite).verdict == Verdict::kFails));
+  // A zero diagonal proves "not > 0" only: for >= 0 it stays undecided.
+  Eigen::MatrixXd zero_diag = Eigen::MatrixXd::Identity(n, n);
+  zero_diag(3, 3) = 0;
+  BOOST_TEST((RumpPositiveDefinite(IntervalMatrix::Point(zero_diag)).verdict == Verdict::kFails));
+  BOOST_TEST((DecideEnclosure(IntervalMatrix::Point(zero_diag), Definiteness::kPositiveSemidefinite).verdict ==
+              Verdict::kUndecided));
   // A wide enclosure around a definite matrix is not proven: rad counts.
   IntervalMatrix wide = IntervalMatrix::Point(A);
   wide.lo.array() -= 0.5 * lmin / n * 4;

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "lib/theorem1/eq20_bound.h"
 #include "lib/theorem1/series_summary.h"
 #include "solvers/common/registry.h"
+#include "solvers/verified/definiteness.h"
 
 namespace concord {
 
@@ -71,6 +73,10 @@ struct ConditionCheck {
   // False: the evidence does not cover what the check speaks of (a run that failed before its
   // horizon, a window after the horizon); holds is then false and detail says why, "not decided: ...".
   bool decided = true;
+  // A definiteness claim's proof (solvers/verified): set on the rows that claim one (P_i > 0, the
+  // condition matrix below -Q, r (L + G) - I >= 0 under the symmetric-part reading, Lemma 1), in
+  // report.json as "proven" and "proof". holds stays the floating-point answer of today.
+  std::optional<verified::Proof> proof;
   bool fails() const { return decided && !holds; }
   std::string scope() const;  // "robot 3" or "network"
   std::string Label() const;  // "id (scope, reading)": how summaries list a failing check

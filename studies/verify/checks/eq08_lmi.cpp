@@ -5,6 +5,7 @@
 #include <map>
 #include <mutex>
 
+#include "lib/theorem1/exact_conditions.h"
 #include "synthesis/batch.h"
 #include "synthesis/forms/form8.h"
 #include "synthesis/synthesis.h"
@@ -20,6 +21,13 @@ double AdmittedQmin(LmiForm form, const Eigen::MatrixXd& A, const Eigen::MatrixX
 namespace {
 
 LmiForm FormOf(const CheckContext& c) { return static_cast<LmiForm>(c.variant); }
+
+// sym(M(P_i)) + q I < 0 in exact rationals from the robot's mass and the gains' decimals.
+verified::Proof ProveBelow(const CheckContext& c, double q) {
+  const Agent& a = c.scenario.robots.at(c.robot);
+  return ProveConditionBelow(FormOf(c) == LmiForm::kForm8 ? Eq8Form::kPrinted : Eq8Form::kProof, ExactA(a), ExactB(a),
+                             c.scenario.gains.robots.at(c.robot).P, Eigen::MatrixXd(), q);
+}
 
 double Admitted(const CheckContext& c) {
   const Agent& a = c.scenario.robots.at(c.robot);
@@ -37,6 +45,7 @@ void Lmi(const CheckContext& c, LmiForm only, std::vector<ConditionCheck>& out) 
                                        form8 ? "A P + P A^T - 2 B B^T" : "A^T P + P A - 2 P B B^T P", q,
                                        q > 0 ? "" : " (none)"),
                            "symmetric part of the condition matrix, Q = 0"));
+  out.back().proof = ProveBelow(c, 0.0);
 }
 
 // Over every P: for form8 concord synth's max-qmin (an Ipopt solve) and the bound from the null
@@ -95,6 +104,7 @@ void QminGt2(const CheckContext& c, std::vector<ConditionCheck>& out) {
   out.push_back(RobotCheck(CheckId::kQminGt2, c.robot, q > 2, q - 2,
                            fmt::format("these P admit lambda_min(Q) up to {:.6g}; {}", q, Supremum(c)),
                            ToString(FormOf(c))));
+  out.back().proof = ProveBelow(c, 2.0);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/theorem1/exact_conditions.h"
 #include "solvers/linalg/certificates.h"
 
 namespace concord {
@@ -36,10 +37,12 @@ void PSymmetric(const CheckContext& c, std::vector<ConditionCheck>& out) {
 }
 
 void PPositiveDefinite(const CheckContext& c, std::vector<ConditionCheck>& out) {
-  const Eigen::VectorXd ev = linalg::SymmetricPartEigenvalues(c.scenario.gains.robots.at(c.robot).P);
+  const Eigen::MatrixXd& P = c.scenario.gains.robots.at(c.robot).P;
+  const Eigen::VectorXd ev = linalg::SymmetricPartEigenvalues(P);
   out.push_back(RobotCheck(CheckId::kPPositiveDefinite, c.robot, ev(0) > 0, ev(0),
                            fmt::format("eigenvalues of (P + P^T)/2: [{:.6g} .. {:.6g}]", ev(0), ev(ev.size() - 1)),
                            "symmetric part (P is used as given)"));
+  out.back().proof = ProvePPositiveDefinite(P);
 }
 
 void KConsistent(const CheckContext& c, std::vector<ConditionCheck>& out) {

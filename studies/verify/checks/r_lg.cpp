@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "lib/theorem1/exact_conditions.h"
 #include "lib/theorem1/r_lg.h"
 #include "solvers/linalg/certificates.h"
 #include "synthesis/network_r.h"
@@ -21,9 +22,12 @@ ConditionCheck RLgCheck(const Graph& graph, double r, const std::string& reading
   // An iterative estimate that is not certified proves nothing: the check fails (its margin says
   // by how much the estimate would have passed).
   const bool proven = !rr.how.iterative_blocks || rr.how.certified;
-  return NetworkCheck(CheckId::kRLgGeI, margin >= 0 && proven, margin,
+  ConditionCheck check = NetworkCheck(CheckId::kRLgGeI, margin >= 0 && proven, margin,
                       fmt::format("r = {} gives r * {:.6g} - 1 = {:.6g}; {}{}", r, rr.lambda, margin, rr.detail, how),
                       reading);
+  // The symmetric-part reading is a definiteness claim: r (L + G + (L + G)^T) / 2 - I >= 0.
+  if (reading == std::string("symmetric_part")) check.proof = ProveRLgSymmetricPart(graph, r, rr.lambda);
+  return check;
 }
 
 namespace {
