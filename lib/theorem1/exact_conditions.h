@@ -36,6 +36,7 @@ verified::Proof ProveConditionBelow(Eq8Form form, const verified::RationalMatrix
 // r (L + G + (L + G)ᵀ)/2 − I ⪰ 0 (the symmetric-part reading of r(L + G) ≥ I). Up to kExactUpTo
 // followers exactly; beyond, Rump's test on an outward-rounded enclosure, up to kRumpDenseUpTo.
 verified::Proof ProveRLgSymmetricPart(const Graph& g, double r, double lambda_hint = 0.0);
-inline constexpr int kRumpDenseUpTo = 3000;
+// The dense enclosure and factor take 4 N^2 doubles (128 MB at 2,000) and N^3 / 6 products.
+inline constexpr int kRumpDenseUpTo = 2000;
 
 }  // namespace concord

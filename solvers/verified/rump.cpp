@@ -81,7 +81,8 @@ Rational WitnessBound(const IntervalMatrix& A, const RowMatrix& L, int k) {
   for (int i = 0; i <= k; ++i) {
     if (x[i].is_zero()) continue;
     for (int j = 0; j <= k; ++j) {
-      if (x[j].is_zero()) continue;
+      // Exact zeros of the enclosure (the structure of a sparse network) contribute nothing.
+      if (x[j].is_zero() || (A.lo(i, j) == 0 && A.hi(i, j) == 0)) continue;
       const Rational w = x[i] * x[j];
       sum += w * Rational(w > 0 ? A.hi(i, j) : A.lo(i, j));
     }

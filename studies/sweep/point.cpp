@@ -220,7 +220,7 @@ std::vector<ConditionCheck> StaticConditionCache::Get(const Scenario& s) {
   std::call_once(e->once, [&] { e->checks = StaticConditions(s); });
   std::vector<ConditionCheck> checks = e->checks;
   for (auto& c : checks)
-    if (c.id == CheckId::kRLgGeI) c = RLgCheck(s.graph, s.law.Robots("r").all, c.reading);
+    if (c.id == CheckId::kRLgGeI) c = RLgCheck(s.graph, s.law.Robots("r").all, c.reading, /*prove=*/false);
   return checks;
 }
 

@@ -9,7 +9,7 @@
 
 namespace concord {
 
-ConditionCheck RLgCheck(const Graph& graph, double r, const std::string& reading) {
+ConditionCheck RLgCheck(const Graph& graph, double r, const std::string& reading, bool prove) {
   const auto rr = synthesis::MinimalR(graph, reading);
   const double margin = r * rr.lambda - 1.0;
   std::string how;
@@ -26,7 +26,7 @@ ConditionCheck RLgCheck(const Graph& graph, double r, const std::string& reading
                       fmt::format("r = {} gives r * {:.6g} - 1 = {:.6g}; {}{}", r, rr.lambda, margin, rr.detail, how),
                       reading);
   // The symmetric-part reading is a definiteness claim: r (L + G + (L + G)^T) / 2 - I >= 0.
-  if (reading == std::string("symmetric_part")) check.proof = ProveRLgSymmetricPart(graph, r, rr.lambda);
+  if (prove && reading == std::string("symmetric_part")) check.proof = ProveRLgSymmetricPart(graph, r, rr.lambda);
   return check;
 }
 

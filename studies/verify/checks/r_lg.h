@@ -13,7 +13,8 @@ namespace concord {
 constexpr const char* kRLgReadings[] = {"eigenvalues", "symmetric_part"};  // the report's order
 
 // The r_LG_ge_I row for the graph, r and one reading (a sweep re-evaluates it per point's law.r).
-ConditionCheck RLgCheck(const Graph& graph, double r, const std::string& reading);
+// prove: attach the symmetric-part reading's proof (a sweep writes no proofs and skips it).
+ConditionCheck RLgCheck(const Graph& graph, double r, const std::string& reading, bool prove = true);
 
 CheckEntry Lemma1Check();  // the network
 CheckEntry RLgGeICheck();  // the network: a row per reading
