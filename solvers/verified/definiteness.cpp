@@ -129,7 +129,15 @@ Proof Decide(const RationalMatrix& S, Definiteness claim, int exact_up_to) {
   if (S.rows() <= exact_up_to) return ExactDefiniteness(S, claim);
   if (!S.IsSymmetric())
     throw InputError("Decide", "S", fmt::format("a symmetric matrix (given {} x {}, not symmetric)", S.rows(), S.cols()));
-  return DecideEnclosure(IntervalMatrix::AroundRounded(S.ToDouble()), claim);
+  // Each entry's double is within one ulp of it (or 0 for a tiny one: widened by hand below).
+  IntervalMatrix e = IntervalMatrix::AroundRounded(S.ToDouble());
+  for (int i = 0; i < S.rows(); ++i)
+    for (int j = 0; j < S.cols(); ++j)
+      if (!S(i, j).is_zero() && e.lo(i, j) == 0 && e.hi(i, j) == 0) {
+        e.lo(i, j) = -std::numeric_limits<double>::min();
+        e.hi(i, j) = std::numeric_limits<double>::min();
+      }
+  return DecideEnclosure(e, claim);
 }
 
 }  // namespace concord::verified

@@ -42,6 +42,7 @@ struct IntervalMatrix {
   Eigen::MatrixXd lo, hi;
   static IntervalMatrix Point(const Eigen::MatrixXd& m);  // lo = hi = m
   // Every entry widened to [pred(x), succ(x)]: the double and any value it was rounded from.
+  // A zero stays [0, 0] (a structural zero; a caller whose values may underflow to 0 widens them).
   static IntervalMatrix AroundRounded(const Eigen::MatrixXd& m);
   IntervalMatrix Negated() const;
   int size() const { return static_cast<int>(lo.rows()); }

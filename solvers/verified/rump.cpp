@@ -112,8 +112,8 @@ IntervalMatrix IntervalMatrix::Point(const Eigen::MatrixXd& m) { return {m, m}; 
 
 IntervalMatrix IntervalMatrix::AroundRounded(const Eigen::MatrixXd& m) {
   IntervalMatrix e{m, m};
-  e.lo = m.unaryExpr([](double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); });
-  e.hi = m.unaryExpr([](double x) { return Up(x); });
+  e.lo = m.unaryExpr([](double x) { return x == 0 ? 0.0 : std::nextafter(x, -std::numeric_limits<double>::infinity()); });
+  e.hi = m.unaryExpr([](double x) { return x == 0 ? 0.0 : Up(x); });
   return e;
 }
 
