@@ -12,9 +12,12 @@
 
 #include "lib/theorem1/exact_conditions.h"
 #include "lib/theorem1/r_lg.h"
+#include "solvers/common/errors.h"
 #include "studies/common/load_scenario.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   using namespace concord;
   const int n = argc > 1 ? std::stoi(argv[1]) : 1000;
   const std::string topology = argc > 2 ? argv[2] : "knearest";
@@ -48,4 +51,15 @@ int main(int argc, char** argv) {
   std::printf("  network: %s (%s)\n", verified::ToString(net.verdict), net.why.c_str());
   std::printf("goal (N = 1,000 in under 10 s): %s\n", n >= 1000 && wall < 10.0 ? "met" : (n < 1000 ? "n/a" : "NOT met"));
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_proofs: %s\n", e.what());
+    return concord::ExitCode(e);
+  }
 }
