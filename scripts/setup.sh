@@ -11,7 +11,7 @@ packages=(
   libsundials-dev libsuitesparse-dev libspectra-dev libhdf5-dev
   coinor-libipopt-dev libnlopt-cxx-dev
   libsdpa-dev python3-cvxopt
-  libboost-dev libboost-test-dev
+  libboost-dev libboost-test-dev libgmp-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   gnuplot-nox
   python3-numpy python3-scipy python3-h5py

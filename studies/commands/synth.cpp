@@ -7,16 +7,19 @@
 #include <fmt/format.h>
 
 #include "lib/scenario/scenario.h"
+#include "lib/theorem1/exact_conditions.h"
 #include "solvers/common/errors.h"
 #include "solvers/linalg/certificates.h"
 #include "studies/commands/commands.h"
 #include "studies/common/common.h"
 #include "studies/common/load_scenario.h"
 #include "studies/common/output_dir.h"
+#include "studies/common/proof_json.h"
 #include "studies/common/resources.h"
 #include "solvers/sdp/sdp.h"
 #include "studies/common/warnings.h"
 #include "synthesis/batch.h"
+#include "synthesis/certify.h"
 #include "synthesis/formulations/sdp.h"
 #include "synthesis/network_r.h"
 #include "synthesis/request.h"
@@ -95,6 +98,12 @@ nlohmann::json SdpJson(const synthesis::SdpStatistics& t, int iterations) {
           {"error_tolerance", t.error_tolerance}};
 }
 
+// The certificate's claims proven in exact rationals (A, B from the robot's mass).
+nlohmann::json CertificateProofJson(const Agent& a, const AgentResult& r) {
+  const auto p = synthesis::ProveCertificate(r.options.form, ExactA(a), ExactB(a), r.P, r.Q);
+  return {{"P_positive_definite", ProofJson(p.p_positive_definite)}, {"condition_below_minus_Q", ProofJson(p.condition)}};
+}
+
 // Every backend's answer against the first's (--backend all).
 nlohmann::json BackendsJson(const std::vector<AgentResult>& results) {
   const AgentResult& main = results.front();
@@ -163,6 +172,9 @@ nlohmann::json NetworkJson(const Scenario& s) {
     network.push_back({{"reading", reading}, {"r_min", rr.r ? nlohmann::json(*rr.r) : nlohmann::json(nullptr)},
                        {"lambda", rr.lambda}, {"detail", rr.detail}, {"scenario_r", s.law.Robots("r").all}});
     if (rr.how.iterative_blocks) network.back()["certificate"] = ReadingJson(rr.how);
+    // r (L + G + (L + G)^T) / 2 - I >= 0 at the scenario's r, proven (a definiteness claim).
+    if (reading == "symmetric_part")
+      network.back()["scenario_r_proof"] = ProofJson(ProveRLgSymmetricPart(s.graph, s.law.Robots("r").all, rr.lambda));
     std::cout << fmt::format("  network: r (L + G) >= I, {} reading: {}\n", reading, rr.detail);
   }
   return network;
@@ -256,6 +268,7 @@ int RunSynth(const SynthCommandOptions& o) {
     const std::vector<AgentResult>& results = solved[k];
     nlohmann::json rj = ResultJson(results.front());
     if (results.front().sdp) rj["sdp"] = SdpJson(*results.front().sdp, results.front().iterations);
+    rj["certificate"]["proof"] = CertificateProofJson(s.robots.at(id), results.front());
     if (results.size() > 1) rj["backends"] = BackendsJson(results);
     robots_json.push_back(rj);
     g.Take(id, results.front());
