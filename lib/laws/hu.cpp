@@ -67,6 +67,20 @@ class HuRecord {
     const Eigen::Map<const Eigen::Matrix<double, Mm, 1>> u0(u0_, mu0_);
     HuCore(feedforward_, Fx, Fu, K, G, x, eta, u0, z, u, zdot, tn_, tm_);
   }
+  // Two robots, one per lane (lib/laws/kernel.h), by HuCore's expressions in its order.
+  bool PairsOk() const { return mu0_ == 2; }
+  void EvaluatePair(const double* rec, const lanes::Lane*, const lanes::Lane* x, const lanes::Lane*,
+                    const lanes::Lane* eta, const lanes::Lane* z, lanes::Lane* u, lanes::Lane* zdot) const {
+    using lanes::Lane;
+    const Lane u0[2] = {lanes::Set1(u0_[0]), lanes::Set1(u0_[1])}, ff = lanes::Set1(feedforward_);
+    Lane tm[2], fu[2], tn[4];
+    lanes::MatVecRec<2, 4>(rec, x, tm);  // Fx
+    lanes::MatVecRec<2, 2>(rec + 2 * 8, u0, fu);  // Fu
+    lanes::MatVecRec<2, 4>(rec + 2 * 12, eta, tn);  // K (tn[0..1] as scratch)
+    for (int r = 0; r < 2; ++r) u[r] = ff * (tm[r] + fu[r]) + z[0] * tn[r];
+    lanes::MatVecRec<4, 4>(rec + 2 * 20, eta, tn);  // Gamma
+    zdot[0] = lanes::Dot4(eta, tn);
+  }
 
  private:
   double feedforward_;

@@ -6,11 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
+#include <cstdint>
 #include <cstring>
 #include <memory>
 #include <type_traits>
 #include <vector>
 
+#include "lib/laws/lanes.h"
 #include "lib/laws/law.h"
 #include "solvers/common/errors.h"
 
@@ -37,8 +40,20 @@ inline double* PackMatrix(const Eigen::MatrixXd& M, double* out) {
 //                 const VecN& eta, const double* z, double* u, double* zdot, Each&& each);
 // where each(f) calls f(xi_j, a_ij) for the in-neighbours j in the graph's order. Record of robot
 // i: [degree, mode, g_i, last robot whose xi it needs] [the entries of A_i and B_i that differ
-// between robots] [the core's record] [(a_ij, j) per in-neighbour]. The entries of A and B equal
-// in every robot (the zeros and ones of a double integrator, say) are kept once, in a_ and b_.
+// between robots] [the core's record] [(a_ij, j) per in-neighbour] [a zero if that is odd]. The
+// entries of A and B equal in every robot (the zeros and ones of a double integrator, say) are
+// kept once, in a_ and b_.
+//
+// At n = 4, m = 2 a core may also evaluate two robots at once, one per SSE2 lane (PairCore below):
+// two consecutive active robots then share one record, [degree_a, kPair, degree_b, last xi needed]
+// [g, the varying entries of A and B, the core's record: robot a's and b's entries interleaved]
+// [a's in-neighbours] [b's], 16-byte aligned, and every lane gets the bits of the one-robot path.
+template <class Core>
+concept PairCore = requires(const Core& c, const double* rec, const lanes::Lane* v, lanes::Lane* out) {
+  { c.PairsOk() } -> std::convertible_to<bool>;  // this configuration has a two-lane formula
+  c.EvaluatePair(rec, v, v, v, v, v, out, out);  // rec, B, x, xi, eta, z lanes; out: u, zdot
+};
+
 template <int Nn, int Mm, class Core>
 class FusedKernel final : public LawKernel {
  public:
@@ -48,7 +63,9 @@ class FusedKernel final : public LawKernel {
     a_.resize(n_, n_);
     b_.resize(n_, m_);
     h_.resize(n_);
+    if constexpr (kLanes) pairs_ = net.pair_robots && core_.PairsOk();
     Build(net);
+    CONCORD_THROW_UNLESS(reinterpret_cast<std::uintptr_t>(rec_.data()) % 16 == 0, "the kernel's records are not aligned");
   }
 
   // flatten: every product and the law's core inlined here (GCC left the 4 x 4 products as
@@ -81,18 +98,33 @@ class FusedKernel final : public LawKernel {
     std::conditional_t<kDyn, decltype(a_)&, decltype(a_)> a = a_;
     std::conditional_t<kDyn, decltype(b_)&, decltype(b_)> b = b_;
     std::conditional_t<kDyn, decltype(h_)&, decltype(h_)> h = h_;  // eta_i
+    [[maybe_unused]] alignas(16) lanes::Lane al[kLanes ? 16 : 1], bl[kLanes ? 8 : 1];  // A, B of a pair
+    if constexpr (kLanes) {
+      for (int e = 0; e < 16; ++e) al[e] = lanes::Set1(a_.data()[e]);
+      for (int e = 0; e < 8; ++e) bl[e] = lanes::Set1(b_.data()[e]);
+    }
     int done = 0;  // xi_j is computed for j < done
     bool finite = true;
+    [[maybe_unused]] lanes::Lane nonfinite = _mm_setzero_pd();  // the pairs' (AccumulateNonFinite)
+    const int pad = core_slots & 1;
     for (int k = 0; k < N; ++k) {
       const int degree = static_cast<int>(r[0]), mode = static_cast<int>(r[1]), need = static_cast<int>(r[3]);
       const double g = r[2];
       for (; done <= need; ++done)
         Eigen::Map<VecN>(xi_out + done * n, n) =
             Eigen::Map<const VecN>(X + done * n, n) - x0 - Eigen::Map<const VecN>(d + done * n, n);
+      if constexpr (kLanes) {
+        if (mode == kPair) {
+          const PairPass pp{X, Z, xi_out, u_out, xdot_out, zdot_out, copy, N};
+          r = Pair(pp, k, r, avar, bvar, core_slots, a_pairs, b_pairs, al, bl, nonfinite);
+          ++k;
+          continue;
+        }
+      }
       const double* v = r + kHeader;
       const double* law = v + avar + bvar;
       const double* nb = law + core_slots;
-      r = nb + 2 * degree;
+      r = nb + 2 * degree + pad;
       Eigen::Map<VecN> xdot(xdot_out + k * n, n);
       double* u = u_out + k * m;
       double* zdot = zdot_out + k * na;
@@ -128,12 +160,15 @@ class FusedKernel final : public LawKernel {
       xdot.noalias() += b * Eigen::Map<const VecM>(u, m);
       finite = finite && xdot.allFinite();
     }
+    if constexpr (kLanes) finite = finite && lanes::AllFinite(nonfinite);
     return finite;
   }
+  int PairedRobots() const override { return paired_; }
 
  private:
   static constexpr int kHeader = 4;
-  static constexpr int kActive = 0, kCoasting = 1, kStopped = 2;
+  static constexpr int kActive = 0, kCoasting = 1, kStopped = 2, kPair = 3;
+  static constexpr bool kLanes = Nn == 4 && Mm == 2 && PairCore<Core>;
 
   // Entries of a matrix go in pairs (column-major positions 2p, 2p + 1): copied with one 16-byte
   // store, which the products' 16-byte loads can read straight from the store buffer (two 8-byte
@@ -142,6 +177,83 @@ class FusedKernel final : public LawKernel {
     const int* at;
     int count;
   };
+
+  // What a pair reads and writes (Sweep's locals).
+  struct PairPass {
+    const double *X, *Z;
+    double *xi, *u, *xdot, *zdot, *copy;
+    int N;
+  };
+
+
+  // eta_i, robot-major, in the one-robot path's expression.
+  static void Eta(const double* xi_all, int i, double g, const double* nb, int degree, double* out) {
+    using Vec4 = Eigen::Matrix<double, 4, 1>;
+    Eigen::Map<Vec4> h(out);
+    const Eigen::Map<const Vec4> xi(xi_all + 4 * i);
+    h = g * xi;
+    for (int e = 0; e < degree; ++e) h += nb[2 * e] * (xi - Eigen::Map<const Vec4>(xi_all + static_cast<int>(nb[2 * e + 1]) * 4));
+  }
+
+  // Robots k and k + 1 from their pair record at r, one per lane; returns the next record.
+  __attribute__((always_inline)) const double* Pair(const PairPass& p, int k, const double* r, int avar, int bvar,
+                                                    int core_slots, Pairs a_pairs, Pairs b_pairs, lanes::Lane* al,
+                                                    lanes::Lane* bl, lanes::Lane& nonfinite) {
+    using lanes::Lane;
+    constexpr int na = Core::kAdaptive;
+    const int deg_a = static_cast<int>(r[0]), deg_b = static_cast<int>(r[2]);
+    const double* body = r + kHeader;  // lane s at body + 2 s
+    const double* nb_a = body + 2 * (1 + avar + bvar + core_slots);
+    const double* nb_b = nb_a + 2 * deg_a;
+    const int ia = k, ib = k + 1;
+    alignas(16) double ha[4], hb[4];
+    Eta(p.xi, ia, body[0], nb_a, deg_a, ha);
+    Eta(p.xi, ib, body[1], nb_b, deg_b, hb);
+    if (p.copy) {
+      Eigen::Map<Eigen::Matrix<double, 8, 1>>(p.copy + 4 * (k + 1)) = Eigen::Map<const Eigen::Matrix<double, 8, 1>>(p.X + 4 * k);
+      if constexpr (na > 0)
+        Eigen::Map<Eigen::Matrix<double, 2 * na, 1>>(p.copy + 4 * (p.N + 1) + k * na) =
+            Eigen::Map<const Eigen::Matrix<double, 2 * na, 1>>(p.Z + k * na);
+    }
+    Lane x[4], xi[4], eta[4], z[2], u[2], zd[2];
+    lanes::Gather4(p.X + 4 * ia, p.X + 4 * ib, x);
+    lanes::Gather4(p.xi + 4 * ia, p.xi + 4 * ib, xi);
+    lanes::Gather4(ha, hb, eta);
+    if constexpr (na == 2) lanes::Transpose(_mm_loadu_pd(p.Z + 2 * ia), _mm_loadu_pd(p.Z + 2 * ib), z[0], z[1]);
+    if constexpr (na == 1) z[0] = _mm_loadu_pd(p.Z + ia);
+    for (int s = 0; s < a_pairs.count; ++s) {
+      al[2 * a_pairs.at[s]] = lanes::Load(body + 2 * (1 + 2 * s));
+      al[2 * a_pairs.at[s] + 1] = lanes::Load(body + 2 * (2 + 2 * s));
+    }
+    for (int s = 0; s < b_pairs.count; ++s) {
+      bl[2 * b_pairs.at[s]] = lanes::Load(body + 2 * (1 + avar + 2 * s));
+      bl[2 * b_pairs.at[s] + 1] = lanes::Load(body + 2 * (2 + avar + 2 * s));
+    }
+    core_.EvaluatePair(body + 2 * (1 + avar + bvar), bl, x, xi, eta, z, u, zd);
+    u[0] = u[0] + lanes::Set1(0.0);  // PositiveZeros
+    u[1] = u[1] + lanes::Set1(0.0);
+    for (int e = 0; e < na; ++e) nonfinite = lanes::AccumulateNonFinite(nonfinite, zd[e]);
+    Lane xd[4], bu[4];
+    lanes::MatVec<4, 4>(al, x, xd);
+    lanes::MatVec<4, 2>(bl, u, bu);
+    for (int e = 0; e < 4; ++e) {
+      xd[e] = xd[e] + bu[e];
+      nonfinite = lanes::AccumulateNonFinite(nonfinite, xd[e]);
+    }
+    lanes::Scatter4(xd, p.xdot + 4 * ia, p.xdot + 4 * ib);
+    Lane ua, ub;
+    lanes::Transpose(u[0], u[1], ua, ub);
+    _mm_storeu_pd(p.u + 2 * ia, ua);
+    _mm_storeu_pd(p.u + 2 * ib, ub);
+    if constexpr (na == 2) {
+      lanes::Transpose(zd[0], zd[1], ua, ub);
+      _mm_storeu_pd(p.zdot + 2 * ia, ua);
+      _mm_storeu_pd(p.zdot + 2 * ib, ub);
+    }
+    if constexpr (na == 1) _mm_storeu_pd(p.zdot + ia, zd[0]);
+    return nb_b + 2 * deg_b;
+  }
+
   static void CopyPairs(const double* from, Pairs pairs, double* to, int size) {
     for (int s = 0; s < pairs.count; ++s) {
       const int at = 2 * pairs.at[s];
@@ -179,22 +291,49 @@ class FusedKernel final : public LawKernel {
     std::vector<char> active(N_, 0);
     for (int i : net.active) active[i - 1] = 1;
     d_.resize(static_cast<std::size_t>(N_) * n_);
+    for (int i = 1; i <= N_; ++i)
+      std::copy(net.agents[i - 1]->offset.data(), net.agents[i - 1]->offset.data() + n_, d_.data() + (i - 1) * n_);
+    const auto mode = [&](int i) {
+      return !net.stopped.empty() && net.stopped[i - 1] ? kStopped : active[i - 1] ? kActive : kCoasting;
+    };
+    const auto need = [&](int i) {
+      int last = i - 1;
+      for (int e = net.in_ptr[i - 1]; e < net.in_ptr[i]; ++e) last = std::max(last, net.in_j[e]);
+      return last;
+    };
+    const auto degree = [&](int i) { return static_cast<double>(net.in_ptr[i] - net.in_ptr[i - 1]); };
+    const auto neighbours = [&](int i) {
+      for (int e = net.in_ptr[i - 1]; e < net.in_ptr[i]; ++e) rec_.insert(rec_.end(), {net.in_w[e], static_cast<double>(net.in_j[e])});
+    };
     for (int i = 1; i <= N_; ++i) {
-      const Agent& a = *net.agents[i - 1];
-      std::copy(a.offset.data(), a.offset.data() + n_, d_.data() + (i - 1) * n_);
-      const int e0 = net.in_ptr[i - 1], e1 = net.in_ptr[i];
-      int need = i - 1;
-      for (int e = e0; e < e1; ++e) need = std::max(need, net.in_j[e]);
-      const int mode = !net.stopped.empty() && net.stopped[i - 1] ? kStopped : active[i - 1] ? kActive : kCoasting;
-      rec_.insert(rec_.end(), {static_cast<double>(e1 - e0), static_cast<double>(mode), net.g[i - 1],
-                               static_cast<double>(need)});
-      PushPairs(a.A, a_var_, rec_);
-      PushPairs(a.B, b_var_, rec_);
-      const std::size_t at = rec_.size();
-      rec_.resize(at + core_.Slots(), 0.0);
-      if (mode == kActive) core_.Pack(i, rec_.data() + at);
-      for (int e = e0; e < e1; ++e) rec_.insert(rec_.end(), {net.in_w[e], static_cast<double>(net.in_j[e])});
+      if (pairs_ && i < N_ && mode(i) == kActive && mode(i + 1) == kActive) {
+        rec_.insert(rec_.end(), {degree(i), static_cast<double>(kPair), degree(i + 1),
+                                 static_cast<double>(std::max(need(i), need(i + 1)))});
+        const std::vector<double> a = Body(net, i, true), b = Body(net, i + 1, true);
+        for (std::size_t s = 0; s < a.size(); ++s) rec_.insert(rec_.end(), {a[s], b[s]});
+        neighbours(i);
+        neighbours(i + 1);
+        paired_ += 2;
+        ++i;
+        continue;
+      }
+      rec_.insert(rec_.end(), {degree(i), static_cast<double>(mode(i)), net.g[i - 1], static_cast<double>(need(i))});
+      const std::vector<double> body = Body(net, i, mode(i) == kActive);
+      rec_.insert(rec_.end(), body.begin() + 1, body.end());
+      neighbours(i);
+      if (core_.Slots() % 2) rec_.push_back(0.0);  // records stay 16-byte aligned
     }
+  }
+  // Robot i's [g_i, varying entries of A_i and B_i, the core's record (zeros unless active)].
+  std::vector<double> Body(const NetworkStructure& net, int i, bool active) const {
+    const Agent& a = *net.agents[i - 1];
+    std::vector<double> out{net.g[i - 1]};
+    PushPairs(a.A, a_var_, out);
+    PushPairs(a.B, b_var_, out);
+    const std::size_t at = out.size();
+    out.resize(at + core_.Slots(), 0.0);
+    if (active) core_.Pack(i, out.data() + at);
+    return out;
   }
 
   int N_, n_, m_, na_;
@@ -204,6 +343,8 @@ class FusedKernel final : public LawKernel {
   Eigen::Matrix<double, Nn, Nn> a_;
   Eigen::Matrix<double, Nn, Mm> b_;  // A and B of the first robot (the entries all share)
   Eigen::Matrix<double, Nn, 1> h_;   // eta_i (dynamic sizes)
+  bool pairs_ = false;               // two robots per record where both are active (kLanes)
+  int paired_ = 0;                   // robots in pair records
 };
 
 // The kernel of a law whose core is Core<Nn, Mm>: fixed sizes for the 4-state agents (n = 4,

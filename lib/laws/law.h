@@ -106,6 +106,9 @@ struct NetworkStructure {
   std::span<const double> in_w, g;
   std::span<const int> active;  // robots (1..N, increasing) that compute u_i and zdot_i
   std::span<const char> stopped;  // [i - 1]: robot i's state is frozen (empty: none is)
+  // A kernel may evaluate two robots at once (one per SIMD lane) when it gives each the bits of
+  // the one-robot path; false asks for one at a time (tests compare the two).
+  bool pair_robots = true;
 };
 
 // One sweep's buffers, robot-major and contiguous: robot i's entries at (i - 1) * n (xi, xdot),
@@ -128,6 +131,8 @@ class LawKernel {
   // ControlLaw::Evaluate gives them and the drift as the network computes it, to the bit. True
   // when every x' and z' written is finite. Must not allocate.
   virtual bool Sweep(const NetworkPass& p) = 0;
+  // Robots the sweep evaluates two at a time (NetworkStructure::pair_robots); for tests.
+  virtual int PairedRobots() const { return 0; }
 };
 
 // Eigen's dynamic-size matrix-vector products start their sums from +0, its fixed-size ones from

@@ -59,6 +59,18 @@ class LvRecord {
     const Eigen::Map<const Eigen::Matrix<double, Nn, Nn>> G(rec + m_ * n_, n_, n_);
     LvCore(rec[m_ * n_ + n_ * n_], K, G, eta, z, u, zdot, tn_, tm_);
   }
+  // Two robots, one per lane (lib/laws/kernel.h), by LvCore's expressions in its order.
+  bool PairsOk() const { return true; }
+  void EvaluatePair(const double* rec, const lanes::Lane*, const lanes::Lane*, const lanes::Lane*,
+                    const lanes::Lane* eta, const lanes::Lane* z, lanes::Lane* u, lanes::Lane* zdot) const {
+    using lanes::Lane;
+    Lane tm[2], tn[4];
+    lanes::MatVecRec<2, 4>(rec, eta, tm);  // K
+    u[0] = z[0] * tm[0];
+    u[1] = z[0] * tm[1];
+    lanes::MatVecRec<4, 4>(rec + 2 * 8, eta, tn);  // Gamma
+    zdot[0] = lanes::Neg(lanes::Load(rec + 2 * 24)) * (z[0] - lanes::Set1(1.0)) + lanes::Dot4(eta, tn);
+  }
 
  private:
   LvOptions o_;

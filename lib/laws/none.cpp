@@ -29,6 +29,12 @@ class NoAdaptationRecord {
     Eigen::Map<Eigen::Matrix<double, Mm, 1>> u(u_out, m_);
     u.noalias() = K * eta;
   }
+  // Two robots, one per lane (lib/laws/kernel.h): u = K eta in Eigen's order.
+  bool PairsOk() const { return true; }
+  void EvaluatePair(const double* rec, const lanes::Lane*, const lanes::Lane*, const lanes::Lane*,
+                    const lanes::Lane* eta, const lanes::Lane*, lanes::Lane* u, lanes::Lane*) const {
+    lanes::MatVecRec<2, 4>(rec, eta, u);
+  }
 
  private:
   int n_, m_;

@@ -138,6 +138,28 @@ class ProposedRecord {
     }
   }
 
+  // Two robots, one per lane (lib/laws/kernel.h), by ProposedCore's expressions in its order.
+  bool PairsOk() const { return o_.sum_form == ProposedOptions::SumForm::kEta; }
+  void EvaluatePair(const double* rec, const lanes::Lane* B, const lanes::Lane* x, const lanes::Lane* xi,
+                    const lanes::Lane* eta, const lanes::Lane* z, lanes::Lane* u, lanes::Lane* zdot) const {
+    using lanes::Lane;
+    const Lane c = z[0], beta = z[1];
+    const Lane* v = o_.w_source == ProposedOptions::WSource::kEta ? eta : xi;
+    Lane tn[4], bx[2], ke[2];
+    lanes::MatVecRec<4, 4>(rec, v, tn);  // P
+    const Lane w = lanes::Dot4(v, tn);
+    lanes::TransposedMatVec42(B, x, bx);
+    lanes::MatVecRec<2, 4>(rec + 2 * 32, eta, ke);  // K
+    const Lane cw = c + w;
+    u[0] = beta * bx[0] + cw * ke[0];
+    u[1] = beta * bx[1] + cw * ke[1];
+    const Lane r = lanes::Load(rec + 2 * 40), phi = lanes::Load(rec + 2 * 41), c1 = c - lanes::Set1(1.0);
+    const Lane leak = o_.leakage == ProposedOptions::Leakage::kLinear ? lanes::Neg(phi) * c1 : (lanes::Neg(phi) * c1) * c1;
+    lanes::MatVecRec<4, 4>(rec + 2 * 16, eta, tn);  // Gamma
+    zdot[0] = leak + lanes::Dot4(eta, tn);
+    zdot[1] = r * lanes::Dot2(bx, ke);
+  }
+
  private:
   ProposedOptions o_;
   NetworkStructure net_;

@@ -114,7 +114,7 @@ void PlatoonSystem::BuildStructure() {
       faulted_.push_back(sig.robot);
   std::sort(faulted_.begin(), faulted_.end());
   faulted_.erase(std::unique(faulted_.begin(), faulted_.end()), faulted_.end());
-  NetworkStructure net;
+  NetworkStructure& net = net_;
   net.followers = N_;
   net.n = n_;
   net.m = m_;

@@ -102,6 +102,9 @@ class PlatoonSystem final : public ode::OdeSystem {
   const double* Controls(double t, const double* y);
   // Largest ||u_i|| seen at the end of any accepted step (and at Controls calls through OnStep).
   const std::vector<double>& peak_u() const { return peak_u_; }
+  // The network the law's kernel was made for (valid while this system lives): lets a test make
+  // another kernel for it, e.g. with pair_robots off.
+  const NetworkStructure& KernelStructure() const { return net_; }
 
  private:
   void Evaluate(double t, const double* y);
@@ -149,6 +152,7 @@ class PlatoonSystem final : public ode::OdeSystem {
   std::vector<int> vx_, px_;   // [i - 1]: where robot i's v_x and p_x sit in x_i (the metrics)
   std::vector<int> faulted_;   // robots with a fault signal, not stopped (faults are added to x')
   std::unique_ptr<LawKernel> kernel_;
+  NetworkStructure net_;  // what kernel_ was made for
   std::vector<double> xdot_;   // the followers' x' when the kernel's sweep only serves the cache
   Eigen::MatrixXd zero_a_;           // the drift of a stopped robot (Jacobian)
 
