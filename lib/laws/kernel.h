@@ -9,6 +9,7 @@
 #include <concepts>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <type_traits>
 #include <vector>
@@ -82,6 +83,9 @@ class FusedKernel final : public LawKernel {
     double* const xdot_out = p.xdot;
     double* const zdot_out = p.zdot;
     double* const copy = p.copy;
+    double* const metrics = p.metrics;
+    const int* const vx = vx_.data();
+    const int* const px = px_.data();
     const double* const X = y + n;
     const double* const Z = y + n * (N + 1);
     const double* const d = d_.data();
@@ -104,7 +108,7 @@ class FusedKernel final : public LawKernel {
       for (int e = 0; e < 8; ++e) bl[e] = lanes::Set1(b_.data()[e]);
     }
     int done = 0;  // xi_j is computed for j < done
-    bool finite = true;
+    bool finite = true, metrics_finite = true;
     [[maybe_unused]] lanes::Lane nonfinite = _mm_setzero_pd();  // the pairs' (AccumulateNonFinite)
     const int pad = core_slots & 1;
     for (int k = 0; k < N; ++k) {
@@ -115,8 +119,8 @@ class FusedKernel final : public LawKernel {
             Eigen::Map<const VecN>(X + done * n, n) - x0 - Eigen::Map<const VecN>(d + done * n, n);
       if constexpr (kLanes) {
         if (mode == kPair) {
-          const PairPass pp{X, Z, xi_out, u_out, xdot_out, zdot_out, copy, N};
-          r = Pair(pp, k, r, avar, bvar, core_slots, a_pairs, b_pairs, al, bl, nonfinite);
+          const PairPass pp{y, X, Z, xi_out, u_out, xdot_out, zdot_out, copy, metrics, vx, px, N};
+          r = Pair(pp, k, r, avar, bvar, core_slots, a_pairs, b_pairs, al, bl, nonfinite, metrics_finite);
           ++k;
           continue;
         }
@@ -135,6 +139,7 @@ class FusedKernel final : public LawKernel {
       if (mode != kActive) {
         Eigen::Map<VecM>(u, m).setZero();
         Eigen::Map<VecA>(zdot, na).setZero();
+        if (metrics) metrics_finite &= Metrics(y, X + k * n, xi_out + k * n, u, m, vx[k], px[k], metrics + kPassMetrics * k);
         if (mode == kStopped) {
           xdot.setZero();
           continue;
@@ -154,6 +159,7 @@ class FusedKernel final : public LawKernel {
         };
         core_.Evaluate(law, g, b, x, xi, Eigen::Map<const VecN>(h.data(), n), Z + k * na, u, zdot, each);
         PositiveZeros(u, m);
+        if (metrics) metrics_finite &= Metrics(y, X + k * n, xi_out + k * n, u, m, vx[k], px[k], metrics + kPassMetrics * k);
         finite = finite && Eigen::Map<const VecA>(zdot, na).allFinite();
       }
       xdot.noalias() = a * x;
@@ -161,7 +167,7 @@ class FusedKernel final : public LawKernel {
       finite = finite && xdot.allFinite();
     }
     if constexpr (kLanes) finite = finite && lanes::AllFinite(nonfinite);
-    return finite;
+    return finite && metrics_finite;
   }
   int PairedRobots() const override { return paired_; }
 
@@ -180,11 +186,27 @@ class FusedKernel final : public LawKernel {
 
   // What a pair reads and writes (Sweep's locals).
   struct PairPass {
-    const double *X, *Z;
-    double *xi, *u, *xdot, *zdot, *copy;
+    const double *y, *X, *Z;
+    double *xi, *u, *xdot, *zdot, *copy, *metrics;
+    const int *vx, *px;
     int N;
   };
 
+  // Robot k's metric integrands (NetworkPass::metrics) in PlatoonSystem::QuadratureRhs' order;
+  // false when one is not finite (|e| is finite when e^2 is; the squares are >= 0 or NaN).
+  static bool Metrics(const double* x0, const double* x, const double* xi, const double* u, int m, int vx, int px,
+                      double* q) {
+    const double ev = x[vx] - x0[vx], ep = xi[px];
+    double uu = 0.0;
+    for (int k = 0; k < m; ++k) uu += u[k] * u[k];
+    q[0] = ev * ev;
+    q[1] = std::abs(ev);
+    q[2] = ep * ep;
+    q[3] = std::abs(ep);
+    q[4] = uu;
+    constexpr double kMax = std::numeric_limits<double>::max();
+    return (q[0] <= kMax) & (q[2] <= kMax) & (uu <= kMax);
+  }
 
   // eta_i, robot-major, in the one-robot path's expression.
   static void Eta(const double* xi_all, int i, double g, const double* nb, int degree, double* out) {
@@ -198,7 +220,7 @@ class FusedKernel final : public LawKernel {
   // Robots k and k + 1 from their pair record at r, one per lane; returns the next record.
   __attribute__((always_inline)) const double* Pair(const PairPass& p, int k, const double* r, int avar, int bvar,
                                                     int core_slots, Pairs a_pairs, Pairs b_pairs, lanes::Lane* al,
-                                                    lanes::Lane* bl, lanes::Lane& nonfinite) {
+                                                    lanes::Lane* bl, lanes::Lane& nonfinite, bool& metrics_finite) {
     using lanes::Lane;
     constexpr int na = Core::kAdaptive;
     const int deg_a = static_cast<int>(r[0]), deg_b = static_cast<int>(r[2]);
@@ -251,6 +273,9 @@ class FusedKernel final : public LawKernel {
       _mm_storeu_pd(p.zdot + 2 * ib, ub);
     }
     if constexpr (na == 1) _mm_storeu_pd(p.zdot + ia, zd[0]);
+    if (p.metrics)
+      for (const int i : {ia, ib})
+        metrics_finite &= Metrics(p.y, p.X + 4 * i, p.xi + 4 * i, p.u + 2 * i, 2, p.vx[i], p.px[i], p.metrics + kPassMetrics * i);
     return nb_b + 2 * deg_b;
   }
 
@@ -291,6 +316,10 @@ class FusedKernel final : public LawKernel {
     std::vector<char> active(N_, 0);
     for (int i : net.active) active[i - 1] = 1;
     d_.resize(static_cast<std::size_t>(N_) * n_);
+    for (const Agent* a : net.agents) {
+      vx_.push_back(a->vx_index);
+      px_.push_back(a->px_index);
+    }
     for (int i = 1; i <= N_; ++i)
       std::copy(net.agents[i - 1]->offset.data(), net.agents[i - 1]->offset.data() + n_, d_.data() + (i - 1) * n_);
     const auto mode = [&](int i) {
@@ -340,6 +369,7 @@ class FusedKernel final : public LawKernel {
   Core core_;
   std::vector<double> rec_, d_;
   std::vector<int> a_var_, b_var_;  // pairs of entries that differ between robots (CopyPairs)
+  std::vector<int> vx_, px_;        // the agents' v_x and p_x within x (Metrics)
   Eigen::Matrix<double, Nn, Nn> a_;
   Eigen::Matrix<double, Nn, Mm> b_;  // A and B of the first robot (the entries all share)
   Eigen::Matrix<double, Nn, 1> h_;   // eta_i (dynamic sizes)

@@ -120,7 +120,11 @@ struct NetworkPass {
   double* xdot = nullptr;     // out: x_i' = A_i x_i + B_i u_i without faults (0: stopped)
   double* zdot = nullptr;     // out: z_i' (0 for a robot that computes no control)
   double* copy = nullptr;     // out, unless null: y itself, entry by entry (the caller's cache)
+  // out, unless null: robot i's metric integrands at (i - 1) * kPassMetrics: e_v^2, |e_v|, e_p^2,
+  // |e_p|, |u_i|^2 with e_v = x_i[vx_i] - x_0[vx_i] and e_p = xi_i[px_i] (the agents' indices).
+  double* metrics = nullptr;
 };
+inline constexpr int kPassMetrics = 5;
 
 // A law's evaluation over the whole network at once, prepared for one network: the fast path of
 // the right-hand side (lib/laws/kernel.h builds one from a law's formula).
@@ -130,6 +134,7 @@ class LawKernel {
   // Every follower's xi, u, x' (faults left to the caller) and z' at p.y, with u and z' as
   // ControlLaw::Evaluate gives them and the drift as the network computes it, to the bit. True
   // when every x' and z' written is finite. Must not allocate.
+  // With p.metrics, the metric integrands too, and true only when they are finite as well.
   virtual bool Sweep(const NetworkPass& p) = 0;
   // Robots the sweep evaluates two at a time (NetworkStructure::pair_robots); for tests.
   virtual int PairedRobots() const { return 0; }

@@ -197,8 +197,11 @@ void PlatoonSystem::Evaluate(double t, const double* y) {
 
 // The kernel's one sweep: xi_, u_, the followers' x' (no faults) and z' at xdot and zdot, and y
 // copied into the cache as it is read. The cache's time is set by the caller.
-bool PlatoonSystem::Sweep(const double* y, double* xdot, double* zdot) {
+bool PlatoonSystem::Sweep(const double* y, double* xdot, double* zdot, double* metrics) {
+  static_assert(kMetricCount == kPassMetrics && kIseV == 0 && kIaeV == 1 && kIseP == 2 && kIaeP == 3 && kEnergy == 4,
+                "the sweep writes the metrics in QuadratureRhs' layout");
   NetworkPass p;
+  p.metrics = metrics;
   p.y = y;
   p.xi = xi_.data();
   p.u = u_.data();
@@ -255,8 +258,15 @@ bool PlatoonSystem::Drift(double t, const double* y, double* ydot) const {
   return finite;
 }
 
+// With a kernel the metrics come from the same sweep (they read x, xi and u while it has them);
+// QuadratureRhs would compare y with the cache's copy and read them again.
+bool PlatoonSystem::RhsWithQuadratures(double t, const double* y, double* ydot, double* qdot) {
+  if (kernel_) return FusedRhs(t, y, ydot, qdot);
+  return OdeSystem::RhsWithQuadratures(t, y, ydot, qdot);
+}
+
 bool PlatoonSystem::Rhs(double t, const double* y, double* ydot) {
-  if (kernel_) return FusedRhs(t, y, ydot);
+  if (kernel_) return FusedRhs(t, y, ydot, nullptr);
   Evaluate(t, y);
   Eigen::Map<const Eigen::VectorXd> x0(y, n_);
   Eigen::Map<Eigen::VectorXd> x0dot(ydot, n_);
@@ -280,8 +290,8 @@ bool PlatoonSystem::Rhs(double t, const double* y, double* ydot) {
 // The kernel writes the followers' part of ydot in its sweep; the leader and the faults (added
 // after the drift, as Drift does) are written here. A block that is not finite before its fault
 // is added is not finite after, so checking the faulted blocks again is enough.
-bool PlatoonSystem::FusedRhs(double t, const double* y, double* ydot) {
-  bool finite = Sweep(y, ydot + RobotOffset(1), ydot + AdaptiveOffset(1));
+bool PlatoonSystem::FusedRhs(double t, const double* y, double* ydot, double* qdot) {
+  bool finite = Sweep(y, ydot + RobotOffset(1), ydot + AdaptiveOffset(1), qdot);
   last_t_ = t;
   Eigen::Map<const Eigen::VectorXd> x0(y, n_);
   Eigen::Map<Eigen::VectorXd> x0dot(ydot, n_);

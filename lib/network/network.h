@@ -63,6 +63,7 @@ class PlatoonSystem final : public ode::OdeSystem {
   void BeginSegment(double ta, double tb) override;
   bool Rhs(double t, const double* y, double* ydot) override;
   bool QuadratureRhs(double t, const double* y, double* qdot) override;
+  bool RhsWithQuadratures(double t, const double* y, double* ydot, double* qdot) override;
   bool ChecksFinite() const override { return true; }  // each piece is checked where it is written
   // Every metric integrand is a square, an absolute value or ||u_i||^2 (0 for a withdrawn robot).
   bool QuadraturesNonDecreasing() const override { return true; }
@@ -108,8 +109,8 @@ class PlatoonSystem final : public ode::OdeSystem {
 
  private:
   void Evaluate(double t, const double* y);
-  bool Sweep(const double* y, double* xdot, double* zdot);
-  bool FusedRhs(double t, const double* y, double* ydot);
+  bool Sweep(const double* y, double* xdot, double* zdot, double* metrics = nullptr);
+  bool FusedRhs(double t, const double* y, double* ydot, double* qdot);
   template <int Nn>
   void Errors(const double* y);  // xi_ and eta_
   template <int Nn, int Mm>

@@ -35,6 +35,12 @@ class OdeSystem {
   // Return false when the evaluation is not finite (the integrator then stops with kNonFinite).
   virtual bool Rhs(double t, const double* y, double* ydot) = 0;
   virtual bool QuadratureRhs(double t, const double* y, double* qdot) { return true; }
+  // Rhs and then QuadratureRhs at the same (t, y), for an integrator that needs both: the same
+  // values and result, in one call, so that a system can compute both in one pass. When it returns
+  // false, what it wrote is unspecified.
+  virtual bool RhsWithQuadratures(double t, const double* y, double* ydot, double* qdot) {
+    return Rhs(t, y, ydot) && QuadratureRhs(t, y, qdot);
+  }
   // True when Rhs and QuadratureRhs check every value they write themselves (they return false
   // for any value that is not finite), so that an integrator need not scan them again.
   virtual bool ChecksFinite() const { return false; }

@@ -182,3 +182,44 @@ BOOST_AUTO_TEST_CASE(consecutive_active_robots_share_a_record) {
   BOOST_TEST(paired < 12);
   BOOST_TEST(paired % 2 == 0);
 }
+
+// dopri5 asks for the right-hand side and the metric quadratures at once
+// (OdeSystem::RhsWithQuadratures): the sweep then writes the metrics itself. They, the right-hand
+// side and the result must be those of Rhs followed by QuadratureRhs, to the bit.
+BOOST_AUTO_TEST_CASE(the_sweeps_metrics_are_quadrature_rhs_bits) {
+  int compared = 0, nonfinite = 0;
+  for (const int N : {1, 7, 30, 31})
+    for (const bool withdrawn : {false, true})
+      for (const std::string& yaml : EveryLaw()) {
+        const std::uint64_t seed = 31 * N + withdrawn;
+        const Platoon p = RandomPlatoon(N, seed, withdrawn);
+        auto law = MakeLaw(LawOptions::Parse(yaml, N), p.leader.n(), p.leader.m());
+        PlatoonSystem sys(p, *law);
+        sys.BeginSegment(0.0, 1.0);
+        const int size = sys.StateSize(), nq = sys.QuadratureSize();
+        std::mt19937_64 rng(seed + 7);
+        for (int trial = 0; trial < 20; ++trial) {
+          const bool special = trial % 4 == 3;
+          const std::vector<double> y = RandomState(size, rng, special);
+          const double t = 0.01 * trial;
+          std::vector<double> f1(size), q1(nq), f2(size), q2(nq), q3(nq);
+          const bool rhs = sys.Rhs(t, y.data(), f1.data());
+          const bool quad = sys.QuadratureRhs(t, y.data(), q1.data());
+          const bool both = sys.RhsWithQuadratures(t, y.data(), f2.data(), q2.data());
+          const std::string where = fmt::format("{} N = {} withdrawn = {} trial {}", yaml, N, withdrawn, trial);
+          BOOST_TEST(both == (rhs && quad), where);
+          if (!both) {
+            ++nonfinite;
+            continue;
+          }
+          ++compared;
+          BOOST_TEST(SameBytes(f1, f2), where << ": f");
+          BOOST_TEST(SameBytes(q1, q2), where << ": q");
+          // The cache the sweep leaves answers QuadratureRhs as Rhs' does.
+          BOOST_TEST(sys.QuadratureRhs(t, y.data(), q3.data()));
+          BOOST_TEST(SameBytes(q1, q3), where << ": q after");
+        }
+      }
+  BOOST_TEST(compared > 700);
+  BOOST_TEST(nonfinite > 50);
+}

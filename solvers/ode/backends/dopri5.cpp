@@ -23,6 +23,7 @@ class SystemRhs final : public Dopri5Stepper::Rhs {
       : system_(system), n_(n), nq_(nq), scan_(!system.ChecksFinite()), evals_(evals) {}
   bool operator()(double t, const double* x, double* dx) override {
     ++evals_;
+    if (!scan_ && nq_ > 0) return system_.RhsWithQuadratures(t, x, dx, dx + n_);
     return system_.Rhs(t, x, dx) && (!scan_ || AllFiniteVector(dx, n_)) &&
            (nq_ == 0 || (system_.QuadratureRhs(t, x, dx + n_) && (!scan_ || AllFiniteVector(dx + n_, nq_))));
   }
