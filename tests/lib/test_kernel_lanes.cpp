@@ -117,7 +117,8 @@ Outputs Run(LawKernel& kernel, const NetworkStructure& net, const std::vector<do
 }
 
 bool SameBytes(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+  // An empty vector's data() may be null, which memcmp must not be given even for zero bytes.
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0);
 }
 // The same, except that any two NaNs count as equal.
 bool SameBytesOrNaN(const std::vector<double>& a, const std::vector<double>& b) {
