@@ -4,18 +4,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/common/concord_cli.h"
+#include "tests/common/synth_json.h"
 
 using namespace concord_test;
 
 namespace {
 
-// synth.json without its wall-clock timings.
-nlohmann::json Untimed(const fs::path& out) {
-  nlohmann::json j = nlohmann::json::parse(Slurp(out / "synth.json"));
-  for (auto& r : j["robots"]) r.erase("wall_time_s");
-  return j;
-}
 
 }  // namespace
 
@@ -30,7 +24,7 @@ BOOST_AUTO_TEST_CASE(outputs_do_not_depend_on_the_number_of_jobs) {
     BOOST_REQUIRE(b.code == 0);
     BOOST_TEST(a.out.substr(0, a.out.rfind("outputs:")) == b.out.substr(0, b.out.rfind("outputs:")));
     BOOST_TEST(Slurp(one / "gains.yaml") == Slurp(three / "gains.yaml"));
-    BOOST_TEST(Untimed(one) == Untimed(three));
+    BOOST_TEST(SynthJsonUntimed(one) == SynthJsonUntimed(three));
   }
   const Run bad = Concord("synth_jobs", "synth " + scenario + " --out " + Scratch("synth_jobs", "bad").string() + " --jobs 0");
   BOOST_TEST(bad.code == 2);

@@ -5,19 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/common/concord_cli.h"
+#include "tests/common/synth_json.h"
 
 using namespace concord_test;
-
-namespace {
-
-nlohmann::json Untimed(const fs::path& out) {
-  nlohmann::json j = nlohmann::json::parse(Slurp(out / "synth.json"));
-  for (auto& r : j["robots"]) r.erase("wall_time_s");
-  return j;
-}
-
-}  // namespace
 
 BOOST_AUTO_TEST_CASE(sdpa_writes_its_figures_and_exports_each_robots_sdp) {
   const std::string scenario = std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml";
@@ -30,8 +20,8 @@ BOOST_AUTO_TEST_CASE(sdpa_writes_its_figures_and_exports_each_robots_sdp) {
   BOOST_REQUIRE(a.code == 0);
   BOOST_REQUIRE(b.code == 0);
   BOOST_TEST(a.out.find("Step length") == std::string::npos);  // SDPA's own messages stay out
-  BOOST_TEST(Untimed(one) == Untimed(three));
-  const nlohmann::json j = Untimed(one);
+  BOOST_TEST(SynthJsonUntimed(one) == SynthJsonUntimed(three));
+  const nlohmann::json j = SynthJsonUntimed(one);
   BOOST_REQUIRE(j["robots"].size() == 5u);
   for (const auto& r : j["robots"]) {
     BOOST_TEST(r["status"] == "optimal");
@@ -51,5 +41,5 @@ BOOST_AUTO_TEST_CASE(sdpa_writes_its_figures_and_exports_each_robots_sdp) {
   // Other backends' synth.json has no sdp block (every existing output unchanged).
   const fs::path ipopt = Scratch("synth_sdpa", "ipopt");
   BOOST_REQUIRE(Concord("synth_sdpa", "synth " + scenario + " --out " + ipopt.string() + " --robots 1").code == 0);
-  BOOST_TEST(!Untimed(ipopt)["robots"][0].contains("sdp"));
+  BOOST_TEST(!SynthJsonUntimed(ipopt)["robots"][0].contains("sdp"));
 }

@@ -20,6 +20,7 @@
 #include "solvers/sdp/sdp.h"
 #include "synthesis/formulations/sdp.h"
 #include "synthesis/synthesis.h"
+#include "tests/common/synth_request.h"
 
 using namespace concord;
 using namespace concord::synthesis;
@@ -27,16 +28,8 @@ namespace bdata = boost::unit_test::data;
 
 namespace {
 
-double Rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
-
-SynthOptions Opt(const std::string& backend, const std::string& form, const std::string& objective, double qmin = 1.0) {
-  SynthOptions o;
-  o.backend = backend;
-  o.form = ParseForm(form);
-  o.objective = ParseObjective(objective);
-  o.qmin = qmin;
-  return o;
-}
+using concord_test::Opt;
+using concord_test::Rel;
 
 const std::vector<double> kPaperMasses = {0.2, 10.0, 2.0, 0.5, 0.5};
 const std::vector<std::string> kCases = {"feasible", "max-qmin", "max-qmin/normalised", "max-rate", "min-trace",

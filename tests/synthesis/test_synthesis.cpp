@@ -14,6 +14,7 @@
 #include "synthesis/network_r.h"
 #include "synthesis/poly.h"
 #include "synthesis/synthesis.h"
+#include "tests/common/synth_request.h"
 
 using namespace concord;
 using namespace concord::synthesis;
@@ -22,16 +23,8 @@ namespace bdata = boost::unit_test::data;
 namespace {
 
 Eigen::MatrixXd M1(double v) { return Eigen::MatrixXd::Constant(1, 1, v); }
-double Rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
-
-SynthOptions Opt(const std::string& backend, const std::string& form, const std::string& objective, double qmin = 1.0) {
-  SynthOptions o;
-  o.backend = backend;
-  o.form = ParseForm(form);
-  o.objective = ParseObjective(objective);
-  o.qmin = qmin;
-  return o;
-}
+using concord_test::Opt;
+using concord_test::Rel;
 
 }  // namespace
 
