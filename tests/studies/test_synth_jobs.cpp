@@ -8,11 +8,6 @@
 
 using namespace concord_test;
 
-namespace {
-
-
-}  // namespace
-
 BOOST_AUTO_TEST_CASE(outputs_do_not_depend_on_the_number_of_jobs) {
   const std::string scenario = std::string(CONCORD_SOURCE_DIR) + "/data/paper/scenario.yaml";
   for (const std::string backend : {"care", "ipopt"}) {
